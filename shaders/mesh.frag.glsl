@@ -1,0 +1,43 @@
+#version 450 core
+// Blinn-Phong with a key light, a fill light and a sky/ground ambient, in linear light (the
+// sRGB framebuffer encodes). A stripe around the local +x direction makes spin visible.
+
+in vec3 v_world;
+in vec3 v_normal;
+in vec3 v_local;
+flat in vec4 v_color;
+flat in vec4 v_stripe;
+
+uniform vec3 u_eye;
+uniform vec3 u_key_dir;      // towards the key light, unit
+uniform vec3 u_fill_dir;     // towards the fill light, unit
+uniform int u_shadow;
+uniform vec3 u_shadow_color;
+
+out vec4 frag;
+
+void main() {
+  if (u_shadow == 1) {
+    frag = vec4(u_shadow_color, 1.0);
+    return;
+  }
+  vec3 base = v_color.rgb;
+  float width = v_color.a;
+  if (width > 0.0) {
+    float a = atan(v_local.y, v_local.x);
+    float aa = max(fwidth(a), 1e-4);
+    float inside = 1.0 - smoothstep(-aa, aa, abs(a) - 0.5 * width);
+    base = mix(base, v_stripe.rgb, inside);
+  }
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(u_eye - v_world);
+  float key = max(dot(n, u_key_dir), 0.0);
+  float fill = max(dot(n, u_fill_dir), 0.0);
+  float sky = 0.5 + 0.5 * n.z;
+  vec3 ambient = mix(vec3(0.10, 0.09, 0.08), vec3(0.22, 0.24, 0.28), sky);
+  vec3 h = normalize(u_key_dir + v);
+  float spec = pow(max(dot(n, h), 0.0), 48.0) * step(0.0, dot(n, u_key_dir));
+  vec3 c = base * (ambient + 0.85 * key + 0.25 * fill) + vec3(0.35) * spec;
+  frag = vec4(c, 1.0);
+}

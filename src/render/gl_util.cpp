@@ -1,0 +1,160 @@
+// Shader programs and render targets. Colour buffers are GL_SRGB8_ALPHA8 with
+// GL_FRAMEBUFFER_SRGB on while drawing and resolving: shaders write linear light, blending and
+// the multisample resolve average linear values, and the stored bytes are sRGB-encoded.
+#include "render/gl_util.hpp"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "render/shaders.hpp"
+
+namespace cardan::gl {
+
+namespace {
+// Compiles one shader stage; throws with the shader's name and the info log.
+GLuint compile(GLenum stage, std::string_view name) {
+  const std::string_view text = shaders::source(name);
+  const GLuint s = CreateShader(stage);
+  const GLchar* src = text.data();
+  const GLint len = static_cast<GLint>(text.size());
+  ShaderSource(s, 1, &src, &len);
+  CompileShader(s);
+  GLint ok = GL_FALSE;
+  GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint n = 0;
+    GetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
+    std::string log(static_cast<std::size_t>(n > 1 ? n : 1), '\0');
+    GetShaderInfoLog(s, n, nullptr, log.data());
+    DeleteShader(s);
+    throw GlError("compiling shader " + std::string(name) + " failed:\n" + log.c_str());
+  }
+  return s;
+}
+
+// The name of a framebuffer status code.
+const char* status_name(GLenum s) {
+  switch (s) {
+    case GL_FRAMEBUFFER_UNDEFINED: return "GL_FRAMEBUFFER_UNDEFINED";
+    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: return "GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT";
+    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: return "GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT";
+    case GL_FRAMEBUFFER_UNSUPPORTED: return "GL_FRAMEBUFFER_UNSUPPORTED";
+    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: return "GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE";
+    default: return "incomplete";
+  }
+}
+
+// Throws when the bound draw framebuffer is not complete.
+void check_framebuffer(const char* what) {
+  const GLenum s = CheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (s != GL_FRAMEBUFFER_COMPLETE) throw GlError(std::string(what) + " framebuffer: " + status_name(s));
+}
+}  // namespace
+
+Program::Program(std::string_view vertex_name, std::string_view fragment_name) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex_name);
+  GLuint fs = 0;
+  try {
+    fs = compile(GL_FRAGMENT_SHADER, fragment_name);
+  } catch (...) {
+    DeleteShader(vs);
+    throw;
+  }
+  id_ = CreateProgram();
+  AttachShader(id_, vs);
+  AttachShader(id_, fs);
+  LinkProgram(id_);
+  DetachShader(id_, vs);
+  DetachShader(id_, fs);
+  DeleteShader(vs);
+  DeleteShader(fs);
+  GLint ok = GL_FALSE;
+  GetProgramiv(id_, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint n = 0;
+    GetProgramiv(id_, GL_INFO_LOG_LENGTH, &n);
+    std::string log(static_cast<std::size_t>(n > 1 ? n : 1), '\0');
+    GetProgramInfoLog(id_, n, nullptr, log.data());
+    DeleteProgram(id_);
+    throw GlError("linking shaders " + std::string(vertex_name) + " + " + std::string(fragment_name) +
+                  " failed:\n" + log.c_str());
+  }
+}
+
+Program::~Program() {
+  if (id_) DeleteProgram(id_);
+}
+
+RenderTarget::RenderTarget(int width, int height, int samples) : width_(width), height_(height), samples_(samples) {
+  GLint max_size = 0, max_samples = 0, dims[2] = {0, 0};
+  GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  GetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+  if (width < 1 || height < 1 || width > max_size || height > max_size || width > dims[0] || height > dims[1])
+    throw GlError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                  " is outside what this OpenGL can render (1 to " + std::to_string(std::min(max_size, dims[0])) +
+                  " pixels per side)");
+  if (samples < 1 || samples > max_samples)
+    throw GlError("multisampling " + std::to_string(samples) + "x is not available (1 to " +
+                  std::to_string(max_samples) + ")");
+
+  GenRenderbuffers(1, &msaa_color_);
+  GenRenderbuffers(1, &msaa_depth_);
+  GenRenderbuffers(1, &resolve_color_);
+  BindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
+  RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_SRGB8_ALPHA8, width, height);
+  BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
+  RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+  BindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
+  RenderbufferStorage(GL_RENDERBUFFER, GL_SRGB8_ALPHA8, width, height);
+  BindRenderbuffer(GL_RENDERBUFFER, 0);
+  check_error("allocating the render target");
+
+  GenFramebuffers(1, &msaa_fbo_);
+  BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+  FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
+  FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
+  check_framebuffer("multisampled");
+  GenFramebuffers(1, &resolve_fbo_);
+  BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+  FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
+  check_framebuffer("resolve");
+  BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+RenderTarget::~RenderTarget() {
+  const GLuint fbos[] = {msaa_fbo_, resolve_fbo_};
+  const GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_};
+  DeleteFramebuffers(2, fbos);
+  DeleteRenderbuffers(3, rbs);
+}
+
+void RenderTarget::bind() const {
+  BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+  Viewport(0, 0, width_, height_);
+  Enable(GL_FRAMEBUFFER_SRGB);
+}
+
+void RenderTarget::resolve() const {
+  BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
+  BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+  Enable(GL_FRAMEBUFFER_SRGB);
+  BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void RenderTarget::read(std::span<std::uint8_t> out) const {
+  if (out.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)
+    throw GlError("RenderTarget::read: buffer size does not match the image");
+  BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  // The stored bytes are already sRGB: read them as they are.
+  Disable(GL_FRAMEBUFFER_SRGB);
+  ReadBuffer(GL_COLOR_ATTACHMENT0);
+  PixelStorei(GL_PACK_ALIGNMENT, 1);
+  ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.data());
+  BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  check_error("reading back the frame");
+}
+
+}  // namespace cardan::gl
