@@ -1,0 +1,9 @@
+# cardan_tests_plot: text, ticks and layout (no GL), and drawn figures (tagged [gl]).
+add_executable(cardan_tests_plot
+  test_text.cpp
+  test_ticks.cpp
+  test_layout.cpp
+)
+target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_plot Catch2::Catch2 cardan_options)
+target_compile_definitions(cardan_tests_plot PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(cardan_tests_plot)
