@@ -1,0 +1,9 @@
+add_library(cardan_hash
+  sha256.cpp
+  pillow.cpp
+  dct.cpp
+  imagehash.cpp
+  hash_file.cpp
+)
+target_include_directories(cardan_hash PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(cardan_hash PUBLIC cardan_image PRIVATE cardan_options)

@@ -1,0 +1,33 @@
+// SHA-256 (FIPS 180-4), for hashing decoded pixels.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace cardan::hash {
+
+// Incremental SHA-256: update() any number of times, then digest() once.
+class Sha256 {
+ public:
+  Sha256();
+  void update(const void* data, std::size_t size);
+  // Finishes and returns the 32-byte digest; the object must not be updated afterwards.
+  std::array<std::uint8_t, 32> digest();
+
+ private:
+  void block(const std::uint8_t* p);
+
+  std::array<std::uint32_t, 8> h_;
+  std::array<std::uint8_t, 64> buffer_{};
+  std::size_t buffered_ = 0;
+  std::uint64_t length_ = 0;  // bytes so far
+};
+
+// Lower-case hex of the SHA-256 of `size` bytes.
+std::string sha256_hex(const void* data, std::size_t size);
+inline std::string sha256_hex(std::string_view s) { return sha256_hex(s.data(), s.size()); }
+
+}  // namespace cardan::hash

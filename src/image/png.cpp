@@ -1,0 +1,335 @@
+// PNG reading and writing with libpng.
+//
+// libpng reports errors by longjmp. Every function here that calls libpng after a setjmp keeps
+// only trivially destructible locals, so the jump skips no destructor; buffers are owned by the
+// caller and the jump is turned into a PngError that names the file.
+//
+// Writing is deterministic: no tIME, no text chunks, zlib level `compression`, one fixed row
+// filter (SUB: on rendered frames it is as small as adaptive filtering at level 1 and faster),
+// RGB when every alpha is 255, RGBA otherwise. The file goes to "<path>.tmp-<pid>", is flushed,
+// closed and checked, and only then renamed over `path`; on any failure the temporary is removed.
+//
+// Reading expands palette, low-depth grey, tRNS and grey to RGBA8; 16-bit samples keep their high
+// byte (as Pillow does). IHDR width * height is checked against max_pixels before any pixel
+// buffer exists.
+#include "image/png.hpp"
+
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <system_error>
+
+#include <png.h>
+#include <unistd.h>
+
+namespace cardan::image {
+namespace {
+
+// Error state shared with the libpng callbacks; plain data so that a longjmp may cross it.
+struct Io {
+  std::FILE* file = nullptr;
+  char message[256] = {0};
+  std::jmp_buf jump;
+};
+
+// libpng error callback: keep the message, jump back to the setjmp in the caller.
+[[noreturn]] void on_error(png_structp png, png_const_charp message) {
+  Io* io = static_cast<Io*>(png_get_error_ptr(png));
+  if (io->message[0] == 0) std::snprintf(io->message, sizeof io->message, "%s", message);
+  std::longjmp(io->jump, 1);
+}
+
+// libpng warning callback: warnings (e.g. a bad CRC in an ancillary chunk) are not fatal.
+void on_warning(png_structp, png_const_charp) {}
+
+// Reads exactly `size` bytes or fails with a message saying the file is truncated.
+void read_bytes(png_structp png, png_bytep data, png_size_t size) {
+  Io* io = static_cast<Io*>(png_get_io_ptr(png));
+  if (std::fread(data, 1, size, io->file) != size) {
+    std::snprintf(io->message, sizeof io->message, "%s",
+                  std::ferror(io->file) ? "read error" : "file is truncated");
+    png_error(png, io->message);
+  }
+}
+
+// Writes exactly `size` bytes or fails (disk full, I/O error).
+void write_bytes(png_structp png, png_bytep data, png_size_t size) {
+  Io* io = static_cast<Io*>(png_get_io_ptr(png));
+  if (std::fwrite(data, 1, size, io->file) != size) {
+    std::snprintf(io->message, sizeof io->message, "write failed: %s", std::strerror(errno));
+    png_error(png, io->message);
+  }
+}
+
+// Flushes the C stream or fails.
+void flush_bytes(png_structp png) {
+  Io* io = static_cast<Io*>(png_get_io_ptr(png));
+  if (std::fflush(io->file) != 0) {
+    std::snprintf(io->message, sizeof io->message, "write failed: %s", std::strerror(errno));
+    png_error(png, io->message);
+  }
+}
+
+std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+// An open PNG being read: the file, the libpng structures and the decoded header.
+struct Reader {
+  Io io;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  png_uint_32 width = 0, height = 0;
+  int bit_depth = 0, color_type = 0, interlace = 0;
+
+  ~Reader() {
+    if (png != nullptr) png_destroy_read_struct(&png, info != nullptr ? &info : nullptr, nullptr);
+    if (io.file != nullptr) std::fclose(io.file);
+  }
+};
+
+// Opens `path`, checks the signature and reads IHDR; returns false with reader.io.message set.
+bool open_and_read_header(Reader& r, const std::filesystem::path& path) {
+  r.io.file = std::fopen(path.c_str(), "rb");
+  if (r.io.file == nullptr) {
+    std::snprintf(r.io.message, sizeof r.io.message, "cannot open: %s", std::strerror(errno));
+    return false;
+  }
+  unsigned char signature[8];
+  std::size_t got = std::fread(signature, 1, sizeof signature, r.io.file);
+  if (got < sizeof signature || png_sig_cmp(signature, 0, sizeof signature) != 0) {
+    std::snprintf(r.io.message, sizeof r.io.message, "%s",
+                  got == 0 ? "file is empty, not a PNG" : "not a PNG file (bad signature)");
+    return false;
+  }
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r.io, on_error, on_warning);
+  if (r.png == nullptr) {
+    std::snprintf(r.io.message, sizeof r.io.message, "libpng could not start");
+    return false;
+  }
+  r.info = png_create_info_struct(r.png);
+  if (r.info == nullptr) {
+    std::snprintf(r.io.message, sizeof r.io.message, "libpng could not start");
+    return false;
+  }
+  if (setjmp(r.io.jump)) return false;
+  png_set_read_fn(r.png, &r.io, read_bytes);
+  png_set_sig_bytes(r.png, sizeof signature);
+  png_read_info(r.png, r.info);
+  png_get_IHDR(r.png, r.info, &r.width, &r.height, &r.bit_depth, &r.color_type, &r.interlace,
+               nullptr, nullptr);
+  return true;
+}
+
+// Throws unless width * height is within max_pixels (checked before allocating anything).
+void check_size(const Reader& r, const std::filesystem::path& path, std::uint64_t max_pixels) {
+  std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
+  if (r.width == 0 || r.height == 0 || pixels > max_pixels) {
+    throw PngError("cannot read PNG " + quoted(path) + ": image is " + std::to_string(r.width) +
+                   "x" + std::to_string(r.height) + " pixels, above the limit of " +
+                   std::to_string(max_pixels) + " pixels");
+  }
+}
+
+// Sets the transforms to RGBA8 and checks that libpng agrees on the row size.
+bool set_rgba8_transforms(Reader& r, png_size_t& rowbytes) {
+  if (setjmp(r.io.jump)) return false;
+  if (r.color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(r.png);
+  if (r.color_type == PNG_COLOR_TYPE_GRAY && r.bit_depth < 8) png_set_expand_gray_1_2_4_to_8(r.png);
+  if (png_get_valid(r.png, r.info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(r.png);
+  if (r.bit_depth == 16) png_set_strip_16(r.png);
+  if (r.color_type == PNG_COLOR_TYPE_GRAY || r.color_type == PNG_COLOR_TYPE_GRAY_ALPHA)
+    png_set_gray_to_rgb(r.png);
+  if ((r.color_type & PNG_COLOR_MASK_ALPHA) == 0) png_set_filler(r.png, 0xff, PNG_FILLER_AFTER);
+  png_set_interlace_handling(r.png);
+  png_read_update_info(r.png, r.info);
+  rowbytes = png_get_rowbytes(r.png, r.info);
+  return true;
+}
+
+// Sets the transforms for 16-bit (or expanded 8-bit) grey samples.
+bool set_gray_transforms(Reader& r, png_size_t& rowbytes) {
+  if (setjmp(r.io.jump)) return false;
+  if (r.bit_depth < 8) png_set_expand_gray_1_2_4_to_8(r.png);
+  png_set_interlace_handling(r.png);
+  png_read_update_info(r.png, r.info);
+  rowbytes = png_get_rowbytes(r.png, r.info);
+  return true;
+}
+
+// Decodes all rows into the caller's row pointers and reads the file to its end.
+bool read_rows(Reader& r, png_bytep* rows) {
+  if (setjmp(r.io.jump)) return false;
+  png_read_image(r.png, rows);
+  png_read_end(r.png, nullptr);
+  return true;
+}
+
+[[noreturn]] void fail_read(const Reader& r, const std::filesystem::path& path) {
+  throw PngError("cannot read PNG " + quoted(path) + ": " + r.io.message);
+}
+
+// Everything needed to write one file; plain data so that libpng's longjmp may cross it.
+struct Writer {
+  Io io;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+};
+
+// Writes the header, the rows and the end; returns false with writer.io.message set.
+bool write_all(Writer& w, png_uint_32 width, png_uint_32 height, bool alpha, int compression,
+               double dpi, png_bytep* rows) {
+  if (setjmp(w.io.jump)) return false;
+  png_set_write_fn(w.png, &w.io, write_bytes, flush_bytes);
+  png_set_compression_level(w.png, compression);
+  png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(w.png, w.info, width, height, 8, alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  if (dpi > 0) {
+    auto ppm = png_uint_32(dpi / 0.0254 + 0.5);
+    png_set_pHYs(w.png, w.info, ppm, ppm, PNG_RESOLUTION_METER);
+  }
+  png_write_info(w.png, w.info);
+  png_write_image(w.png, rows);
+  png_write_end(w.png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+Rgba8 read_png(const std::filesystem::path& path, std::uint64_t max_pixels, PngFormat& format) {
+  Reader r;
+  if (!open_and_read_header(r, path)) fail_read(r, path);
+  check_size(r, path, max_pixels);
+  format.bit_depth = r.bit_depth;
+  format.color_type = r.color_type;
+  format.interlaced = r.interlace != PNG_INTERLACE_NONE;
+  png_size_t rowbytes = 0;
+  if (!set_rgba8_transforms(r, rowbytes)) fail_read(r, path);
+  if (rowbytes != png_size_t(r.width) * 4) {
+    throw PngError("cannot read PNG " + quoted(path) + ": unexpected row size after conversion");
+  }
+  Rgba8 image;
+  image.width = int(r.width);
+  image.height = int(r.height);
+  image.pixels.resize(rowbytes * r.height);
+  std::vector<png_bytep> rows(r.height);
+  for (png_uint_32 y = 0; y < r.height; ++y) rows[y] = image.pixels.data() + y * rowbytes;
+  if (!read_rows(r, rows.data())) fail_read(r, path);
+  return image;
+}
+
+Rgba8 read_png(const std::filesystem::path& path, std::uint64_t max_pixels) {
+  PngFormat format;
+  return read_png(path, max_pixels, format);
+}
+
+Gray16 read_png_gray16(const std::filesystem::path& path, std::uint64_t max_pixels) {
+  Reader r;
+  if (!open_and_read_header(r, path)) fail_read(r, path);
+  if (r.color_type != PNG_COLOR_TYPE_GRAY) {
+    throw PngError("cannot read PNG " + quoted(path) + " as grey: it has colour type " +
+                   std::to_string(r.color_type));
+  }
+  check_size(r, path, max_pixels);
+  png_size_t rowbytes = 0;
+  if (!set_gray_transforms(r, rowbytes)) fail_read(r, path);
+  const png_size_t bytes_per_sample = r.bit_depth == 16 ? 2 : 1;
+  if (rowbytes != png_size_t(r.width) * bytes_per_sample) {
+    throw PngError("cannot read PNG " + quoted(path) + ": unexpected row size after conversion");
+  }
+  std::vector<std::uint8_t> raw(rowbytes * r.height);
+  std::vector<png_bytep> rows(r.height);
+  for (png_uint_32 y = 0; y < r.height; ++y) rows[y] = raw.data() + y * rowbytes;
+  if (!read_rows(r, rows.data())) fail_read(r, path);
+  Gray16 image;
+  image.width = int(r.width);
+  image.height = int(r.height);
+  image.pixels.resize(std::size_t(r.width) * r.height);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    image.pixels[i] = bytes_per_sample == 2 ? std::uint16_t(raw[2 * i] << 8 | raw[2 * i + 1])
+                                            : std::uint16_t(raw[i]);
+  }
+  return image;
+}
+
+void write_png(const std::filesystem::path& path, const Rgba8& image, const PngOptions& options) {
+  const auto fail = [&](const std::string& why) -> void {
+    throw PngError("cannot write PNG " + quoted(path) + ": " + why);
+  };
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != std::size_t(image.width) * image.height * 4) {
+    fail("image size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+         " does not match its " + std::to_string(image.pixels.size()) + " bytes");
+  }
+  if (options.compression < 0 || options.compression > 9) fail("compression must be 0..9");
+
+  const std::size_t w = std::size_t(image.width), h = std::size_t(image.height);
+  bool alpha = false;
+  for (std::size_t i = 3; i < image.pixels.size(); i += 4) alpha = alpha || image.pixels[i] != 255;
+  const std::size_t channels = alpha ? 4 : 3;
+  std::vector<std::uint8_t> packed;
+  const std::uint8_t* source = image.pixels.data();
+  if (!alpha) {
+    packed.resize(w * h * 3);
+    for (std::size_t i = 0, j = 0; i < image.pixels.size(); i += 4, j += 3) {
+      packed[j] = image.pixels[i];
+      packed[j + 1] = image.pixels[i + 1];
+      packed[j + 2] = image.pixels[i + 2];
+    }
+    source = packed.data();
+  }
+  std::vector<png_bytep> rows(h);
+  for (std::size_t y = 0; y < h; ++y) {
+    std::size_t from = options.bottom_up ? h - 1 - y : y;
+    rows[y] = const_cast<png_bytep>(source + from * w * channels);
+  }
+
+  std::filesystem::path temporary = path;
+  temporary += ".tmp-" + std::to_string(::getpid());
+  Writer wr;
+  wr.io.file = std::fopen(temporary.c_str(), "wb");
+  if (wr.io.file == nullptr) fail(std::string("cannot create file: ") + std::strerror(errno));
+  wr.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &wr.io, on_error, on_warning);
+  if (wr.png != nullptr) wr.info = png_create_info_struct(wr.png);
+  bool ok = wr.png != nullptr && wr.info != nullptr &&
+            write_all(wr, png_uint_32(w), png_uint_32(h), alpha, options.compression, options.dpi,
+                      rows.data());
+  std::string why = ok ? "" : (wr.io.message[0] ? wr.io.message : "libpng could not start");
+  if (wr.png != nullptr) png_destroy_write_struct(&wr.png, wr.info != nullptr ? &wr.info : nullptr);
+  if (ok && std::fflush(wr.io.file) != 0) {
+    ok = false;
+    why = std::string("write failed: ") + std::strerror(errno);
+  }
+  if (std::fclose(wr.io.file) != 0 && ok) {
+    ok = false;
+    why = std::string("write failed on close: ") + std::strerror(errno);
+  }
+  if (ok) {
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) {
+      ok = false;
+      why = "cannot rename the temporary file into place: " + ec.message();
+    }
+  }
+  if (!ok) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    fail(why);
+  }
+}
+
+Rgba8 rgba8_from_bottom_up(int width, int height, const std::uint8_t* pixels) {
+  Rgba8 image;
+  image.width = width;
+  image.height = height;
+  const std::size_t row = std::size_t(width) * 4;
+  image.pixels.resize(row * std::size_t(height));
+  for (int y = 0; y < height; ++y) {
+    std::memcpy(image.pixels.data() + std::size_t(y) * row,
+                pixels + std::size_t(height - 1 - y) * row, row);
+  }
+  return image;
+}
+
+}  // namespace cardan::image
