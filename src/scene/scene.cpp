@@ -143,7 +143,7 @@ InitialSpec read_initial(TableReader& root, std::size_t links) {
       return std::vector<double>(links, 0.0);
     }
     if (v->size() != links)
-      r->fail(key, r->path(key) + " has " + std::to_string(v->size()) + (v->size() == 1 ? " entry" : " entries") +
+      r->fail(key, "has " + std::to_string(v->size()) + (v->size() == 1 ? " entry" : " entries") +
                        " but " + per_link);
     return *v;
   };

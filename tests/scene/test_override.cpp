@@ -100,7 +100,7 @@ TEST_CASE("overridden values are validated and errors name the override", "[scen
         "--set model.link[0].stifness=36: model.link[0].stifness: unknown key `stifness`, did you mean `stiffness`?");
   CHECK(error_with({"model.link[1].mass=-1"}) == "--set model.link[1].mass=-1: model.link[1].mass: must be > 0 (got -1)");
   CHECK_THAT(error_with({"initial.phi=[0.3]"}),
-             Contains("--set initial.phi=[0.3]: initial.phi: initial.phi has 1 entry but the model has 2 links"));
+             Contains("--set initial.phi=[0.3]: initial.phi: has 1 entry but the model has 2 links"));
   CHECK_THAT(error_with({"integrator.method=\"dopri\""}), Contains("did you mean \"dopri5\"?"));
   CHECK_THAT(error_with({"model.link[*].mass=\"heavy\""}),
              Contains("--set model.link[*].mass=\"heavy\": model.link[0].mass: expected a number, got a string"));

@@ -258,10 +258,10 @@ TEST_CASE("every integrator method of the list is accepted", "[scene]") {
 
 TEST_CASE("a list whose length is not the number of links", "[scene][errors]") {
   CHECK(std::string(scene_error(with_line(8, "phi = [0.3, 0.1]")).what()) ==
-        "scenes/test.toml:8:7: initial.phi: initial.phi has 2 entries but the model has 1 link");
+        "scenes/test.toml:8:7: initial.phi: has 2 entries but the model has 1 link");
   std::string two = two_links;
   two.replace(two.find("theta = [0.2, 0.4]"), 18, "theta = [0.2]");
-  CHECK_THAT(scene_error(two).what(), Contains("initial.theta has 1 entry but the model has 2 links"));
+  CHECK_THAT(scene_error(two).what(), Contains("initial.theta: has 1 entry but the model has 2 links"));
   CHECK_THAT(scene_error(with_line(6, "inertia = [1, 1]")).what(), Contains("model.link[0].inertia: expected 3 numbers, got 2"));
 }
 
