@@ -84,7 +84,8 @@ class Applier {
       const std::string path = here.empty() ? *key : here + "." + *key;
       if (last) {
         // A new key is accepted here and validated when the scene is read.
-        fresh().visit([&](auto&& v) { table.insert_or_assign(toml::key(*key, region_), std::move(v)); });
+        toml::table doc = fresh();
+        doc.get("v")->visit([&](auto&& v) { table.insert_or_assign(toml::key(*key, region_), std::move(v)); });
         return;
       }
       toml::node* child = table.get(*key);
@@ -103,7 +104,9 @@ class Applier {
     auto at = [&](std::size_t index) {
       const std::string path = here + "[" + std::to_string(index) + "]";
       if (last) {
-        fresh().visit([&](auto&& v) { array.replace(array.cbegin() + static_cast<std::ptrdiff_t>(index), std::move(v)); });
+        toml::table doc = fresh();
+        doc.get("v")->visit(
+            [&](auto&& v) { array.replace(array.cbegin() + static_cast<std::ptrdiff_t>(index), std::move(v)); });
       } else {
         descend(*array.get(index), steps, i + 1, path);
       }
@@ -127,14 +130,13 @@ class Applier {
     assign(child, steps, i, path);
   }
 
-  // Parses VALUE anew for every target, so each keeps its own source (toml++ copies drop it).
-  toml::node& fresh() {
+  // `v = VALUE`, parsed anew for every target: moved nodes keep their source, copies would not.
+  toml::table fresh() {
     auto parsed = parse_value(value_);
-    if (!parsed && is_bare_word(value_)) parsed = parse_value("\"" + std::string(value_) + "\"");
+    if (!parsed && is_bare_word(value_)) parsed = parse_value(std::string(1, '"').append(value_).append(1, '"'));
     if (!parsed) fail("`" + std::string(value_) + "` is not a TOML value (" + error_ + "); strings need quotes, "
                       "e.g. --set 'integrator.method=\"rk4\"'");
-    holder_.push_back(std::move(*parsed));
-    return *holder_.back().get("v");
+    return std::move(*parsed);
   }
 
   [[noreturn]] void fail(const std::string& message) const { throw SceneError(origin_, 0, 0, "", message); }
@@ -153,7 +155,6 @@ class Applier {
   toml::source_region region_;
   std::string_view value_;
   std::string error_;
-  std::vector<toml::table> holder_;
 };
 
 }  // namespace
