@@ -1,0 +1,16 @@
+// Small pieces every subcommand shares.
+#pragma once
+
+#include <cstdio>
+
+#include "scene/spec.hpp"
+
+namespace cardan::app {
+
+// Scene warnings go to stderr unless quiet.
+inline void print_warnings(const SceneSpec& spec, bool quiet) {
+  if (quiet) return;
+  for (const auto& w : spec.warnings) std::fprintf(stderr, "cardan: warning: %s\n", w.c_str());
+}
+
+}  // namespace cardan::app

@@ -1,0 +1,338 @@
+// The stepping loop cardan owns around Boost.Odeint's steppers.
+//
+// odeint's integrate functions accept a NaN error estimate as a pass (the comparison with the
+// tolerance is false) and let step sizes collapse (odeint-v2 #79). Here every accepted state is
+// checked, step sizes are bounded below by dt_min, steps are counted against max_steps, and a
+// singular mass matrix inside the right-hand side becomes a NumericalError with the stage's
+// time and link.
+//
+// Samples are taken at exactly the requested times:
+//   - adaptive steppers stop on each sample time (the step is cut to land on it);
+//   - dopri5 uses its dense output (4th-order continuous extension), which keeps step sizes
+//     free of the sample spacing;
+//   - fixed-step methods (rk4, adams_bashforth_moulton) keep their grid t0 + k dt and reach a
+//     sample between grid points with one partial rk4 step from the last grid point, so the
+//     grid, and so the solution on it, does not depend on the sample times.
+#include "integrate/integrate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <boost/numeric/odeint.hpp>
+
+#include "integrate/rosenbrock.hpp"
+#include "model/dynamics.hpp"
+
+namespace cardan {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::vector<double>;
+
+namespace {
+
+std::string dof_name(int dof) {
+  return std::string(dof % 2 == 0 ? "phi_" : "theta_") + std::to_string(dof / 2 + 1);
+}
+
+NumericalError singular_error(const Model& model, const SingularMassMatrix& e, const double* q, double t) {
+  const int link = e.dof / 2;
+  const double phi_deg = q[2 * link] * 180 / std::numbers::pi;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "singular mass matrix: %s no longer moves the chain (pivot %.3g of scale %.3g, phi_%d = %.6f deg)",
+                dof_name(e.dof).c_str(), e.pivot, e.scale, link + 1, phi_deg);
+  std::string hint;
+  const Link& L = model.link[link];
+  if (L.inertia.minCoeff() == 0) {
+    hint = "link " + std::to_string(link + 1) +
+           " has zero inertia, so at phi = +-90 deg theta turns it about its own axis without moving any mass: "
+           "a true singularity of the model. Give the link its inertia (e.g. inertia = \"cylinder\")";
+  } else {
+    hint = "the joint is at gimbal lock (phi = +-90 deg); use kinematics = \"hooke\" or start away from it";
+  }
+  return NumericalError(t, link + 1, buf, hint);
+}
+
+// The ODE system odeint sees: counts nothing itself, turns rank loss into a NumericalError.
+struct System {
+  const Dynamics* dyn;
+  template <class S>
+  void operator()(const S& x, S& dxdt, double t) const {
+    try {
+      (*dyn)(x, dxdt, t);
+    } catch (const SingularMassMatrix& e) {
+      throw singular_error(dyn->model(), e, &x[0], t);
+    }
+  }
+};
+
+class Loop {
+ public:
+  Loop(const Model& model, const IntegratorSpec& spec, std::int64_t count, const std::function<double(std::int64_t)>& time,
+       const Observer& observe)
+      : model_(model), spec_(spec), dyn_(model), count_(count), time_(time), observe_(observe) {}
+
+  template <class S>
+  void check_state(const S& x, double t) const {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!std::isfinite(x[i])) {
+        const int dofs = model_.dofs();
+        const int dof = static_cast<int>(i) % dofs;
+        const std::string name = (static_cast<int>(i) >= dofs ? "d" : "") + dof_name(dof);
+        throw NumericalError(t, dof / 2 + 1, "the state became non-finite (" + name + " is " + std::to_string(x[i]) + ")",
+                             "the step-size control lost the solution: tighten rtol, or use method = \"rosenbrock4\" "
+                             "if a joint is stiff");
+      }
+    }
+  }
+  void count_step(double t) {
+    if (++stats.steps + stats.rejected > spec_.max_steps) {
+      throw NumericalError(t, 0, "step budget exceeded: " + std::to_string(spec_.max_steps) + " steps",
+                           "raise integrator.max_steps, or loosen rtol/atol");
+    }
+  }
+  void check_dt(double t, double dt) const {
+    if (!(std::abs(dt) >= spec_.dt_min)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "step size underflow: dt = %.3g s is below integrator.dt_min = %.3g s", dt,
+                    spec_.dt_min);
+      throw NumericalError(t, 0, buf,
+                           "the solution changes faster than the tolerance can follow: a stiff joint (try method = "
+                           "\"rosenbrock4\"), or a singular configuration");
+    }
+  }
+  template <class S>
+  void observe(double t, const S& x) const {
+    observe_(t, std::span<const double>(&x[0], x.size()));
+  }
+
+  // Adaptive stepping with steps cut to land on each sample time.
+  template <class Stepper, class Sys, class S>
+  void controlled(Stepper& stepper, Sys sys, S& x, double t) {
+    double dt = spec_.dt;
+    for (std::int64_t i = 0; i < count_; ++i) {
+      const double target = time_(i);
+      while (t < target) {
+        double step = std::min(dt, target - t);
+        const bool cut = step < dt;
+        double t_new = t;
+        if (stepper.try_step(sys, x, t_new, step) == odeint::success) {
+          check_state(x, t_new);
+          t = cut ? target : t_new;
+          dt = cut ? std::max(dt, step) : step;
+          count_step(t);
+        } else {
+          ++stats.rejected;
+          dt = step;
+          check_dt(t, dt);
+        }
+      }
+      observe(t, x);
+    }
+  }
+
+  // Dense-output stepping: samples from the continuous extension.
+  template <class Stepper>
+  void dense(Stepper& stepper, State& x, double t) {
+    const System sys{&dyn_};
+    stepper.initialize(x, t, spec_.dt);
+    State sample(x.size());
+    for (std::int64_t i = 0; i < count_; ++i) {
+      const double target = time_(i);
+      while (stepper.current_time() < target) {
+        try {
+          stepper.do_step(sys);
+        } catch (const odeint::step_adjustment_error&) {
+          check_dt(stepper.current_time(), 0.0);
+        }
+        check_state(stepper.current_state(), stepper.current_time());
+        check_dt(stepper.current_time(), stepper.current_time_step());
+        count_step(stepper.current_time());
+      }
+      if (target == stepper.current_time()) {
+        observe(target, stepper.current_state());
+      } else {
+        stepper.calc_state(target, sample);
+        observe(target, sample);
+      }
+    }
+  }
+
+  // Fixed grid t0 + k dt; `advance` moves (x, t) on by whole grid steps and returns how many.
+  template <class Advance>
+  void fixed(State& x, double t0, Advance advance, std::int64_t steps_per_advance_first) {
+    const System sys{&dyn_};
+    const double dt = spec_.dt;
+    odeint::runge_kutta4<State> partial;
+    std::int64_t k = 0;
+    bool first = true;
+    State sample(x.size());
+    for (std::int64_t i = 0; i < count_; ++i) {
+      const double target = time_(i);
+      for (;;) {
+        const std::int64_t ahead = first ? steps_per_advance_first : 1;
+        const double t_ahead = t0 + static_cast<double>(k + ahead) * dt;
+        if (t_ahead > target + 1e-9 * dt) break;
+        k += advance(sys, x, t0 + static_cast<double>(k) * dt, dt);
+        first = false;
+        check_state(x, t0 + static_cast<double>(k) * dt);
+        for (std::int64_t s = 0; s < ahead; ++s) count_step(t0 + static_cast<double>(k) * dt);
+      }
+      const double t_grid = t0 + static_cast<double>(k) * dt;
+      if (target - t_grid <= 1e-9 * dt) {
+        observe(target, x);
+      } else {
+        sample = x;
+        partial.do_step(sys, sample, t_grid, target - t_grid);
+        check_state(sample, target);
+        observe(target, sample);
+      }
+    }
+  }
+
+  const Model& model_;
+  const IntegratorSpec& spec_;
+  Dynamics dyn_;
+  std::int64_t count_;
+  const std::function<double(std::int64_t)>& time_;
+  const Observer& observe_;
+  RunStats stats;
+};
+
+// The hooks rosenbrock4's loop (rosenbrock.cpp, C++17) calls back into this loop's checks.
+class StiffLoop final : public detail::StiffHooks {
+ public:
+  explicit StiffLoop(Loop& loop) : loop_(loop), sys_{&loop.dyn_} {}
+  void rhs(const double* x, double* dxdt, double t) override {
+    const std::size_t n = static_cast<std::size_t>(loop_.model_.state_size());
+    x_.assign(x, x + n);
+    dx_.resize(n);
+    sys_(x_, dx_, t);
+    std::copy(dx_.begin(), dx_.end(), dxdt);
+  }
+  void accepted(const double* x, std::size_t n, double t) override {
+    x_.assign(x, x + n);
+    loop_.check_state(x_, t);
+    loop_.count_step(t);
+  }
+  void rejected(double t, double dt) override {
+    ++loop_.stats.rejected;
+    loop_.check_dt(t, dt);
+  }
+  void observe(const double* x, std::size_t n, double t) override {
+    loop_.observe_(t, std::span<const double>(x, n));
+  }
+  double target(std::int64_t i) override { return loop_.time_(i); }
+
+ private:
+  Loop& loop_;
+  System sys_;
+  State x_, dx_;
+};
+
+template <class Stepper>
+auto controlled_stepper(const IntegratorSpec& s) {
+  using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+  // a_x = 1, a_dxdt = 0: the usual mixed test |err_i| <= atol + rtol |x_i|.
+  return odeint::controlled_runge_kutta<Stepper>(Checker(s.atol, s.rtol, 1.0, 0.0));
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> names = {"rk4", "dopri5", "cash_karp54", "fehlberg78", "bulirsch_stoer", "rosenbrock4",
+                                    "adams_bashforth_moulton"};
+  return names;
+}
+
+std::vector<double> sample_times(double t_end, double dt) {
+  if (!(dt > 0) || !(t_end >= 0)) throw std::invalid_argument("sample times need sample_dt > 0 and t_end >= 0");
+  const auto n = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-9));
+  std::vector<double> times(static_cast<std::size_t>(n + 1));
+  for (std::int64_t i = 0; i <= n; ++i) times[static_cast<std::size_t>(i)] = static_cast<double>(i) * dt;
+  return times;
+}
+
+std::vector<double> initial_state(const Model& model, const InitialSpec& initial) {
+  const std::size_t n = static_cast<std::size_t>(model.links());
+  auto get = [&](const std::vector<double>& v, std::size_t i, const char* name) {
+    if (v.empty()) return 0.0;
+    if (v.size() != n) {
+      throw std::invalid_argument(std::string("initial.") + name + ": has " + std::to_string(v.size()) +
+                                  " entries but the model has " + std::to_string(n) + " links");
+    }
+    return v[i];
+  };
+  std::vector<double> x(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[2 * i] = get(initial.phi, i, "phi");
+    x[2 * i + 1] = get(initial.theta, i, "theta");
+    x[2 * n + 2 * i] = get(initial.dphi, i, "dphi");
+    x[2 * n + 2 * i + 1] = get(initial.dtheta, i, "dtheta");
+  }
+  return x;
+}
+
+RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
+                      std::int64_t count, const std::function<double(std::int64_t)>& time, const Observer& observe) {
+  if (x0.size() != static_cast<std::size_t>(model.state_size())) {
+    throw std::invalid_argument("integrate_at: the state has the wrong size");
+  }
+  if (!(spec.rtol > 0) || !(spec.atol > 0)) throw std::invalid_argument("integrator: rtol and atol must be > 0");
+  if (!(spec.dt > 0)) throw std::invalid_argument("integrator.dt: must be > 0");
+  const auto start = std::chrono::steady_clock::now();
+  Loop loop(model, spec, count, time, observe);
+  loop.check_state(x0, t0);
+  const System sys{&loop.dyn_};
+  const std::string& m = spec.method;
+
+  if (m == "rk4") {
+    odeint::runge_kutta4<State> rk4;
+    loop.fixed(x0, t0, [&](const System& s, State& x, double t, double dt) { rk4.do_step(s, x, t, dt); return std::int64_t{1}; }, 1);
+  } else if (m == "adams_bashforth_moulton") {
+    odeint::adams_bashforth_moulton<5, State> abm;
+    bool started = false;
+    loop.fixed(x0, t0, [&](const System& s, State& x, double t, double dt) {
+      if (!started) {
+        started = true;
+        abm.initialize(s, x, t, dt);  // runge_kutta4 start-up, 4 steps
+        return std::int64_t{4};
+      }
+      abm.do_step(s, x, t, dt);
+      return std::int64_t{1};
+    }, 4);
+  } else if (m == "dopri5") {
+    using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+    using Controlled = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>;
+    odeint::dense_output_runge_kutta<Controlled> stepper(Controlled(Checker(spec.atol, spec.rtol, 1.0, 0.0)));
+    loop.dense(stepper, x0, t0);
+  } else if (m == "cash_karp54") {
+    auto stepper = controlled_stepper<odeint::runge_kutta_cash_karp54<State>>(spec);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "fehlberg78") {
+    auto stepper = controlled_stepper<odeint::runge_kutta_fehlberg78<State>>(spec);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "bulirsch_stoer") {
+    odeint::bulirsch_stoer<State> stepper(spec.atol, spec.rtol, 1.0, 0.0);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "rosenbrock4") {
+    StiffLoop hooks(loop);
+    detail::run_rosenbrock4(hooks, x0, t0, count, spec.atol, spec.rtol, spec.dt);
+  } else {
+    std::string known;
+    for (const auto& n : method_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("integrator.method: unknown method \"" + m + "\" (known: " + known + ")");
+  }
+  loop.stats.rhs_evals = loop.dyn_.evaluations;
+  loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return loop.stats;
+}
+
+RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
+                      std::span<const double> times, const Observer& observe) {
+  const std::function<double(std::int64_t)> time = [&](std::int64_t i) { return times[static_cast<std::size_t>(i)]; };
+  return integrate_at(model, spec, std::move(x0), t0, static_cast<std::int64_t>(times.size()), time, observe);
+}
+
+}  // namespace cardan

@@ -1,0 +1,56 @@
+// Integration of a Model with Boost.Odeint steppers chosen by name, in a stepping loop cardan
+// owns: samples are taken at exactly the requested times (dense output or steps cut to land on
+// them), and non-finite states, step-size underflow, singular mass matrices and an exceeded
+// step budget stop the run with a NumericalError naming the time, the link and the cause.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+#include "scene/spec.hpp"
+
+namespace cardan {
+
+class NumericalError : public std::runtime_error {
+ public:
+  NumericalError(double t, int link, std::string cause, std::string hint);
+  double t;            // s, time the run stopped at
+  int link;            // 1-based link the trouble is in, 0 when it is not one link's
+  std::string cause;
+  std::string hint;
+};
+
+struct RunStats {
+  std::int64_t steps = 0;       // accepted steps
+  std::int64_t rejected = 0;    // rejected trial steps
+  std::int64_t rhs_evals = 0;   // right-hand-side evaluations
+  double seconds = 0;           // wall time of the run
+};
+
+// Observer: called at each requested time with the state x = (q, q') there.
+using Observer = std::function<void(double t, std::span<const double> x)>;
+
+// The state x0 = (q, q') of a scene's [initial] table.
+std::vector<double> initial_state(const Model& model, const InitialSpec& initial);
+
+// Integrates from (t0, x0) and calls observe at each time of `times` (ascending, >= t0) exactly.
+RunStats integrate_at(const Model& model, const IntegratorSpec& integrator, std::vector<double> x0,
+                      double t0, std::span<const double> times, const Observer& observe);
+
+// Same, for times generated on the fly (long strobe runs): time(i) for i = 0 .. count-1.
+RunStats integrate_at(const Model& model, const IntegratorSpec& integrator, std::vector<double> x0,
+                      double t0, std::int64_t count, const std::function<double(std::int64_t)>& time,
+                      const Observer& observe);
+
+// Sample times 0, dt, 2 dt, ..., t_end (t_end included when it is a multiple of dt to 1e-9).
+std::vector<double> sample_times(double t_end, double dt);
+
+// The names of the methods integrate_at accepts.
+std::vector<std::string> method_names();
+
+}  // namespace cardan

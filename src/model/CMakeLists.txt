@@ -1,0 +1,9 @@
+add_library(cardan_model
+  model.cpp
+  kinematics.cpp
+  dynamics.cpp
+  closed_form.cpp
+  energy.cpp
+)
+target_include_directories(cardan_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(cardan_model PUBLIC Eigen3::Eigen cardan_scene PRIVATE cardan_options)

@@ -1,0 +1,78 @@
+// Forward kinematics of the chain (see chain.hpp for the recursion) and link poses for drawing.
+#include <cmath>
+
+#include "model/chain.hpp"
+
+namespace cardan {
+namespace detail {
+
+void Chain::forward(const Model& model, const double* q, const double* qd, double t, bool velocities) {
+  const int n = model.links();
+  link.resize(n);
+  axis.resize(2 * n);
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), alpha = Eigen::Vector3d::Zero();
+  Eigen::Vector3d P = Eigen::Vector3d::Zero(), vP = Eigen::Vector3d::Zero(), aP = Eigen::Vector3d::Zero();
+  const double psi = model.drive_angle(t);
+
+  for (int i = 0; i < n; ++i) {
+    LinkKinematics& k = link[i];
+    k.world_R_parent = R;
+    auto push = [&](int col, double angle, double rate, int dof) {
+      Axis ax{R.col(col), w, dof, i};
+      if (velocities) {
+        alpha += w.cross(ax.a) * rate;
+        w += ax.a * rate;
+      }
+      if (dof >= 0) axis[dof] = ax; else drive = ax;
+      rotate_local(R, col, std::cos(angle), std::sin(angle));
+    };
+    const double phi = q[2 * i], theta = q[2 * i + 1];
+    const double dphi = velocities ? qd[2 * i] : 0.0, dtheta = velocities ? qd[2 * i + 1] : 0.0;
+    if (model.kinematics == Kinematics::gimbal) {
+      push(1, theta, dtheta, 2 * i + 1);
+      push(0, phi, dphi, 2 * i);
+      if (i == 0) push(2, psi, model.omega, -1);
+    } else {
+      if (i == 0) push(2, psi, model.omega, -1);
+      push(0, phi, dphi, 2 * i);
+      push(1, theta, dtheta, 2 * i + 1);
+    }
+    const Link& L = model.link[i];
+    const Eigen::Vector3d z = R.col(2);
+    const Eigen::Vector3d rc = -L.com * z, rn = -L.length * z;
+    k.world_R_link = R;
+    k.p_joint = P;
+    k.p_com = P + rc;
+    k.p_end = P + rn;
+    k.inertia_world = R * L.inertia.asDiagonal() * R.transpose();
+    if (velocities) {
+      k.w = w;
+      k.alpha_bias = alpha;
+      k.v_com = vP + w.cross(rc);
+      k.a_com_bias = aP + alpha.cross(rc) + w.cross(w.cross(rc));
+      vP += w.cross(rn);
+      aP += alpha.cross(rn) + w.cross(w.cross(rn));
+    }
+    P = k.p_end;
+  }
+}
+
+}  // namespace detail
+
+void link_poses(const Model& model, std::span<const double> q, double t, std::vector<LinkPose>& out) {
+  detail::Chain chain;
+  chain.forward(model, q.data(), nullptr, t, false);
+  out.resize(model.links());
+  for (int i = 0; i < model.links(); ++i) {
+    const detail::LinkKinematics& k = chain.link[i];
+    // The cross arm mounted in the parent's yoke is the first axis of the joint; the other arm
+    // is fixed in the link (for link 1 under gimbal, in the shaft before the spin psi).
+    const int first = model.kinematics == Kinematics::gimbal ? 2 * i + 1 : 2 * i;
+    const int second = model.kinematics == Kinematics::gimbal ? 2 * i : 2 * i + 1;
+    out[i] = LinkPose{k.world_R_link, k.p_joint, k.p_com, k.p_end,
+                      chain.axis[first].a, chain.axis[second].a, k.world_R_parent};
+  }
+}
+
+}  // namespace cardan

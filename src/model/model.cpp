@@ -1,0 +1,84 @@
+// Compiling a ModelSpec into a Model: checks once, decides once what the scene needs.
+#include "model/model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cardan {
+
+namespace {
+
+void require(bool ok, int link, const char* field, const std::string& why) {
+  if (!ok) {
+    throw std::invalid_argument("model.link[" + std::to_string(link) + "]." + field + ": " + why);
+  }
+}
+
+}  // namespace
+
+Model Model::compile(const ModelSpec& spec) {
+  if (spec.links.empty()) throw std::invalid_argument("model.link: the chain needs at least one link");
+  if (!(spec.gravity >= 0) || !std::isfinite(spec.gravity)) throw std::invalid_argument("model.gravity: must be a finite number >= 0");
+  if (!std::isfinite(spec.omega)) throw std::invalid_argument("model.omega: must be finite");
+  if (!std::isfinite(spec.psi0)) throw std::invalid_argument("model.psi0: must be finite");
+  Model m;
+  m.kinematics = spec.kinematics;
+  m.gravity = spec.gravity;
+  m.omega = spec.omega;
+  m.psi0 = spec.psi0;
+  for (std::size_t i = 0; i < spec.links.size(); ++i) {
+    const LinkSpec& s = spec.links[i];
+    const int n = static_cast<int>(i);
+    require(s.mass > 0 && std::isfinite(s.mass), n, "mass", "must be > 0");
+    require(s.length > 0 && std::isfinite(s.length), n, "length", "must be > 0");
+    require(s.com >= 0 && std::isfinite(s.com), n, "com", "must be >= 0");
+    require(s.radius > 0 && std::isfinite(s.radius), n, "radius", "must be > 0");
+    require(s.stiffness >= 0 && std::isfinite(s.stiffness), n, "stiffness", "must be >= 0");
+    require(s.damping >= 0 && std::isfinite(s.damping), n, "damping", "must be >= 0");
+    Eigen::Vector3d inertia(s.inertia[0], s.inertia[1], s.inertia[2]);
+    if (s.inertia_from_cylinder) {
+      const double transverse = s.mass * (3 * s.radius * s.radius + s.length * s.length) / 12;
+      inertia = Eigen::Vector3d(transverse, transverse, s.mass * s.radius * s.radius / 2);
+    }
+    require(inertia.allFinite() && inertia.minCoeff() >= 0, n, "inertia", "components must be >= 0");
+    m.link.push_back(Link{s.mass, s.length, s.com, inertia, s.stiffness, s.damping, s.radius});
+  }
+  const bool one_axisymmetric_gimbal = m.links() == 1 && m.kinematics == Kinematics::gimbal &&
+                                       m.link[0].inertia.x() == m.link[0].inertia.y();
+  if (spec.dynamics == "closed_form") {
+    if (!one_axisymmetric_gimbal) {
+      throw std::invalid_argument(
+          "model.dynamics: \"closed_form\" (the corrected Eq. 5) needs one gimbal link with I1 = I2");
+    }
+    m.use_closed_form = true;
+  } else if (spec.dynamics == "general") {
+    m.use_closed_form = false;
+  } else if (spec.dynamics == "auto") {
+    m.use_closed_form = one_axisymmetric_gimbal;
+  } else {
+    throw std::invalid_argument("model.dynamics: expected \"auto\", \"general\" or \"closed_form\"");
+  }
+  return m;
+}
+
+bool Model::autonomous() const {
+  // Gimbal: psi_1 is the spin about link 1's own axis, last in Y-X-Z, so L depends on it
+  // unless a single link is axisymmetric. Hooke: psi_1 turns about the fixed vertical, a symmetry.
+  if (kinematics == Kinematics::hooke || omega == 0.0) return true;
+  return links() == 1 && link[0].inertia.x() == link[0].inertia.y();
+}
+
+std::vector<std::string> Model::state_names() const {
+  std::vector<std::string> names;
+  for (int i = 1; i <= links(); ++i) {
+    names.push_back("phi" + std::to_string(i));
+    names.push_back("theta" + std::to_string(i));
+  }
+  for (int i = 1; i <= links(); ++i) {
+    names.push_back("dphi" + std::to_string(i));
+    names.push_back("dtheta" + std::to_string(i));
+  }
+  return names;
+}
+
+}  // namespace cardan
