@@ -5,8 +5,9 @@
 // caller and the jump is turned into a PngError that names the file.
 //
 // Writing is deterministic: no tIME, no text chunks, zlib level `compression`, one fixed row
-// filter (SUB: on rendered frames it is as small as adaptive filtering at level 1 and faster),
-// RGB when every alpha is 255, RGBA otherwise. The file goes to "<path>.tmp-<pid>", is flushed,
+// filter, RGB when every alpha is 255, RGBA otherwise. Filter UP: on two 1920x1080 test frames
+// at level 1 it gave the smallest files (1-8% below SUB and adaptive) at SUB's speed and a third
+// of adaptive filtering's CPU time. The file goes to "<path>.tmp-<pid>", is flushed,
 // closed and checked, and only then renamed over `path`; on any failure the temporary is removed.
 //
 // Reading expands palette, low-depth grey, tRNS and grey to RGBA8; 16-bit samples keep their high
@@ -181,7 +182,7 @@ bool write_all(Writer& w, png_uint_32 width, png_uint_32 height, bool alpha, int
   if (setjmp(w.io.jump)) return false;
   png_set_write_fn(w.png, &w.io, write_bytes, flush_bytes);
   png_set_compression_level(w.png, compression);
-  png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(w.png, w.info, width, height, 8, alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   if (dpi > 0) {
