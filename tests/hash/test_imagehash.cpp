@@ -108,6 +108,59 @@ TEST_CASE("Lanczos resize: same size is a copy, constant stays constant", "[pill
   }
 }
 
+// Pillow's own golden data (Tests/test_image_resample.py, TestImagingCoreResampleAccuracy):
+// two dark and two bright squares, resized with LANCZOS; the expected values are given for the
+// top-left quarter, the other quarters follow by symmetry (mirrored, and 255 - v).
+namespace {
+
+Gray8 pillow_case(int size, int color) {
+  Gray8 g{size, size, std::vector<std::uint8_t>(std::size_t(size) * size)};
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      bool bright = (x < size / 2) == (y < size / 2);
+      g.pixels[std::size_t(y) * size + x] = std::uint8_t(bright ? color : 255 - color);
+    }
+  return g;
+}
+
+Gray8 pillow_sample(const std::string& hex, int size) {
+  std::string data;
+  for (char c : hex)
+    if (c != ' ') data += c;
+  Gray8 g{size, size, std::vector<std::uint8_t>(std::size_t(size) * size)};
+  const int w = size / 2, h = size / 2;
+  auto at = [&](int x, int y) -> std::uint8_t& { return g.pixels[std::size_t(y) * size + x]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      auto v = std::uint8_t(std::stoi(data.substr(std::size_t(y * w + x) * 2, 2), nullptr, 16));
+      at(x, y) = v;
+      at(size - x - 1, size - y - 1) = v;
+      at(x, size - y - 1) = std::uint8_t(255 - v);
+      at(size - x - 1, y) = std::uint8_t(255 - v);
+    }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("Lanczos resize reproduces Pillow's published test data", "[pillow]") {
+  SECTION("reduce 16x16 -> 8x8") {
+    Gray8 out = resize_lanczos(pillow_case(16, 0xe1), 8, 8);
+    CHECK(out.pixels == pillow_sample("e1 e0 e4 d7 e0 df e3 d6 e4 e3 e7 da d7 d6 d9 ce", 8).pixels);
+  }
+  SECTION("enlarge 6x6 -> 12x12") {
+    Gray8 out = resize_lanczos(pillow_case(6, 0xe1), 12, 12);
+    CHECK(out.pixels == pillow_sample("e1 e0 db ed f5 b8 e0 df da ec f3 b7 db db d6 e7 ee b5 "
+                                      "ed ec e6 fb ff bf f5 f4 ee ff ff c4 b8 b7 b4 bf c4 a0",
+                                      12)
+                            .pixels);
+  }
+  SECTION("CoreResampleConsistencyTest: 512x9 constant -> 9x512 stays constant") {
+    Gray8 out = resize_lanczos(gray(512, 9, std::vector<std::uint8_t>(512 * 9, 12)), 9, 512);
+    for (auto p : out.pixels) REQUIRE(p == 12);
+  }
+}
+
 TEST_CASE("hashes worked out by hand", "[imagehash]") {
   SECTION("average_hash of an 8x8 image with a tie at the mean") {
     // Rows 0-1 are 255, rows 2-5 are 128, rows 6-7 are 1: mean (16*255 + 32*128 + 16*1) / 64 = 128
