@@ -11,8 +11,10 @@
 // closed and checked, and only then renamed over `path`; on any failure the temporary is removed.
 //
 // Reading expands palette, low-depth grey, tRNS and grey to RGBA8; 16-bit samples keep their high
-// byte (as Pillow does). IHDR width * height is checked against max_pixels before any pixel
-// buffer exists.
+// byte (as Pillow does). Before any pixel buffer exists, IHDR width * height is checked against
+// max_pixels, and the raw (filtered, uncompressed) size it implies against what the file could
+// hold: deflate expands at most 1032:1, so a small file declaring a huge image is refused instead
+// of costing a huge allocation.
 #include "image/png.hpp"
 
 #include <cerrno>
@@ -121,13 +123,25 @@ bool open_and_read_header(Reader& r, const std::filesystem::path& path) {
   return true;
 }
 
-// Throws unless width * height is within max_pixels (checked before allocating anything).
+// Throws unless the declared size is within max_pixels and within what the file's bytes can
+// decompress to (checked before allocating anything).
 void check_size(const Reader& r, const std::filesystem::path& path, std::uint64_t max_pixels) {
+  const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
   std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
   if (r.width == 0 || r.height == 0 || pixels > max_pixels) {
-    throw PngError("cannot read PNG " + quoted(path) + ": image is " + std::to_string(r.width) +
-                   "x" + std::to_string(r.height) + " pixels, above the limit of " +
-                   std::to_string(max_pixels) + " pixels");
+    throw PngError("cannot read PNG " + quoted(path) + ": image is " + size +
+                   " pixels, above the limit of " + std::to_string(max_pixels) + " pixels");
+  }
+  const int channels = png_get_channels(r.png, r.info);
+  const std::uint64_t row_bits = std::uint64_t(r.width) * channels * r.bit_depth;
+  const std::uint64_t raw_bytes = std::uint64_t(r.height) * (1 + (row_bits + 7) / 8);
+  std::error_code ec;
+  const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  constexpr std::uint64_t kMaxDeflateRatio = 1032, kSlack = 1 << 16;
+  if (!ec && raw_bytes > kMaxDeflateRatio * file_bytes + kSlack) {
+    throw PngError("cannot read PNG " + quoted(path) + ": it declares " + size + " pixels (" +
+                   std::to_string(raw_bytes) + " bytes of image data), more than its " +
+                   std::to_string(file_bytes) + " bytes can hold: truncated or corrupt");
   }
 }
 

@@ -247,6 +247,13 @@ TEST_CASE("read_png refuses absurd dimensions before allocating anything big", "
   CHECK(g_largest_new.load() < (1u << 20));
   CHECK_THAT(msg, Catch::Contains("huge.png") && Catch::Contains("100000x100000") &&
                       Catch::Contains("limit"));
+  // Under the pixel limit (256 Mpixel), but far more than a 100-byte file can decompress to.
+  write_file(p, png_declaring(16000, 16000));
+  g_largest_new = 0;
+  msg = error_of([&] { cardan::image::read_png(p); });
+  CHECK(g_largest_new.load() < (1u << 20));
+  CHECK_THAT(msg, Catch::Contains("huge.png") && Catch::Contains("16000x16000") &&
+                      Catch::Contains("truncated or corrupt"));
   // Beyond libpng's own limits the message still names the file.
   write_file(p, png_declaring(0x7fffffffu, 1));
   CHECK_THAT(error_of([&] { cardan::image::read_png(p); }), Catch::Contains("huge.png"));
