@@ -31,10 +31,16 @@ void run_simulate(const SimulateOptions& o) {
   const std::vector<double> times = sample_times(spec.simulation.t_end, spec.simulation.sample_dt);
   io::AtomicFile file(path);
   io::TrajectoryCsv csv(file.stream(), model);
-  const RunStats stats =
-      integrate_at(model, spec.integrator, initial_state(model, spec.initial), 0.0, times, [&](double t, std::span<const double> x) {
-        csv.row(t, x);
-      });
+  RunStats stats;
+  try {
+    stats = integrate_at(model, spec.integrator, initial_state(model, spec.initial), 0.0, times,
+                         [&](double t, std::span<const double> x) { csv.row(t, x); });
+  } catch (const NumericalError& e) {
+    // Keep what was computed: the rows before the trouble, under a name that says so.
+    const auto partial = std::filesystem::path(path).concat(".partial");
+    file.commit(partial);
+    throw std::runtime_error(std::string(e.what()) + "\n  the samples before it are in " + partial.string());
+  }
   file.commit();
   if (!o.quiet) {
     std::fprintf(stderr, "cardan: %s: %zu samples, %lld steps (%lld rejected), %lld rhs evaluations, %.3f s -> %s\n",

@@ -44,7 +44,7 @@ NumericalError singular_error(const Model& model, const SingularMassMatrix& e, c
                 dof_name(e.dof).c_str(), e.pivot, e.scale, link + 1, phi_deg);
   std::string hint;
   const Link& L = model.link[link];
-  if (L.inertia.minCoeff() == 0) {
+  if (L.inertia.z() == 0) {
     hint = "link " + std::to_string(link + 1) +
            " has zero inertia, so at phi = +-90 deg theta turns it about its own axis without moving any mass: "
            "a true singularity of the model. Give the link its inertia (e.g. inertia = \"cylinder\")";
@@ -71,7 +71,18 @@ class Loop {
  public:
   Loop(const Model& model, const IntegratorSpec& spec, std::int64_t count, const std::function<double(std::int64_t)>& time,
        const Observer& observe)
-      : model_(model), spec_(spec), dyn_(model), count_(count), time_(time), observe_(observe) {}
+      : model_(model), spec_(spec), dyn_(model), count_(count), time_(time), observe_(observe) {
+    // A link with no inertia about its own axis (I3 = 0) makes M singular where the joint's
+    // other angle turns it about that axis: phi = +-90 deg (gimbal) or theta = +-90 deg (hooke).
+    // Steps may jump over the exact point, so watch cos of that angle change sign.
+    for (int i = 0; i < model.links(); ++i) {
+      if (model.link[i].inertia.z() == 0.0 && model.link[i].com > 0.0) {
+        watch_.push_back(model.kinematics == Kinematics::gimbal ? 2 * i : 2 * i + 1);
+      }
+    }
+    watch_cos_.assign(watch_.size(), 0.0);
+    watch_t_.assign(watch_.size(), std::nan(""));
+  }
 
   template <class S>
   void check_state(const S& x, double t) const {
@@ -84,6 +95,22 @@ class Loop {
                              "the step-size control lost the solution: tighten rtol, or use method = \"rosenbrock4\" "
                              "if a joint is stiff");
       }
+    }
+    for (std::size_t w = 0; w < watch_.size(); ++w) {
+      const double c = std::cos(x[watch_[w]]);
+      if (watch_t_[w] == watch_t_[w] && (c >= 0) != (watch_cos_[w] >= 0)) {
+        const int dof = watch_[w], link = dof / 2 + 1;
+        // Between the two states, where cos of the angle (linearly interpolated) is zero.
+        const double t_cross = watch_t_[w] + (t - watch_t_[w]) * watch_cos_[w] / (watch_cos_[w] - c);
+        throw NumericalError(t_cross, link,
+                             "singular mass matrix: " + dof_name(dof) + " reached +-90 deg, where " +
+                                 dof_name(dof ^ 1) + " no longer moves the chain",
+                             "link " + std::to_string(link) +
+                                 " has zero inertia about its own axis (I3 = 0), so this is a true singularity of the "
+                                 "model, not of the integrator. Give the link its inertia (e.g. inertia = \"cylinder\")");
+      }
+      watch_cos_[w] = c;
+      watch_t_[w] = t;
     }
   }
   void count_step(double t) {
@@ -198,6 +225,8 @@ class Loop {
   const std::function<double(std::int64_t)>& time_;
   const Observer& observe_;
   RunStats stats;
+  std::vector<int> watch_;
+  mutable std::vector<double> watch_cos_, watch_t_;  // last checked state's cos and time
 };
 
 // The hooks rosenbrock4's loop (rosenbrock.cpp, C++17) calls back into this loop's checks.

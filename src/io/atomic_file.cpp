@@ -33,7 +33,9 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit() { commit(path_); }
+
+void AtomicFile::commit(const std::filesystem::path& as) {
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();
@@ -41,14 +43,14 @@ void AtomicFile::commit() {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
     done_ = true;
-    throw std::runtime_error("writing " + path_.string() + " failed (disk full or folder not writable)");
+    throw std::runtime_error("writing " + as.string() + " failed (disk full or folder not writable)");
   }
   std::error_code ec;
-  std::filesystem::rename(temp_, path_, ec);
+  std::filesystem::rename(temp_, as, ec);
   done_ = true;
   if (ec) {
     std::filesystem::remove(temp_, ec);
-    throw std::runtime_error("cannot rename into " + path_.string() + ": " + ec.message());
+    throw std::runtime_error("cannot rename into " + as.string() + ": " + ec.message());
   }
 }
 

@@ -18,6 +18,8 @@ class AtomicFile {
   std::ostream& stream() { return out_; }
   // Flushes, checks every write succeeded (a full disk shows here), renames; throws on failure.
   void commit();
+  // The same, under another name (e.g. "<name>.partial" for the rows before a failure).
+  void commit(const std::filesystem::path& as);
   const std::filesystem::path& path() const { return path_; }
 
  private:

@@ -19,7 +19,7 @@ void closed_form_accelerations(const Model& model, const double* q, const double
   const double mge = L.mass * model.gravity * L.com, w = model.omega;
   const double sp = std::sin(phi), cp = std::cos(phi), st = std::sin(theta), ct = std::cos(theta);
   const double m22 = J1 * cp * cp + I3 * sp * sp;
-  if (!(m22 > 1e-13 * J1)) throw SingularMassMatrix(1, m22, J1);
+  if (!(m22 > 1e-10 * J1)) throw SingularMassMatrix(1, m22, J1);
   qdd[0] = (-L.stiffness * phi - mge * sp * ct - dtheta * cp * (I3 * w + (J1 - I3) * dtheta * sp) -
             L.damping * dphi) / J1;
   qdd[1] = (-L.stiffness * theta - mge * cp * st + dphi * ((J1 - I3) * dtheta * 2 * sp * cp + I3 * w * cp) -

@@ -42,7 +42,7 @@ void cholesky_solve(MatrixX& M, VectorX& b) {
   const int n = static_cast<int>(M.rows());
   double scale = 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(M(i, i)));
-  const double tiny = 1e-13 * scale;
+  const double tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
   for (int j = 0; j < n; ++j) {
     double d = M(j, j);
     for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
