@@ -1,9 +1,15 @@
-# cardan_plot: 2D figures (text, ticks, layout as plain data; the GL backend draws them).
+# cardan_plot: 2D figures. Text, ticks and layout are plain data (no GL); gl_plot.cpp is the
+# only file that draws, on the shared context of cardan_gl (shaders/plot_*.glsl).
 add_library(cardan_plot
   text.cpp
   ticks.cpp
   figure.cpp
   layout.cpp
+  gl_plot.cpp
 )
 target_include_directories(cardan_plot PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_plot PUBLIC Freetype::Freetype PRIVATE cardan_options)
+target_link_libraries(cardan_plot PUBLIC Freetype::Freetype cardan_gl cardan_image PRIVATE cardan_options)
+
+# The figure-drawing benchmark of issue 5 (nine panels, 35000 points each, 3000x2000 px).
+add_executable(cardan_plot_bench bench_main.cpp)
+target_link_libraries(cardan_plot_bench PRIVATE cardan_plot cardan_gl cardan_image cardan_options)

@@ -1,0 +1,330 @@
+// DrawList -> GL. Pixel coordinates (origin top-left, y down) go to clip space as
+// x_ndc = 2 x / W - 1, y_ndc = 1 - 2 y / H; the read-back (bottom row first) is flipped so the
+// image is top row first and pixel (i, j) of the image is the DrawList's [i, i+1) x [j, j+1).
+// Colours are sRGB in the Figure. When the render target is sRGB-encoded and blends in linear
+// light (render/gl_util.hpp; probed once), they are converted to linear light here and edge
+// coverage is remapped in the shaders, so edges and text look the same either way.
+#include "plot/gl_plot.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "render/gl.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+
+namespace cardan::plot {
+
+namespace {
+
+float to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+// RAII vertex array + instance buffer, reused across draws.
+struct InstanceBuffer {
+  GLuint vao = 0, vbo = 0;
+  std::size_t capacity = 0;   // bytes
+
+  InstanceBuffer() {
+    gl::GenVertexArrays(1, &vao);
+    gl::GenBuffers(1, &vbo);
+  }
+  ~InstanceBuffer() {
+    gl::DeleteBuffers(1, &vbo);
+    gl::DeleteVertexArrays(1, &vao);
+  }
+  InstanceBuffer(const InstanceBuffer&) = delete;
+  InstanceBuffer& operator=(const InstanceBuffer&) = delete;
+
+  // Uploads `bytes` and binds the VAO.
+  void upload(const void* data, std::size_t bytes) {
+    gl::BindVertexArray(vao);
+    gl::BindBuffer(GL_ARRAY_BUFFER, vbo);
+    if (bytes > capacity) {
+      capacity = std::max(bytes, capacity * 2);
+      gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(capacity), nullptr, GL_STREAM_DRAW);
+    }
+    gl::BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+  }
+};
+
+// Float attribute `loc` of `size` floats at `offset` floats, per instance, `stride` floats.
+void instance_attrib(GLuint loc, int size, int stride, int offset) {
+  gl::EnableVertexAttribArray(loc);
+  gl::VertexAttribPointer(loc, size, GL_FLOAT, GL_FALSE, stride * static_cast<GLsizei>(sizeof(float)),
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset) * sizeof(float)));
+  gl::VertexAttribDivisor(loc, 1);
+}
+
+struct AtlasTexture {
+  GLuint id = 0;
+  std::uint64_t revision = ~0ull;
+  int width = 0, height = 0;
+};
+
+}  // namespace
+
+struct GlPlotter::Impl {
+  gl::Program line{"plot_line.vert", "plot_line.frag"};
+  gl::Program point{"plot_point.vert", "plot_point.frag"};
+  gl::Program text{"plot_text.vert", "plot_text.frag"};
+  gl::Program fill{"plot_fill.vert", "plot_fill.frag"};
+  InstanceBuffer lines, points, glyphs;
+  GLuint empty_vao = 0;
+  std::map<const GlyphAtlas*, AtlasTexture> textures;
+  std::vector<float> scratch;
+  std::unique_ptr<gl::RenderTarget> target;   // kept while figures keep their size
+  float viewport[2] = {0, 0};
+
+  bool srgb_target = probe_srgb();
+
+  Impl() {
+    gl::GenVertexArrays(1, &empty_vao);
+    lines.upload(nullptr, 0);
+    instance_attrib(0, 4, 5, 0);
+    instance_attrib(1, 1, 5, 4);
+    points.upload(nullptr, 0);
+    gl::EnableVertexAttribArray(0);
+    gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glyphs.upload(nullptr, 0);
+    instance_attrib(0, 2, 10, 0);
+    instance_attrib(1, 2, 10, 2);
+    instance_attrib(2, 2, 10, 4);
+    instance_attrib(3, 4, 10, 6);
+    gl::check_error("setting up the plot buffers");
+  }
+  ~Impl() {
+    for (auto& [a, t] : textures) gl::DeleteTextures(1, &t.id);
+    gl::DeleteVertexArrays(1, &empty_vao);
+  }
+
+  void set_color(const gl::Program& p, const Color& c) const {
+    if (srgb_target)
+      gl::Uniform4f(p.uniform("u_color"), to_linear(c.r), to_linear(c.g), to_linear(c.b), c.a);
+    else
+      gl::Uniform4f(p.uniform("u_color"), c.r, c.g, c.b, c.a);
+    gl::Uniform1f(p.uniform("u_srgb_target"), srgb_target ? 1.0f : 0.0f);
+  }
+
+  // Whether render targets encode sRGB (and blend in linear light): clear a small one to linear
+  // 0.5 and see whether it reads back as 188 (sRGB) or 128.
+  static bool probe_srgb() {
+    gl::RenderTarget t(4, 4, 1);
+    t.bind();
+    gl::ClearColor(0.5f, 0.5f, 0.5f, 1.0f);
+    gl::Clear(GL_COLOR_BUFFER_BIT);
+    t.resolve();
+    std::vector<std::uint8_t> px(4 * 4 * 4);
+    t.read(px);
+    return px[0] > 160;
+  }
+
+  void set_clip(const gl::Program& p, const std::optional<Rect>& clip) {
+    Rect r = clip.value_or(Rect{-1e9f, -1e9f, 1e9f, 1e9f});
+    gl::Uniform4f(p.uniform("u_clip"), r.x0, r.y0, r.x1, r.y1);
+  }
+
+  void draw_fill(const FillCmd& f) {
+    fill.use();
+    gl::Uniform2f(fill.uniform("u_viewport"), viewport[0], viewport[1]);
+    gl::Uniform4f(fill.uniform("u_rect"), f.rect.x0, f.rect.y0, f.rect.x1, f.rect.y1);
+    set_color(fill, f.color);
+    gl::BindVertexArray(empty_vao);
+    gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+
+  void draw_stroke(const StrokeCmd& s) {
+    scratch.clear();
+    double dist = 0;
+    for (std::size_t k = 2; k + 1 < s.xy.size(); k += 2) {
+      float x0 = s.xy[k - 2], y0 = s.xy[k - 1], x1 = s.xy[k], y1 = s.xy[k + 1];
+      if (std::isnan(x0) || std::isnan(x1)) continue;
+      scratch.insert(scratch.end(), {x0, y0, x1, y1, static_cast<float>(dist)});
+      dist += std::hypot(double(x1) - x0, double(y1) - y0);
+    }
+    if (scratch.empty()) {
+      // A lone point of a line is drawn as a dot of the line's width.
+      return;
+    }
+    float width = std::max(1.0f, s.width);
+    Color c = s.color;
+    if (s.width < 1.0f) c.a *= s.width;
+    line.use();
+    gl::Uniform2f(line.uniform("u_viewport"), viewport[0], viewport[1]);
+    gl::Uniform1f(line.uniform("u_half"), 0.5f * width + 1.0f);
+    gl::Uniform1f(line.uniform("u_width"), width);
+    set_color(line, c);
+    set_clip(line, s.clip);
+    float dash[4] = {0, 0, 0, 0};
+    float total = 0;
+    if (!s.dash.empty()) {
+      for (std::size_t k = 0; k < 4; ++k) dash[k] = s.dash[k % s.dash.size()];
+      if (s.dash.size() % 2 == 1) {   // odd patterns repeat to even length, as in SVG
+        dash[2] = s.dash[0];
+        dash[3] = s.dash.size() > 1 ? s.dash[1] : s.dash[0];
+      }
+      total = dash[0] + dash[1] + dash[2] + dash[3];
+    }
+    gl::Uniform4f(line.uniform("u_dash"), dash[0], dash[1], dash[2], dash[3]);
+    gl::Uniform1f(line.uniform("u_dash_total"), total);
+    lines.upload(scratch.data(), scratch.size() * sizeof(float));
+    gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(scratch.size() / 5));
+  }
+
+  void draw_markers(const MarkersCmd& m) {
+    if (m.xy.size() < 2) return;
+    float d = std::max(1.0f, m.diameter);
+    Color c = m.color;
+    if (m.diameter < 1.0f) c.a *= m.diameter * m.diameter;
+    point.use();
+    gl::Uniform2f(point.uniform("u_viewport"), viewport[0], viewport[1]);
+    gl::Uniform1f(point.uniform("u_half"), 0.5f * d + 1.0f);
+    gl::Uniform1f(point.uniform("u_diameter"), d);
+    set_color(point, c);
+    set_clip(point, m.clip);
+    points.upload(m.xy.data(), m.xy.size() * sizeof(float));
+    gl::DrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.xy.size() / 2));
+  }
+
+  // The atlas's texture, uploaded again when glyphs were added.
+  GLuint texture(const GlyphAtlas* a) {
+    AtlasTexture& t = textures[a];
+    if (t.id == 0) gl::GenTextures(1, &t.id);
+    gl::BindTexture(GL_TEXTURE_2D, t.id);
+    if (t.revision != a->revision || t.width != a->width || t.height != a->height) {
+      gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      gl::TexImage2D(GL_TEXTURE_2D, 0, GL_R8, a->width, a->height, 0, GL_RED, GL_UNSIGNED_BYTE, a->coverage.data());
+      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      t.revision = a->revision;
+      t.width = a->width;
+      t.height = a->height;
+    }
+    return t.id;
+  }
+
+  void draw_text(const TextCmd& t) {
+    // One draw per atlas (a label with subscripts uses two sizes).
+    std::map<const GlyphAtlas*, std::vector<float>> per_atlas;
+    for (const PlacedGlyph& g : t.layout.glyphs) {
+      auto& v = per_atlas[g.atlas];
+      float w = static_cast<float>(g.glyph->width), h = static_cast<float>(g.glyph->height);
+      float px, py, ex_x, ex_y, ey_x, ey_y;
+      if (!t.vertical) {
+        px = static_cast<float>(t.x + g.x);
+        py = static_cast<float>(t.y + g.y);
+        ex_x = w, ex_y = 0, ey_x = 0, ey_y = h;
+      } else {
+        px = static_cast<float>(t.x + g.y);
+        py = static_cast<float>(t.y - g.x);
+        ex_x = 0, ex_y = -w, ey_x = h, ey_y = 0;
+      }
+      v.insert(v.end(), {px, py, ex_x, ex_y, ey_x, ey_y, static_cast<float>(g.glyph->atlas_x),
+                         static_cast<float>(g.glyph->atlas_y), w, h});
+    }
+    text.use();
+    gl::Uniform2f(text.uniform("u_viewport"), viewport[0], viewport[1]);
+    gl::Uniform1i(text.uniform("u_atlas"), 0);
+    set_color(text, t.color);
+    gl::ActiveTexture(GL_TEXTURE0);
+    for (auto& [atlas, v] : per_atlas) {
+      texture(atlas);
+      glyphs.upload(v.data(), v.size() * sizeof(float));
+      gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(v.size() / 10));
+    }
+  }
+};
+
+GlPlotter::GlPlotter() : impl_(std::make_unique<Impl>()) {}
+GlPlotter::~GlPlotter() = default;
+
+image::Rgba8 GlPlotter::draw(const DrawList& list) {
+  Impl& m = *impl_;
+  auto tp = std::chrono::steady_clock::now();
+  std::clock_t cp = std::clock();
+  static const bool prof = std::getenv("CARDAN_PLOT_PROFILE") != nullptr;
+  auto lap = [&](const char* what) {
+    if (!prof) return;
+    gl::Finish();
+    auto now = std::chrono::steady_clock::now();
+    std::clock_t c = std::clock();
+    std::fprintf(stderr, "  %s %.3f s wall %.3f s cpu\n", what, std::chrono::duration<double>(now - tp).count(),
+                 double(c - cp) / CLOCKS_PER_SEC);
+    tp = now;
+    cp = c;
+  };
+  lap("start");
+  if (!m.target || m.target->width() != list.width || m.target->height() != list.height) {
+    m.target.reset();
+    m.target = std::make_unique<gl::RenderTarget>(list.width, list.height, 1);
+  }
+  gl::RenderTarget& target = *m.target;
+  lap("target");
+  target.bind();
+  m.viewport[0] = static_cast<float>(list.width);
+  m.viewport[1] = static_cast<float>(list.height);
+  gl::Disable(GL_DEPTH_TEST);
+  gl::Disable(GL_CULL_FACE);
+  gl::Enable(GL_PROGRAM_POINT_SIZE);
+  gl::Enable(GL_BLEND);
+  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  const Color& bg = list.background;
+  if (m.srgb_target)
+    gl::ClearColor(to_linear(bg.r), to_linear(bg.g), to_linear(bg.b), bg.a);
+  else
+    gl::ClearColor(bg.r, bg.g, bg.b, bg.a);
+  gl::Clear(GL_COLOR_BUFFER_BIT);
+  lap("clear");
+  for (const DrawCmd& c : list.commands) {
+    if (auto* f = std::get_if<FillCmd>(&c)) m.draw_fill(*f);
+    else if (auto* s = std::get_if<StrokeCmd>(&c)) m.draw_stroke(*s);
+    else if (auto* p = std::get_if<MarkersCmd>(&c)) m.draw_markers(*p);
+    else if (auto* t = std::get_if<TextCmd>(&c)) m.draw_text(*t);
+    if (prof && std::holds_alternative<MarkersCmd>(c)) lap("markers");
+  }
+  lap("rest");
+  gl::check_error("drawing the figure");
+  target.resolve();
+  lap("resolve");
+  image::Rgba8 out;
+  out.width = list.width;
+  out.height = list.height;
+  std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(list.width) * list.height * 4);
+  target.read(bottom_up);
+  gl::check_error("reading the figure back");
+  lap("read");
+  out.pixels.resize(bottom_up.size());
+  const std::size_t row = static_cast<std::size_t>(list.width) * 4;
+  for (int y = 0; y < list.height; ++y)
+    std::memcpy(&out.pixels[static_cast<std::size_t>(y) * row],
+                &bottom_up[static_cast<std::size_t>(list.height - 1 - y) * row], row);
+  return out;
+}
+
+image::Rgba8 render_figure(const Figure& figure, FigureLayout& layout, FontCache& fonts, gl::Context* context) {
+  std::optional<gl::Context> own;
+  if (context) {
+    context->make_current();
+  } else {
+    own.emplace();
+  }
+  layout = layout_figure(figure, fonts);
+  GlPlotter plotter;
+  return plotter.draw(layout.draw);
+}
+
+image::Rgba8 render_figure(const Figure& figure, gl::Context* context) {
+  FontCache fonts;
+  FigureLayout layout;
+  return render_figure(figure, layout, fonts, context);
+}
+
+}  // namespace cardan::plot

@@ -1,0 +1,169 @@
+// Drawn figures [gl]: pixels where the layout says, tick labels at their ticks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "plot/gl_plot.hpp"
+#include "render/gl_context.hpp"
+
+using namespace cardan;
+using namespace cardan::plot;
+
+namespace {
+
+gl::Context& context() {
+  static gl::Context ctx;
+  return ctx;
+}
+
+// Luma darkness 0 (white) .. 255 (black) of pixel (x, y).
+int dark(const image::Rgba8& im, int x, int y) {
+  const std::uint8_t* p = &im.pixels[(static_cast<std::size_t>(y) * im.width + x) * 4];
+  return 255 - (p[0] * 299 + p[1] * 587 + p[2] * 114) / 1000;
+}
+
+Figure bare_figure(int w, int h) {
+  Figure f;
+  f.width = w;
+  f.height = h;
+  f.dpi = 100;
+  Panel p;
+  p.x.min = 0;
+  p.x.max = 10;
+  p.y.min = 0;
+  p.y.max = 10;
+  f.panels.push_back(p);
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("a scatter point lands on the pixel its coordinates map to", "[plot][gl]") {
+  Figure f = bare_figure(640, 480);
+  Series s;
+  s.kind = SeriesKind::scatter;
+  s.x = {2.5, 7.25};
+  s.y = {3.0, 8.5};
+  s.point_size = 3;   // pt: 4.2 px at 100 dpi
+  s.auto_color = false;
+  s.color = {1, 0, 0, 1};
+  f.panels[0].series.push_back(s);
+  FontCache fonts;
+  FigureLayout l;
+  image::Rgba8 im = render_figure(f, l, fonts, &context());
+  REQUIRE(im.width == 640);
+  REQUIRE(im.height == 480);
+  const PanelGeometry& g = l.panels[0];
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    int px = static_cast<int>(std::floor(g.px(s.x[k])));
+    int py = static_cast<int>(std::floor(g.py(s.y[k])));
+    const std::uint8_t* c = &im.pixels[(static_cast<std::size_t>(py) * im.width + px) * 4];
+    CHECK(int(c[0]) > 240);   // red
+    CHECK(int(c[1]) < 20);
+    CHECK(int(c[2]) < 20);
+    // 4 px away: background.
+    const std::uint8_t* o = &im.pixels[(static_cast<std::size_t>(py) * im.width + px + 5) * 4];
+    CHECK(int(o[1]) > 240);
+  }
+  // The same point with y flipped would be white: the image is top row first.
+  int px = static_cast<int>(std::floor(g.px(2.5)));
+  int py_wrong = static_cast<int>(std::floor(g.plot.y0 + g.plot.y1 - g.py(3.0)));
+  CHECK(dark(im, px, py_wrong) < 10);
+}
+
+TEST_CASE("a line of width w darkens w pixels across", "[plot][gl]") {
+  Figure f = bare_figure(400, 300);
+  Series s;
+  s.x = {0, 10};
+  s.y = {5, 5};
+  s.width = 3 * 72.0 / 100;   // 3 px
+  f.panels[0].series.push_back(s);
+  FontCache fonts;
+  FigureLayout l;
+  image::Rgba8 im = render_figure(f, l, fonts, &context());
+  const PanelGeometry& g = l.panels[0];
+  int x = static_cast<int>((g.plot.x0 + g.plot.x1) / 2);
+  double sum = 0;
+  for (int y = static_cast<int>(g.plot.y0) + 2; y < static_cast<int>(g.plot.y1) - 2; ++y) {
+    sum += dark(im, x, y) / 255.0;
+  }
+  CHECK(sum == Approx(3.0).margin(0.35));
+  double yc = g.py(5);
+  CHECK(dark(im, x, static_cast<int>(std::floor(yc))) > 240);
+}
+
+TEST_CASE("tick labels are drawn where the axis puts them", "[plot][gl]") {
+  Figure f = bare_figure(800, 600);
+  f.panels[0].x.min = 0;
+  f.panels[0].x.max = 1;
+  f.font_size = 12;
+  FontCache fonts;
+  FigureLayout l;
+  image::Rgba8 im = render_figure(f, l, fonts, &context());
+  const PanelGeometry& g = l.panels[0];
+  REQUIRE(g.x_ticks.size() >= 3);
+  // Below the frame and ticks, the dark pixels form one blob per label, centred on its tick.
+  int y0 = static_cast<int>(g.plot.y1) + 8, y1 = std::min(im.height, y0 + 40);
+  std::vector<int> column(im.width, 0);
+  for (int x = std::max(0, static_cast<int>(g.plot.x0) - 30); x < std::min(im.width, static_cast<int>(g.plot.x1) + 30); ++x)
+    for (int y = y0; y < y1; ++y) column[x] += dark(im, x, y) > 100;
+  std::vector<double> centres;
+  for (int x = 0; x < im.width;) {
+    if (!column[x]) {
+      ++x;
+      continue;
+    }
+    int a = x;
+    // A label's glyphs are less than 8 px apart; labels are far more.
+    auto ink_ahead = [&](int from) {
+      for (int k = from; k < std::min(im.width, from + 8); ++k)
+        if (column[k]) return true;
+      return false;
+    };
+    while (x < im.width && (column[x] || ink_ahead(x + 1))) ++x;
+    centres.push_back((a + x) / 2.0);
+  }
+  REQUIRE(centres.size() == g.x_ticks.size());
+  for (std::size_t k = 0; k < centres.size(); ++k) CHECK(std::fabs(centres[k] - g.px(g.x_ticks[k].value)) < 3.0);
+  // And y labels: left of the frame, one blob per label centred on its tick's row.
+  int x1 = static_cast<int>(g.plot.x0) - 8;
+  std::vector<int> row(im.height, 0);
+  for (int y = 0; y < static_cast<int>(g.plot.y1) + 8; ++y)
+    for (int x = std::max(0, x1 - 60); x < x1; ++x) row[y] += dark(im, x, y) > 100;
+  std::vector<double> rows;
+  for (int y = 0; y < im.height;) {
+    if (!row[y]) {
+      ++y;
+      continue;
+    }
+    int a = y;
+    while (y < im.height && row[y]) ++y;
+    rows.push_back((a + y) / 2.0);
+  }
+  REQUIRE(rows.size() == g.y_ticks.size());
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    CHECK(std::fabs(rows[rows.size() - 1 - k] - g.py(g.y_ticks[k].value)) < 2.0);
+}
+
+TEST_CASE("a y-axis label is drawn rotated, reading upwards", "[plot][gl]") {
+  Figure f = bare_figure(600, 600);
+  f.panels[0].y.label = "phi_2 long label";
+  FontCache fonts;
+  FigureLayout l;
+  image::Rgba8 im = render_figure(f, l, fonts, &context());
+  const PanelGeometry& g = l.panels[0];
+  // Left of the tick labels, the ink is tall and narrow.
+  int xmin = im.width, xmax = 0, ymin = im.height, ymax = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < static_cast<int>(g.plot.x0) - 30; ++x)
+      if (dark(im, x, y) > 100) {
+        xmin = std::min(xmin, x);
+        xmax = std::max(xmax, x);
+        ymin = std::min(ymin, y);
+        ymax = std::max(ymax, y);
+      }
+  REQUIRE(xmax > xmin);
+  CHECK(ymax - ymin > 4 * (xmax - xmin));
+  CHECK(std::fabs((ymin + ymax) / 2.0 - (g.plot.y0 + g.plot.y1) / 2) < 3);
+}
