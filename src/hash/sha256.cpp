@@ -10,6 +10,7 @@
 #include <cstring>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
 #include <immintrin.h>
 #define CARDAN_SHA_NI 1
 #endif
@@ -112,7 +113,14 @@ void block_portable(std::uint32_t* h_, const std::uint8_t* p) {
 
 bool sha256_hardware_available() {
 #ifdef CARDAN_SHA_NI
-  static const bool available = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+  // CPUID leaf 7 EBX bit 29: SHA; leaf 1 ECX bits 19 and 9: SSE4.1 and SSSE3.
+  static const bool available = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (!__get_cpuid(1, &a, &b, &c, &d)) return false;
+    const bool sse = (c >> 19 & 1) && (c >> 9 & 1);
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+    return sse && (b >> 29 & 1);
+  }();
   return available;
 #else
   return false;
