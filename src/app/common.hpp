@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include <unistd.h>
+
 #include "scene/spec.hpp"
 
 namespace cardan::app {
@@ -12,5 +14,8 @@ inline void print_warnings(const SceneSpec& spec, bool quiet) {
   if (quiet) return;
   for (const auto& w : spec.warnings) std::fprintf(stderr, "cardan: warning: %s\n", w.c_str());
 }
+
+// Progress goes to stderr only when it is a terminal.
+inline bool isatty_stderr() { return ::isatty(2) != 0; }
 
 }  // namespace cardan::app

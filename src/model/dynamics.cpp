@@ -29,13 +29,7 @@ Eigen::Matrix3d point_inertia(double m, const Eigen::Vector3d& d) {
   return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
 }
 
-struct Composite {
-  double mass = 0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // about the joint point
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about the joint point
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();         // bias force sum
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();        // bias moment about the joint point
-};
+using detail::Composite;
 
 // Cholesky factorisation in place (lower triangle); throws on a pivot at rounding level.
 void cholesky_solve(MatrixX& M, VectorX& b) {
@@ -86,13 +80,8 @@ void Dynamics::equations(const double* q, const double* qd, double t, MatrixX& M
   const Eigen::Vector3d up(0, 0, 1);
 
   // Backward pass: composites of links l..N about P_l. Kept per link for the mass matrix.
-  Composite comp[8];
-  std::vector<Composite> heap;
-  Composite* c = comp;
-  if (n > 8) {
-    heap.resize(n);
-    c = heap.data();
-  }
+  composites_.resize(n);
+  Composite* c = composites_.data();
   for (int l = n - 1; l >= 0; --l) {
     const detail::LinkKinematics& k = chain_.link[l];
     const Link& L = model.link[l];
@@ -121,25 +110,30 @@ void Dynamics::equations(const double* q, const double* qd, double t, MatrixX& M
 
   M.resize(dofs, dofs);
   f.resize(dofs);
-  auto entry = [&](const detail::Axis& aj, const detail::Axis& ak) {
-    // l = link of j >= link of k: the subchain below l turns about a_k through P_link(k).
-    const Composite& C = c[aj.link];
-    const Eigen::Vector3d lever = chain_.link[aj.link].p_joint - chain_.link[ak.link].p_joint;
-    return aj.a.dot(C.inertia * ak.a + C.first_moment.cross(ak.a.cross(lever)));
+  // Column k: the subchain below each link l >= link(k) turns about a_k through P_link(k);
+  // its inertial moment about P_l is u, and M_jk = a_j . u for the dofs j of link l.
+  auto moment = [&](int l, const detail::Axis& ak) {
+    const Composite& C = c[l];
+    const Eigen::Vector3d lever = chain_.link[l].p_joint - chain_.link[ak.link].p_joint;
+    return Eigen::Vector3d(C.inertia * ak.a + C.first_moment.cross(ak.a.cross(lever)));
   };
-  for (int j = 0; j < dofs; ++j) {
-    const detail::Axis& aj = chain_.axis[j];
-    for (int k = 0; k <= j; ++k) {
-      const double m = entry(aj, chain_.axis[k]);  // link(j) >= link(k) since axes are in chain order
-      M(j, k) = m;
-      M(k, j) = m;
+  for (int k = 0; k < dofs; ++k) {
+    const detail::Axis& ak = chain_.axis[k];
+    for (int l = ak.link; l < n; ++l) {
+      const Eigen::Vector3d u = moment(l, ak);
+      for (int j = std::max(2 * l, k); j < 2 * l + 2; ++j) {
+        const double m = chain_.axis[j].a.dot(u);
+        M(j, k) = m;
+        M(k, j) = m;
+      }
     }
-    const Link& L = model.link[aj.link];
-    f(j) = -aj.a.dot(c[aj.link].moment) - L.stiffness * q[j] - L.damping * qd[j];
+    const Link& L = model.link[ak.link];
+    f(k) = -ak.a.dot(c[ak.link].moment) - L.stiffness * q[k] - L.damping * qd[k];
   }
   if (drive_row) {
     drive_row->resize(dofs);
-    for (int k = 0; k < dofs; ++k) (*drive_row)(k) = entry(chain_.axis[k], chain_.drive);
+    // M_psi,k = a_k . (moment about P_link(k) of the subchain below it turning about a_psi)
+    for (int k = 0; k < dofs; ++k) (*drive_row)(k) = chain_.axis[k].a.dot(moment(chain_.axis[k].link, chain_.drive));
     *drive_bias = chain_.drive.a.dot(c[0].moment);
   }
 }

@@ -26,6 +26,17 @@ using VectorX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
 
 // One thread's evaluator of the dynamics of a Model (which it references, and which must
 // outlive it). Holds scratch space, so it is not shared between threads.
+namespace detail {
+// Links l..N as one body about the joint point P_l, and their bias wrenches (dynamics.cpp).
+struct Composite {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // sum m (C - P_l)
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about P_l
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();         // bias force sum
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();        // bias moment about P_l
+};
+}  // namespace detail
+
 class Dynamics {
  public:
   explicit Dynamics(const Model& model);
@@ -55,6 +66,7 @@ class Dynamics {
  private:
   const Model* model_;
   mutable detail::Chain chain_;
+  mutable std::vector<detail::Composite> composites_;
   mutable MatrixX M_;
   mutable VectorX f_;
 };

@@ -25,7 +25,9 @@ void Chain::forward(const Model& model, const double* q, const double* qd, doubl
         w += ax.a * rate;
       }
       if (dof >= 0) axis[dof] = ax; else drive = ax;
-      rotate_local(R, col, std::cos(angle), std::sin(angle));
+      double sn, cs;
+      ::sincos(angle, &sn, &cs);
+      rotate_local(R, col, cs, sn);
     };
     const double phi = q[2 * i], theta = q[2 * i + 1];
     const double dphi = velocities ? qd[2 * i] : 0.0, dtheta = velocities ? qd[2 * i + 1] : 0.0;
