@@ -1,6 +1,6 @@
 #version 450 core
-// Blinn-Phong with a key light, a fill light and a sky/ground ambient, in linear light (the
-// sRGB framebuffer encodes). A stripe around the local +x direction makes spin visible.
+// Blinn-Phong with a key light, a fill light and a sky/ground ambient, in linear light,
+// encoded to sRGB on output. A stripe around the local +x direction makes spin visible.
 
 in vec3 v_world;
 in vec3 v_normal;
@@ -11,16 +11,16 @@ flat in vec4 v_stripe;
 uniform vec3 u_eye;
 uniform vec3 u_key_dir;      // towards the key light, unit
 uniform vec3 u_fill_dir;     // towards the fill light, unit
-uniform int u_shadow;
-uniform vec3 u_shadow_color;
 
 out vec4 frag;
 
+// Linear light to the sRGB transfer curve (the render target stores encoded bytes).
+vec3 srgb_encode(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
 void main() {
-  if (u_shadow == 1) {
-    frag = vec4(u_shadow_color, 1.0);
-    return;
-  }
   vec3 base = v_color.rgb;
   float width = v_color.a;
   if (width > 0.0) {
@@ -39,5 +39,5 @@ void main() {
   vec3 h = normalize(u_key_dir + v);
   float spec = pow(max(dot(n, h), 0.0), 48.0) * step(0.0, dot(n, u_key_dir));
   vec3 c = base * (ambient + 0.85 * key + 0.25 * fill) + vec3(0.35) * spec;
-  frag = vec4(c, 1.0);
+  frag = vec4(srgb_encode(c), 1.0);
 }

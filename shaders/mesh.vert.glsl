@@ -1,7 +1,6 @@
 #version 450 core
 // Instanced unit meshes (cylinder: radius 1, z from 0 to 1; sphere: radius 1) placed by a
 // per-instance frame: world = origin + R * (scale * local), with an optional taper (cone).
-// u_shadow = 1 flattens the mesh onto the floor plane (a vertical planar shadow).
 
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
@@ -14,8 +13,6 @@ layout(location = 7) in vec4 i_color;     // linear rgb, a: stripe width (rad, 0
 layout(location = 8) in vec4 i_stripe;    // linear rgb of the stripe, a: top radius / base radius
 
 uniform mat4 u_view_proj;
-uniform int u_shadow;
-uniform float u_floor_z;
 
 out vec3 v_world;
 out vec3 v_normal;
@@ -37,7 +34,6 @@ void main() {
   v_local = a_pos;
   v_color = i_color;
   v_stripe = i_stripe;
-  if (u_shadow == 1) world.z = u_floor_z;
   v_world = world;
   gl_Position = u_view_proj * vec4(world, 1.0);
 }

@@ -7,6 +7,7 @@ namespace cardan::app {
 
 void add_simulate_command(CLI::App& app);
 void add_hash_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace cardan::app
 

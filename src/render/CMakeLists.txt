@@ -24,3 +24,14 @@ add_library(cardan_gl
 )
 target_include_directories(cardan_gl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_gl PRIVATE PkgConfig::OSMESA cardan_options)
+
+add_library(cardan_render
+  draw_list.cpp
+  camera.cpp
+  renderer.cpp
+  animation.cpp
+)
+target_include_directories(cardan_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(cardan_render
+  PUBLIC cardan_gl cardan_model cardan_scene Eigen3::Eigen
+  PRIVATE cardan_integrate cardan_image Freetype::Freetype Threads::Threads cardan_options)

@@ -1,6 +1,8 @@
-// Shader programs and render targets. Colour buffers are GL_SRGB8_ALPHA8 with
-// GL_FRAMEBUFFER_SRGB on while drawing and resolving: shaders write linear light, blending and
-// the multisample resolve average linear values, and the stored bytes are sRGB-encoded.
+// Shader programs and render targets. Colour buffers are plain RGBA8 holding sRGB-encoded
+// values: shaders light in linear space and encode on output (shaders/*.frag srgb_encode).
+// An GL_RGBA8 target would also average the multisample resolve in linear light, but on
+// llvmpipe it costs about a third more CPU per 720p frame (measured: 21 vs 15 ms for the bare
+// clear + resolve + read-back), and the difference shows only along edges.
 #include "render/gl_util.hpp"
 
 #include <algorithm>
@@ -103,11 +105,11 @@ RenderTarget::RenderTarget(int width, int height, int samples) : width_(width), 
   GenRenderbuffers(1, &msaa_depth_);
   GenRenderbuffers(1, &resolve_color_);
   BindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
-  RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_SRGB8_ALPHA8, width, height);
+  RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
   BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
   RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
   BindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
-  RenderbufferStorage(GL_RENDERBUFFER, GL_SRGB8_ALPHA8, width, height);
+  RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
   BindRenderbuffer(GL_RENDERBUFFER, 0);
   check_error("allocating the render target");
 
@@ -133,13 +135,11 @@ RenderTarget::~RenderTarget() {
 void RenderTarget::bind() const {
   BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
   Viewport(0, 0, width_, height_);
-  Enable(GL_FRAMEBUFFER_SRGB);
 }
 
 void RenderTarget::resolve() const {
   BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
   BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  Enable(GL_FRAMEBUFFER_SRGB);
   BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
@@ -148,8 +148,6 @@ void RenderTarget::read(std::span<std::uint8_t> out) const {
   if (out.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)
     throw GlError("RenderTarget::read: buffer size does not match the image");
   BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
-  // The stored bytes are already sRGB: read them as they are.
-  Disable(GL_FRAMEBUFFER_SRGB);
   ReadBuffer(GL_COLOR_ATTACHMENT0);
   PixelStorei(GL_PACK_ALIGNMENT, 1);
   ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.data());

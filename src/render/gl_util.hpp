@@ -30,7 +30,7 @@ class Program {
   GLuint id_ = 0;
 };
 
-// Where frames are drawn: colour (sRGB-encoded RGBA8) and 24-bit depth with `samples` samples
+// Where frames are drawn: colour (RGBA8; cardan's shaders write sRGB-encoded values) and 24-bit depth with `samples` samples
 // per pixel, resolved into a single-sample RGBA8 framebuffer for read-back. Sizes are checked
 // against the context's limits before anything is allocated.
 class RenderTarget {
@@ -45,7 +45,7 @@ class RenderTarget {
   int samples() const { return samples_; }
   // Binds the multisampled framebuffer for drawing and sets the viewport.
   void bind() const;
-  // Resolves the samples into the single-sample framebuffer (linear-light average).
+  // Resolves the samples into the single-sample framebuffer.
   void resolve() const;
   // Reads the resolved image as RGBA8, bottom row first; out.size() must be width*height*4.
   void read(std::span<std::uint8_t> out) const;

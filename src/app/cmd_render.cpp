@@ -1,0 +1,110 @@
+// `cardan render`: the animation outputs of a scene as PNG frame sequences.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/common.hpp"
+#include "render/animation.hpp"
+#include "scene/scene.hpp"
+
+namespace cardan::app {
+
+namespace {
+
+struct RenderCommand {
+  std::string scene;
+  std::string out = "out";
+  std::string only;
+  int threads = 0;
+  bool quiet = false;
+  bool bench = false;
+  std::vector<std::string> overrides;
+};
+
+// Peak resident memory of this process so far, in MiB.
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+void run_render(const RenderCommand& o) {
+  const SceneSpec spec = load_scene(o.scene, o.overrides);
+  print_warnings(spec, o.quiet);
+  std::vector<const OutputSpec*> chosen;
+  for (const OutputSpec& out : spec.outputs) {
+    if (!o.only.empty() && out.name != o.only) continue;
+    if (out.kind == "animation") chosen.push_back(&out);
+    else if (!o.only.empty())
+      throw std::runtime_error(spec.file.string() + ": output \"" + o.only + "\" is of kind \"" + out.kind +
+                               "\", not \"animation\"");
+  }
+  if (chosen.empty()) {
+    if (!o.only.empty()) {
+      std::string names;
+      for (const OutputSpec& out : spec.outputs) names += (names.empty() ? "" : ", ") + out.name;
+      throw std::runtime_error(spec.file.string() + ": no output named \"" + o.only + "\" (outputs: " +
+                               (names.empty() ? "none" : names) + ")");
+    }
+    throw std::runtime_error(spec.file.string() + ": no [[output]] of kind \"animation\" to render");
+  }
+  // Plan (validate, size-check, frame) every output before rendering any.
+  std::vector<render::AnimationPlan> plans;
+  for (const OutputSpec* out : chosen) plans.push_back(render::plan_animation(spec, *out, o.out));
+
+  render::RenderOptions options;
+  const unsigned hw = std::thread::hardware_concurrency();
+  options.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
+  options.progress = !o.quiet && isatty(STDERR_FILENO);
+  for (const render::AnimationPlan& plan : plans) {
+    const render::AnimationStats s = render::render_animation(plan, options);
+    const double fps = s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0;
+    if (!o.quiet)
+      std::fprintf(stderr, "cardan: %s/%s: %lld frames %dx%d -> %s (%.2f s, %.1f fps)\n", spec.name.c_str(),
+                   plan.spec.name.c_str(), static_cast<long long>(s.frames), plan.spec.width, plan.spec.height,
+                   plan.dir.string().c_str(), s.seconds, fps);
+    if (o.bench) {
+      const double n = static_cast<double>(std::max<std::int64_t>(s.frames, 1));
+      std::printf(
+          "bench %s/%s: %dx%d, %dx MSAA, %lld frames in %.3f s = %.1f fps end to end (simulate, render, PNG written)\n"
+          "  GL thread per frame: simulate %.2f ms, draw+finish %.2f ms, read-back %.2f ms, wait for a free buffer %.2f ms\n"
+          "  PNG encode+write: %.2f ms per frame on one thread (%d encode threads)\n"
+          "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
+          spec.name.c_str(), plan.spec.name.c_str(), plan.spec.width, plan.spec.height, plan.spec.samples,
+          static_cast<long long>(s.frames), s.seconds, fps, 1e3 * s.simulate / n, 1e3 * s.draw / n,
+          1e3 * s.readback / n, 1e3 * s.wait / n, 1e3 * s.encode / n, options.threads,
+          static_cast<double>(s.bytes) / n / 1024.0, peak_rss_mib(), s.renderer.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderCommand>();
+  CLI::App* cmd = app.add_subcommand("render", "Render the animation outputs of a scene to PNG frames (off-screen)");
+  cmd->footer(
+      "Frame i of an output shows the state at exactly t_start + i / fps and goes to\n"
+      "<out>/<scene>/<output>/frame_<i, 6 digits>.png; the bytes are the same for any --threads.\n"
+      "Example:\n"
+      "  cardan render scenes/double.toml --only swing --set 'output[0].fps=60'\n"
+      "  cardan render scenes/double.toml --bench --quiet");
+  cmd->add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "Output root folder (default out)");
+  cmd->add_option("--only", o->only, "Render only the output of this name");
+  cmd->add_option("--threads", o->threads, "PNG encoding threads (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE, KEY a toml path, VALUE a TOML literal");
+  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors (and --bench figures)");
+  cmd->add_flag("--bench", o->bench, "Print frames per second and the split render / read-back / encode");
+  cmd->callback([o] { run_render(*o); });
+}
+
+}  // namespace cardan::app

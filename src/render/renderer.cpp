@@ -1,0 +1,473 @@
+// Drawing a DrawList with GL 4.5 core. Order per frame:
+//   clear -> floor (grid and soft contact shadows in its fragment shader, alpha-faded edge, no
+//   depth write) -> opaque meshes (instanced unit cylinder and unit sphere, back faces culled)
+//   -> trails (alpha, depth-tested, no depth write) -> points -> labels (screen space).
+// Shadows as floor-shader maths rather than flattened geometry: on llvmpipe a planar shadow
+// pass cost ~8 ms per 720p frame, the analytic one is nearly free and softer.
+// One instance is 23 floats: origin(3), R columns(9), scale(3), colour+stripe width(4),
+// stripe colour+taper(4). Triads become cylinders with cone heads here.
+#include "render/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+namespace cardan::render {
+
+namespace {
+constexpr int kFloats = 23;
+constexpr int kSegments = 40;              // around a cylinder
+constexpr int kSlices = 32, kStacks = 16;  // of the sphere
+constexpr std::size_t kMaxCasters = 32;    // shadow casters (shaders/floor.frag.glsl)
+
+// Appends one instance to `out`.
+void push_instance(std::vector<float>& out, const Eigen::Vector3d& origin, const Eigen::Matrix3d& R,
+                   const Eigen::Vector3d& scale, Color c, double stripe_width, Color s, double taper) {
+  const double v[kFloats] = {origin.x(), origin.y(), origin.z(), R(0, 0), R(1, 0), R(2, 0), R(0, 1), R(1, 1),
+                             R(2, 1),    R(0, 2),    R(1, 2),    R(2, 2), scale.x(), scale.y(), scale.z(),
+                             c.r,        c.g,        c.b,        stripe_width, s.r, s.g, s.b, taper};
+  for (double x : v) out.push_back(static_cast<float>(x));
+}
+
+// A frame with z along `axis` (unit).
+Eigen::Matrix3d frame_z(const Eigen::Vector3d& axis) {
+  Eigen::Matrix3d R;
+  const Eigen::Vector3d x = axis.unitOrthogonal();
+  R.col(0) = x;
+  R.col(1) = axis.cross(x);
+  R.col(2) = axis;
+  return R;
+}
+
+// The sRGB encoding of a linear colour (the shaders' srgb_encode, for the clear colour).
+Color encode_srgb(Color c) {
+  auto e = [](float x) {
+    const double v = std::clamp(static_cast<double>(x), 0.0, 1.0);
+    return static_cast<float>(v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055);
+  };
+  return {e(c.r), e(c.g), e(c.b)};
+}
+
+// Column-major float copy of a 4x4 matrix, for glUniformMatrix4fv.
+void to_floats(const Eigen::Matrix4d& m, float out[16]) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out[4 * c + r] = static_cast<float>(m(r, c));
+}
+}  // namespace
+
+struct Renderer::FontLibrary {
+  FT_Library lib = nullptr;
+  FT_Face face = nullptr;
+  ~FontLibrary() {
+    if (face) FT_Done_Face(face);
+    if (lib) FT_Done_FreeType(lib);
+  }
+};
+
+Renderer::Renderer(int width, int height, int samples)
+    : target_(width, height, samples),
+      mesh_program_("mesh.vert", "mesh.frag"),
+      floor_program_("floor.vert", "floor.frag"),
+      line_program_("line.vert", "line.frag"),
+      text_program_("text.vert", "text.frag") {
+  using namespace gl;
+  // Unit cylinder: radius 1, z in [0, 1]; side with radial normals, two flat caps.
+  std::vector<float> v;
+  std::vector<std::uint32_t> idx;
+  auto vert = [&](double x, double y, double z, double nx, double ny, double nz) {
+    for (double f : {x, y, z, nx, ny, nz}) v.push_back(static_cast<float>(f));
+    return static_cast<std::uint32_t>(v.size() / 6 - 1);
+  };
+  const double tau = 2 * std::numbers::pi;
+  for (int k = 0; k <= kSegments; ++k) {
+    const double a = tau * k / kSegments, c = std::cos(a), s = std::sin(a);
+    vert(c, s, 0, c, s, 0);
+    vert(c, s, 1, c, s, 0);
+  }
+  for (int k = 0; k < kSegments; ++k) {
+    const std::uint32_t b0 = 2 * k, t0 = 2 * k + 1, b1 = 2 * k + 2, t1 = 2 * k + 3;
+    idx.insert(idx.end(), {b0, b1, t1, b0, t1, t0});
+  }
+  for (int cap = 0; cap < 2; ++cap) {
+    const double z = cap, nz = cap ? 1 : -1;
+    const std::uint32_t centre = vert(0, 0, z, 0, 0, nz);
+    for (int k = 0; k <= kSegments; ++k) {
+      const double a = tau * k / kSegments;
+      vert(std::cos(a), std::sin(a), z, 0, 0, nz);
+    }
+    for (int k = 0; k < kSegments; ++k) {
+      const std::uint32_t a = centre + 1 + k, b = centre + 2 + k;
+      if (cap) idx.insert(idx.end(), {centre, a, b});
+      else idx.insert(idx.end(), {centre, b, a});
+    }
+  }
+  make_mesh(cylinder_, v, idx);
+
+  // Unit sphere (normal = position); z is the polar axis.
+  v.clear();
+  idx.clear();
+  for (int i = 0; i <= kStacks; ++i) {
+    const double th = std::numbers::pi * i / kStacks;
+    for (int j = 0; j <= kSlices; ++j) {
+      const double ph = tau * j / kSlices;
+      const double x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
+      vert(x, y, z, x, y, z);
+    }
+  }
+  for (int i = 0; i < kStacks; ++i)
+    for (int j = 0; j < kSlices; ++j) {
+      const std::uint32_t a = i * (kSlices + 1) + j, b = a + kSlices + 1;
+      idx.insert(idx.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  make_mesh(sphere_, v, idx);
+
+  // Both meshes read their instances from one buffer (cylinders first, then spheres); the
+  // attribute offsets are set per draw.
+  GenBuffers(1, &instance_vbo_);
+
+  const float corners[] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
+  GenVertexArrays(1, &floor_vao_);
+  GenBuffers(1, &floor_vbo_);
+  BindVertexArray(floor_vao_);
+  BindBuffer(GL_ARRAY_BUFFER, floor_vbo_);
+  BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+  VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  EnableVertexAttribArray(0);
+
+  GenVertexArrays(1, &line_vao_);
+  GenBuffers(1, &line_vbo_);
+  GenVertexArrays(1, &text_vao_);
+  GenBuffers(1, &text_vbo_);
+  BindVertexArray(0);
+  check_error("creating the renderer's buffers");
+}
+
+Renderer::~Renderer() {
+  using namespace gl;
+  for (Mesh* m : {&cylinder_, &sphere_}) {
+    DeleteVertexArrays(1, &m->vao);
+    DeleteBuffers(1, &m->vbo);
+    DeleteBuffers(1, &m->ibo);
+  }
+  const GLuint vaos[] = {floor_vao_, line_vao_, text_vao_};
+  const GLuint bufs[] = {instance_vbo_, floor_vbo_, line_vbo_, text_vbo_};
+  DeleteVertexArrays(3, vaos);
+  DeleteBuffers(4, bufs);
+  for (auto& [size, a] : atlases_) DeleteTextures(1, &a.texture);
+}
+
+void Renderer::make_mesh(Mesh& mesh, const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices) {
+  using namespace gl;
+  GenVertexArrays(1, &mesh.vao);
+  GenBuffers(1, &mesh.vbo);
+  GenBuffers(1, &mesh.ibo);
+  BindVertexArray(mesh.vao);
+  BindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
+  BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+  VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  EnableVertexAttribArray(0);
+  EnableVertexAttribArray(1);
+  BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.ibo);
+  BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+             GL_STATIC_DRAW);
+  for (GLuint a = 2; a <= 8; ++a) {
+    EnableVertexAttribArray(a);
+    VertexAttribDivisor(a, 1);
+  }
+  BindVertexArray(0);
+  mesh.count = static_cast<GLsizei>(indices.size());
+}
+
+void Renderer::pack_instances(const DrawList& list) {
+  instances_.clear();
+  for (const Cylinder& c : list.cylinders)
+    push_instance(instances_, c.base, c.world_R, {c.radius, c.radius, c.length}, c.color, c.stripe_width,
+                  c.stripe_color, c.top_ratio);
+  static const Color axis_color[3] = {srgb(215, 40, 35), srgb(40, 170, 60), srgb(35, 90, 220)};
+  for (const Triad& t : list.triads)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = t.world_R.col(k).normalized();
+      const Eigen::Matrix3d R = frame_z(a);
+      const double shaft = 0.78 * t.length;
+      push_instance(instances_, t.origin, R, {t.radius, t.radius, shaft}, axis_color[k], 0, axis_color[k], 1);
+      push_instance(instances_, t.origin + shaft * a, R, {2.4 * t.radius, 2.4 * t.radius, t.length - shaft},
+                    axis_color[k], 0, axis_color[k], 0);
+    }
+  cylinder_instances_ = instances_.size() / kFloats;
+  for (const Sphere& s : list.spheres)
+    push_instance(instances_, s.center, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(s.radius), s.color, 0,
+                  s.color, 1);
+  sphere_instances_ = instances_.size() / kFloats - cylinder_instances_;
+
+  using namespace gl;
+  BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  if (instances_.size() > instance_capacity_) {
+    instance_capacity_ = std::max<std::size_t>(instances_.size() * 2, 64 * kFloats);
+    BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_capacity_ * sizeof(float)), nullptr, GL_STREAM_DRAW);
+  }
+  BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances_.size() * sizeof(float)), instances_.data());
+}
+
+namespace {
+// Points a mesh VAO's instance attributes at instance `first` of the shared buffer.
+void bind_instances(GLuint vao, GLuint vbo, std::size_t first) {
+  using namespace gl;
+  BindVertexArray(vao);
+  BindBuffer(GL_ARRAY_BUFFER, vbo);
+  const GLsizei stride = kFloats * sizeof(float);
+  const std::size_t base = first * kFloats * sizeof(float);
+  const int sizes[7] = {3, 3, 3, 3, 3, 4, 4};
+  std::size_t off = 0;
+  for (GLuint a = 0; a < 7; ++a) {
+    VertexAttribPointer(2 + a, sizes[a], GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(base + off * sizeof(float)));
+    off += sizes[a];
+  }
+}
+}  // namespace
+
+void Renderer::draw(const DrawList& list, const Camera& camera) {
+  using namespace gl;
+  const float scale_px = static_cast<float>(height()) / 720.0f;
+  target_.bind();
+  const Color bg = encode_srgb(list.background);
+  ClearColor(bg.r, bg.g, bg.b, 1.0f);
+  ClearDepth(1.0);
+  Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  float vp[16];
+  to_floats(camera.view_proj(), vp);
+  pack_instances(list);
+
+  // Floor.
+  Enable(GL_BLEND);
+  BlendEquation(GL_FUNC_ADD);
+  BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  Disable(GL_CULL_FACE);
+  DepthMask(GL_FALSE);
+  Disable(GL_DEPTH_TEST);
+  const Floor& f = list.floor;
+  if (f.enabled) {
+    floor_program_.use();
+    UniformMatrix4fv(floor_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
+    Uniform2f(floor_program_.uniform("u_center"), static_cast<float>(f.center.x()), static_cast<float>(f.center.y()));
+    Uniform1f(floor_program_.uniform("u_half"), static_cast<float>(f.half_size));
+    Uniform1f(floor_program_.uniform("u_floor_z"), static_cast<float>(f.z));
+    Uniform1f(floor_program_.uniform("u_spacing"), static_cast<float>(f.spacing));
+    Uniform3f(floor_program_.uniform("u_floor_color"), f.color.r, f.color.g, f.color.b);
+    Uniform3f(floor_program_.uniform("u_line_color"), f.line_color.r, f.line_color.g, f.line_color.b);
+    Uniform3f(floor_program_.uniform("u_shadow_color"), f.shadow_color.r, f.shadow_color.g, f.shadow_color.b);
+    caster_a_.clear();
+    caster_b_.clear();
+    if (f.shadows) {
+      auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+        if (caster_b_.size() / 3 >= kMaxCasters) return;
+        caster_a_.insert(caster_a_.end(), {static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z()),
+                                           static_cast<float>(r)});
+        caster_b_.insert(caster_b_.end(), {static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())});
+      };
+      for (const Cylinder& c : list.cylinders)
+        if (c.casts_shadow) add(c.base, c.base + c.length * c.world_R.col(2), c.radius);
+      for (const Sphere& sp : list.spheres)
+        if (sp.casts_shadow) add(sp.center, sp.center, sp.radius);
+    }
+    const GLsizei casters = static_cast<GLsizei>(caster_b_.size() / 3);
+    Uniform1i(floor_program_.uniform("u_casters"), casters);
+    if (casters > 0) {
+      Uniform4fv(floor_program_.uniform("u_caster_a"), casters, caster_a_.data());
+      Uniform3fv(floor_program_.uniform("u_caster_b"), casters, caster_b_.data());
+    }
+    BindVertexArray(floor_vao_);
+    DrawArrays(GL_TRIANGLES, 0, 6);
+  }
+
+  mesh_program_.use();
+  UniformMatrix4fv(mesh_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
+  const Eigen::Vector3d fwd = (camera.target - camera.eye).normalized();
+  const Eigen::Vector3d right = fwd.cross(camera.up).normalized();
+  const Eigen::Vector3d up = right.cross(fwd);
+  // Key light from the upper left behind the viewer, fill from the right: fixed to the camera,
+  // so every view is lit alike.
+  const Eigen::Vector3d key = (-0.45 * right + 0.75 * up - 0.5 * fwd).normalized();
+  const Eigen::Vector3d fill = (0.8 * right - 0.1 * up - 0.6 * fwd).normalized();
+  Uniform3f(mesh_program_.uniform("u_eye"), static_cast<float>(camera.eye.x()), static_cast<float>(camera.eye.y()),
+            static_cast<float>(camera.eye.z()));
+  Uniform3f(mesh_program_.uniform("u_key_dir"), static_cast<float>(key.x()), static_cast<float>(key.y()),
+            static_cast<float>(key.z()));
+  Uniform3f(mesh_program_.uniform("u_fill_dir"), static_cast<float>(fill.x()), static_cast<float>(fill.y()),
+            static_cast<float>(fill.z()));
+
+  Disable(GL_BLEND);
+  Enable(GL_DEPTH_TEST);
+  DepthFunc(GL_LESS);
+  DepthMask(GL_TRUE);
+  Enable(GL_CULL_FACE);
+  CullFace(GL_BACK);
+  bind_instances(cylinder_.vao, instance_vbo_, 0);
+  DrawElementsInstanced(GL_TRIANGLES, cylinder_.count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(cylinder_instances_));
+  bind_instances(sphere_.vao, instance_vbo_, cylinder_instances_);
+  DrawElementsInstanced(GL_TRIANGLES, sphere_.count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(sphere_instances_));
+  Disable(GL_CULL_FACE);
+
+  // Trails and points: one buffer of (x, y, z, r, g, b, a) vertices.
+  line_vertices_.clear();
+  for (const Polyline& l : list.lines)
+    for (std::size_t k = 0; k < l.points.size(); ++k) {
+      const Eigen::Vector3d& p = l.points[k];
+      const float a = k < l.alpha.size() ? l.alpha[k] : 1.0f;
+      line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                                   static_cast<float>(p.z()), l.color.r, l.color.g, l.color.b, a});
+    }
+  for (const Point& p : list.points)
+    line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                                                 static_cast<float>(p.position.z()), p.color.r, p.color.g, p.color.b, 1.0f});
+  if (!line_vertices_.empty()) {
+    BindVertexArray(line_vao_);
+    BindBuffer(GL_ARRAY_BUFFER, line_vbo_);
+    if (line_vertices_.size() > line_capacity_) {
+      line_capacity_ = line_vertices_.size() * 2;
+      BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(line_capacity_ * sizeof(float)), nullptr, GL_STREAM_DRAW);
+      VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 7 * sizeof(float), nullptr);
+      VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 7 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+      EnableVertexAttribArray(0);
+      EnableVertexAttribArray(1);
+    }
+    BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(line_vertices_.size() * sizeof(float)), line_vertices_.data());
+    line_program_.use();
+    UniformMatrix4fv(line_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
+    Enable(GL_BLEND);
+    BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    DepthMask(GL_FALSE);
+    Uniform1i(line_program_.uniform("u_round"), 0);
+    GLint first = 0;
+    for (const Polyline& l : list.lines) {
+      LineWidth(std::max(1.0f, l.width_px * scale_px));
+      DrawArrays(GL_LINE_STRIP, first, static_cast<GLsizei>(l.points.size()));
+      first += static_cast<GLint>(l.points.size());
+    }
+    LineWidth(1.0f);
+    if (!list.points.empty()) {
+      Enable(GL_PROGRAM_POINT_SIZE);
+      Uniform1i(line_program_.uniform("u_round"), 1);
+      for (const Point& p : list.points) {
+        Uniform1f(line_program_.uniform("u_point_size"), std::max(1.0f, p.size_px * scale_px));
+        DrawArrays(GL_POINTS, first++, 1);
+      }
+      Disable(GL_PROGRAM_POINT_SIZE);
+    }
+    DepthMask(GL_TRUE);
+    Disable(GL_BLEND);
+  }
+
+  if (!list.labels.empty()) draw_labels(list);
+  BindVertexArray(0);
+  target_.resolve();
+  check_error("drawing a frame");
+}
+
+const Renderer::Atlas& Renderer::atlas(int pixel_size) {
+  auto it = atlases_.find(pixel_size);
+  if (it != atlases_.end()) return it->second;
+  if (!font_) {
+    font_ = std::make_unique<FontLibrary>();
+    if (FT_Init_FreeType(&font_->lib) != 0) throw std::runtime_error("FreeType could not start");
+    if (FT_New_Face(font_->lib, label_font_path, 0, &font_->face) != 0)
+      throw std::runtime_error(std::string("cannot load the label font ") + label_font_path +
+                               " (install fonts-dejavu-core, or set labels = false)");
+  }
+  FT_Face face = font_->face;
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size));
+  // Shelf-pack the 95 printable ASCII glyphs into a square texture.
+  const int cell = pixel_size * 2;
+  const int per_row = 16;
+  const int tex_w = per_row * cell, tex_h = ((95 + per_row - 1) / per_row) * cell;
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(tex_w) * tex_h, 0);
+  Atlas a;
+  a.line_height = static_cast<int>(face->size->metrics.height >> 6);
+  for (int c = 32; c < 127; ++c) {
+    Glyph& g = a.glyph[c - 32];
+    g = Glyph{0, 0, 0, 0, 0, 0, 0, 0, 0};
+    if (FT_Load_Char(face, static_cast<FT_ULong>(c), FT_LOAD_RENDER) != 0) continue;
+    const FT_Bitmap& bm = face->glyph->bitmap;
+    const int cx = ((c - 32) % per_row) * cell, cy = ((c - 32) / per_row) * cell;
+    const int w = std::min<int>(static_cast<int>(bm.width), cell), h = std::min<int>(static_cast<int>(bm.rows), cell);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        pixels[static_cast<std::size_t>(cy + y) * tex_w + cx + x] = bm.buffer[y * bm.pitch + x];
+    g = Glyph{static_cast<float>(cx) / tex_w, static_cast<float>(cy) / tex_h, static_cast<float>(cx + w) / tex_w,
+              static_cast<float>(cy + h) / tex_h, w, h, face->glyph->bitmap_left, face->glyph->bitmap_top,
+              static_cast<float>(face->glyph->advance.x) / 64.0f};
+  }
+  using namespace gl;
+  GenTextures(1, &a.texture);
+  BindTexture(GL_TEXTURE_2D, a.texture);
+  PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  TexImage2D(GL_TEXTURE_2D, 0, GL_R8, tex_w, tex_h, 0, GL_RED, GL_UNSIGNED_BYTE, pixels.data());
+  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  check_error("creating a glyph atlas");
+  return atlases_.emplace(pixel_size, a).first->second;
+}
+
+void Renderer::draw_labels(const DrawList& list) {
+  using namespace gl;
+  const float scale_px = static_cast<float>(height()) / 720.0f;
+  text_program_.use();
+  Uniform2f(text_program_.uniform("u_viewport"), static_cast<float>(width()), static_cast<float>(height()));
+  Uniform1i(text_program_.uniform("u_atlas"), 0);
+  ActiveTexture(GL_TEXTURE0);
+  Enable(GL_BLEND);
+  BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  Disable(GL_DEPTH_TEST);
+  BindVertexArray(text_vao_);
+  BindBuffer(GL_ARRAY_BUFFER, text_vbo_);
+  for (const Label& label : list.labels) {
+    const int size = std::max(6, static_cast<int>(std::lround(label.size_px * scale_px)));
+    const Atlas& a = atlas(size);
+    text_vertices_.clear();
+    // Pen on the baseline, one line height below the label's top edge; whole pixels keep the
+    // glyphs sharp (the atlas is sampled texel for pixel).
+    float pen_x = std::round(static_cast<float>(label.x * width()));
+    const float base_y = std::round(static_cast<float>(label.y * height())) + static_cast<float>(size);
+    for (char ch : label.text) {
+      const int c = static_cast<unsigned char>(ch);
+      if (c < 32 || c > 126) continue;
+      const Glyph& g = a.glyph[c - 32];
+      if (g.w > 0 && g.h > 0) {
+        const float x0 = pen_x + static_cast<float>(g.left), y0 = base_y - static_cast<float>(g.top);
+        const float x1 = x0 + static_cast<float>(g.w), y1 = y0 + static_cast<float>(g.h);
+        text_vertices_.insert(text_vertices_.end(), {x0, y0, g.u0, g.v0, x1, y0, g.u1, g.v0, x1, y1, g.u1, g.v1,
+                                                     x0, y0, g.u0, g.v0, x1, y1, g.u1, g.v1, x0, y1, g.u0, g.v1});
+      }
+      pen_x += std::round(g.advance);
+    }
+    if (text_vertices_.empty()) continue;
+    if (text_vertices_.size() > text_capacity_) {
+      text_capacity_ = text_vertices_.size() * 2;
+      BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(text_capacity_ * sizeof(float)), nullptr, GL_STREAM_DRAW);
+      VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+      VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+      EnableVertexAttribArray(0);
+      EnableVertexAttribArray(1);
+    }
+    BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(text_vertices_.size() * sizeof(float)), text_vertices_.data());
+    BindTexture(GL_TEXTURE_2D, a.texture);
+    Uniform3f(text_program_.uniform("u_color"), label.color.r, label.color.g, label.color.b);
+    DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(text_vertices_.size() / 4));
+  }
+  Disable(GL_BLEND);
+  Enable(GL_DEPTH_TEST);
+}
+
+void Renderer::finish() const { gl::Finish(); }
+
+void Renderer::read(std::span<std::uint8_t> out) const { target_.read(out); }
+
+}  // namespace cardan::render

@@ -1,0 +1,82 @@
+// The GL backend: draws a DrawList into a multisampled render target and reads it back.
+// The only code of cardan_render that calls OpenGL. Needs a current gl::Context.
+//
+//   gl::Context ctx;
+//   render::Renderer r(1280, 720, 4);
+//   r.draw(list, camera);             // draw + resolve
+//   r.read(pixels);                   // RGBA8, bottom row first (PngOptions::bottom_up)
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/draw_list.hpp"
+#include "render/gl_util.hpp"
+
+namespace cardan::render {
+
+class Renderer {
+ public:
+  Renderer(int width, int height, int samples = 4);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  int width() const { return target_.width(); }
+  int height() const { return target_.height(); }
+  // Draws `list` seen by `camera` and resolves the samples (GL work may still be running).
+  void draw(const DrawList& list, const Camera& camera);
+  // Waits until the GL has finished drawing (to time drawing apart from read-back).
+  void finish() const;
+  // The last frame as RGBA8, bottom row first; out.size() == width * height * 4.
+  void read(std::span<std::uint8_t> out) const;
+
+ private:
+  struct Mesh {
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    GLsizei count = 0;
+  };
+  struct Glyph {
+    float u0, v0, u1, v1;   // atlas coordinates
+    int w, h, left, top;    // bitmap size and bearing, pixels
+    float advance;          // pixels
+  };
+  struct Atlas {
+    GLuint texture = 0;
+    Glyph glyph[95];        // ASCII 32..126
+    int line_height = 0;
+  };
+  void make_mesh(Mesh& mesh, const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices);
+  void pack_instances(const DrawList& list);
+  const Atlas& atlas(int pixel_size);
+  void draw_labels(const DrawList& list);
+
+  gl::RenderTarget target_;
+  gl::Program mesh_program_, floor_program_, line_program_, text_program_;
+  Mesh cylinder_, sphere_;
+  GLuint instance_vbo_ = 0;
+  std::size_t instance_capacity_ = 0;    // floats
+  GLuint floor_vao_ = 0, floor_vbo_ = 0;
+  GLuint line_vao_ = 0, line_vbo_ = 0;
+  std::size_t line_capacity_ = 0;        // floats
+  GLuint text_vao_ = 0, text_vbo_ = 0;
+  std::size_t text_capacity_ = 0;        // floats
+  // Scratch reused frame to frame (no allocation once warm).
+  std::vector<float> instances_;         // cylinders, then spheres
+  std::size_t cylinder_instances_ = 0, sphere_instances_ = 0;
+  std::vector<float> caster_a_, caster_b_;   // shadow casters for the floor shader
+  std::vector<float> line_vertices_;
+  std::vector<float> text_vertices_;
+  std::map<int, Atlas> atlases_;
+  struct FontLibrary;
+  std::unique_ptr<FontLibrary> font_;
+};
+
+// The TrueType font labels are drawn with (DejaVu Sans from fonts-dejavu-core).
+inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+}  // namespace cardan::render

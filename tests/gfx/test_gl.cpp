@@ -1,0 +1,135 @@
+// The GL side: context, embedded shaders, render target and what a drawn chain looks like.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "model/model.hpp"
+#include "render/camera.hpp"
+#include "render/draw_list.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_util.hpp"
+#include "render/renderer.hpp"
+#include "render/shaders.hpp"
+
+using namespace cardan;
+using namespace cardan::render;
+
+namespace {
+struct Image {
+  int w, h;
+  std::vector<std::uint8_t> px;   // bottom row first, as read back
+  // RGB at (x, y) with y counted from the top, as in Camera::project.
+  std::array<int, 3> at(int x, int y) const {
+    const std::size_t i = (static_cast<std::size_t>(h - 1 - y) * w + x) * 4;
+    return {px[i], px[i + 1], px[i + 2]};
+  }
+};
+
+bool orange(std::array<int, 3> c) { return c[0] > c[2] + 60 && c[0] > c[1]; }
+bool blue(std::array<int, 3> c) { return c[2] > c[0] + 60 && c[2] > c[1]; }
+bool near(std::array<int, 3> c, std::array<int, 3> ref, int tol) {
+  return std::abs(c[0] - ref[0]) <= tol && std::abs(c[1] - ref[1]) <= tol && std::abs(c[2] - ref[2]) <= tol;
+}
+}  // namespace
+
+TEST_CASE("embedded shaders are found by file name, with or without .glsl") {
+  CHECK(shaders::source("mesh.vert") == shaders::source("mesh.vert.glsl"));
+  CHECK(shaders::source("mesh.frag").find("#version 450 core") == 0);
+  const auto names = shaders::names();
+  CHECK(std::is_sorted(names.begin(), names.end()));
+  CHECK(std::find(names.begin(), names.end(), "floor.frag") != names.end());
+  CHECK_THROWS_WITH(shaders::source("nope.vert"), Catch::Contains("nope.vert") && Catch::Contains("mesh.vert"));
+}
+
+TEST_CASE("GL context: a 4.5 core context with 4x multisampling", "[gl]") {
+  gl::Context ctx;
+  CHECK(!ctx.info().renderer.empty());
+  CHECK(ctx.info().version.rfind("4.5", 0) == 0);
+  CHECK(ctx.info().max_samples >= 4);
+  CHECK_THROWS_WITH(gl::RenderTarget(ctx.info().max_renderbuffer_size + 1, 16, 4), Catch::Contains("outside"));
+  CHECK_THROWS_WITH(gl::RenderTarget(16, 16, ctx.info().max_samples + 1), Catch::Contains("multisampling"));
+}
+
+TEST_CASE("render target: a linear clear colour reads back sRGB-encoded", "[gl]") {
+  gl::Context ctx;
+  Renderer r(64, 48, 4);
+  DrawList d;
+  d.floor.enabled = false;
+  d.background = srgb(242, 128, 16);   // linear light, encoded back on output
+  Camera cam;
+  cam.eye = {0, -5, 0};
+  cam.target = {0, 0, 0};
+  cam.up = {0, 0, 1};
+  r.draw(d, cam);
+  Image img{64, 48, std::vector<std::uint8_t>(64 * 48 * 4)};
+  r.read(img.px);
+  for (int y : {0, 23, 47})
+    for (int x : {0, 31, 63}) CHECK(near(img.at(x, y), {242, 128, 16}, 1));
+}
+
+TEST_CASE("a link's projected centre is link-coloured, the background elsewhere", "[gl]") {
+  gl::Context ctx;
+  ModelSpec s;
+  s.kinematics = Kinematics::gimbal;
+  s.links = {LinkSpec{}, LinkSpec{}};
+  const Model m = Model::compile(s);
+  Style style;
+  style.floor = style.labels = style.triads = false;
+  resolve_style(m, style);
+  const int W = 640, H = 480;
+  Renderer r(W, H, 4);
+  for (const auto& q : std::vector<std::array<double, 4>>{{0.3, 0.5, -0.4, 0.2}, {-0.6, 0.1, 0.9, -0.5}, {0, 0, 0, 0}}) {
+    std::vector<LinkPose> poses;
+    link_poses(m, q, 0.0, poses);
+    Bounds box;
+    for (const LinkPose& p : poses) {
+      box.add(p.world_p_joint, 0.1);
+      box.add(p.world_p_end, 0.1);
+    }
+    CameraSpec cs;
+    const Camera cam = frame_camera(cs, box, double(W) / H);
+    DrawList d;
+    build_draw_list(m, poses, 0.0, style, Floor{}, nullptr, d);
+    r.draw(d, cam);
+    Image img{W, H, std::vector<std::uint8_t>(std::size_t(W) * H * 4)};
+    r.read(img.px);
+    for (int i = 0; i < 2; ++i) {
+      Eigen::Vector2d c;
+      // Midway between joint and end, away from the hub spheres.
+      REQUIRE(cam.project(0.5 * (poses[i].world_p_joint + poses[i].world_p_end), W, H, c));
+      int hits = 0, total = 0;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const auto px = img.at(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy);
+          hits += i == 0 ? orange(px) : blue(px);
+          ++total;
+        }
+      INFO("link " << i << " at pixel " << c.transpose());
+      CHECK(hits * 2 > total);
+    }
+    const std::array<int, 3> bg{242, 243, 246};
+    for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {W - 1, 0}, {0, H - 1}, {W - 1, H - 1}, {5, H / 2}})
+      CHECK(near(img.at(x, y), bg, 1));
+    // Every link-coloured pixel lies close to the projected link segments.
+    int stray = 0;
+    Eigen::Vector2d a0, a1, b0, b1;
+    cam.project(poses[0].world_p_joint, W, H, a0);
+    cam.project(poses[0].world_p_end, W, H, a1);
+    cam.project(poses[1].world_p_joint, W, H, b0);
+    cam.project(poses[1].world_p_end, W, H, b1);
+    auto dist = [](Eigen::Vector2d p, Eigen::Vector2d a, Eigen::Vector2d b) {
+      const double h = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-12), 0.0, 1.0);
+      return (p - a - h * (b - a)).norm();
+    };
+    for (int y = 0; y < H; y += 2)
+      for (int x = 0; x < W; x += 2) {
+        const auto px = img.at(x, y);
+        const Eigen::Vector2d p(x + 0.5, y + 0.5);
+        if (orange(px) && dist(p, a0, a1) > 20) ++stray;
+        if (blue(px) && dist(p, b0, b1) > 20) ++stray;
+      }
+    CHECK(stray == 0);
+  }
+}
