@@ -14,3 +14,12 @@ if(TARGET cardan)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 endif()
+
+# Fuzzing the PNG reader (clang with -DCARDAN_FUZZ=ON); run by hand or from .ci/run:
+#   build/tests/hash/cardan_fuzz_png -max_total_time=60 CORPUS tests/hash/fixtures
+if(CARDAN_FUZZ)
+  add_executable(cardan_fuzz_png fuzz_png.cpp)
+  target_link_libraries(cardan_fuzz_png PRIVATE cardan_hash cardan_image cardan_options)
+  target_compile_options(cardan_fuzz_png PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(cardan_fuzz_png PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
