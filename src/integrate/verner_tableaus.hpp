@@ -3,6 +3,10 @@
 // and his web tables), as the double values of the exact coefficients transcribed in SciML
 // OrdinaryDiffEq.jl, lib/OrdinaryDiffEqVerner/src/verner_tableaus.jl (the Float64 tables).
 //
+// Vern6 is the correctly rounded value of Verner's exact rationals (the rational table of the same
+// file; tests/rk/vern6_exact.py checks them in exact arithmetic and rounds them): the Float64 table
+// there is off by an ulp in places, which left order-condition defects of 5e-13.
+//
 // Layout: stage i (0-based) is evaluated at t + c[i] h on x + h sum_j a[i][j] k_j; the step is
 // x + h sum_j b[j] k_j, and the error estimate is h sum_j e[j] k_j with e = b - bhat (the sign is
 // irrelevant: only its norm is used). Rows list every column j < i, zeros included, so that they
@@ -27,20 +31,20 @@ struct Vern6Tableau {
       {0.019239962962962962, 0.07669337037037037},
       {0.035975, 0.0, 0.107925},
       {1.3186834152331484, 0.0, -5.042058063628562, 4.220674648395414},
-      {-41.87259166432751, 0.0, 159.43256216313748, -122.11921356501004, 5.531743066200053},
+      {-41.872591664327516, 0.0, 159.4325621631375, -122.11921356501003, 5.531743066200054},
       {-54.430156935316504, 0.0, 207.06725136501848, -158.61081378459, 6.991816585950242,
-       -0.01859723106220323},
+       -0.018597231062203234},
       {-54.66374178728198, 0.0, 207.95280625538936, -159.2889574744995, 7.018743740796944,
        -0.018338785905045722, -0.0005119484997882099},
-      {0.03438957868357036, 0.0, 0.0, 0.25826245556335037, 0.4209371189673537, 4.40539646966931,
+      {0.03438957868357036, 0.0, 0.0, 0.2582624555633503, 0.4209371189673537, 4.40539646966931,
        -176.48311902429865, 172.36413340141507},
   }};
   static constexpr std::array<double, stages> b = {
-      0.03438957868357036, 0.0, 0.0, 0.25826245556335037, 0.4209371189673537, 4.40539646966931,
+      0.03438957868357036, 0.0, 0.0, 0.2582624555633503, 0.4209371189673537, 4.40539646966931,
       -176.48311902429865, 172.36413340141507, 0.0};
   static constexpr std::array<double, stages> e = {
-      0.008623404282200854, 0.0, 0.0, -0.019434029953152708, 0.028450072588037983,
-      -2.1097110610652914, 103.45854289996397, -101.39980461914912, 0.03333333333333333};
+      0.008623404282200852, 0.0, 0.0, -0.019434029953152708, 0.028450072588037983,
+      -2.109711061065291, 103.45854289996399, -101.39980461914911, 0.03333333333333333};
 };
 
 // Verner's 8(7) pair: 13 stages, not FSAL (stages 12 and 13 both sit at c = 1).

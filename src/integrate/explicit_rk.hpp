@@ -1,0 +1,192 @@
+// An embedded explicit Runge-Kutta pair as an odeint controlled stepper.
+//
+// One step of size h from (t, x) with stages k_i = f(x + h sum_{j<i} a_ij k_j, t + c_i h) gives
+//   x_new = x + h sum_i b_i k_i   and the error estimate   err_i = h sum_j e_j k_j   (e = b - bhat),
+// measured in the RMS norm of Hairer and scipy,
+//   E = sqrt( (1/n) sum_i (err_i / sc_i)^2 ),   sc_i = atol + rtol max(|x_i|, |x_new_i|).
+// A tableau with members e5 and e3 (DOP853) uses Hairer's combined estimate instead,
+//   E = |h| S5 / sqrt(n (S5 + 0.01 S3)),   S5 = sum_i (e5.k / sc_i)^2,  S3 = sum_i (e3.k / sc_i)^2,
+// which behaves as h^8 (5th- and 3rd-order differences, dop853.f and scipy's DOP853).
+//
+// Step control (Hairer, Norsett, Wanner, Solving ODEs I, II.4): with q the order of E,
+//   accept when E <= 1, h_new = h min(fac_max, safety E^(-1/(q+1)))  (no growth right after a
+//   rejection); reject otherwise, h_new = h max(fac_min, safety E^(-1/(q+1))). A NaN or infinite
+//   E is a rejection with the smallest ratio, never a pass.
+//
+// First stage: k_1 = f(x, t) is kept with the (x, t) it belongs to and reused when the next call
+// starts from the same point: after a rejection, and after an accepted step of an FSAL tableau
+// (whose last stage is f(x_new, t + h)). So a rejected step costs one evaluation less, and an FSAL
+// pair with s stages costs s - 1 per step. A stepper holds scratch and that cache, so use one per
+// system and per thread, and call reset() before reusing it on another system.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include <boost/numeric/odeint/stepper/controlled_step_result.hpp>
+#include <boost/numeric/odeint/stepper/stepper_categories.hpp>
+
+namespace cardan::rk {
+
+struct StepControl {
+  double safety = 0.9;   // factor on the optimal step ratio
+  double fac_min = 0.2;  // smallest ratio h_new / h
+  double fac_max = 10.0; // largest ratio h_new / h
+};
+
+template <class Tableau>
+class EmbeddedRungeKutta {
+ public:
+  using state_type = std::vector<double>;
+  using deriv_type = std::vector<double>;
+  using value_type = double;
+  using time_type = double;
+  using order_type = unsigned short;
+  using stepper_category = boost::numeric::odeint::controlled_stepper_tag;
+  static constexpr int stages = Tableau::stages;
+
+  EmbeddedRungeKutta(double atol, double rtol, StepControl control = {})
+      : atol_(atol), rtol_(rtol), control_(control) {}
+
+  static constexpr order_type order() { return Tableau::order; }
+  static constexpr order_type error_order() { return Tableau::embedded_order; }
+
+  // One controlled step: on success x, t advance and dt becomes the next step; on failure dt shrinks.
+  template <class System>
+  boost::numeric::odeint::controlled_step_result try_step(System sys, state_type& x, double& t, double& dt) {
+    const double h = dt;
+    stages_from(sys, x, t, h);
+    const double err = error_norm(x, h);
+    last_error_ = err;
+    const double expo = -1.0 / (Tableau::embedded_order + 1);
+    if (err <= 1.0) {
+      double factor = err == 0.0 ? control_.fac_max : std::min(control_.fac_max, control_.safety * std::pow(err, expo));
+      if (rejected_) factor = std::min(1.0, factor);
+      rejected_ = false;
+      accept(x, t, h);
+      dt = h * factor;
+      return boost::numeric::odeint::success;
+    }
+    const double factor = std::isfinite(err) ? std::max(control_.fac_min, control_.safety * std::pow(err, expo))
+                                             : control_.fac_min;
+    rejected_ = true;
+    dt = h * factor;
+    return boost::numeric::odeint::fail;
+  }
+
+  // One step of fixed size h without control (convergence tests); x and t advance.
+  template <class System>
+  void do_step(System sys, state_type& x, double& t, double h) {
+    stages_from(sys, x, t, h);
+    last_error_ = error_norm(x, h);
+    accept(x, t, h);
+  }
+
+  // Forgets the cached first stage (before using the stepper on another system).
+  void reset() {
+    have_k0_ = false;
+    rejected_ = false;
+  }
+
+  // The error norm E of the last step tried.
+  double last_error() const { return last_error_; }
+
+ private:
+  // All stages of a step from (x, t) with size h; x_new_ gets the propagated solution.
+  template <class System>
+  void stages_from(System& sys, const state_type& x, double t, double h) {
+    const std::size_t n = x.size();
+    if (x_new_.size() != n) {
+      for (auto& k : k_) k.assign(n, 0.0);
+      x_new_.assign(n, 0.0);
+      tmp_.assign(n, 0.0);
+      have_k0_ = false;
+    }
+    if (!(have_k0_ && t == t0_ && x == x0_)) {
+      sys(x, k_[0], t);
+      x0_ = x;
+      t0_ = t;
+      have_k0_ = true;
+    }
+    for (int i = 1; i < stages; ++i) {
+      const auto& row = Tableau::a[i];
+      // The FSAL stage is evaluated at x_new itself.
+      state_type& arg = (Tableau::fsal && i == stages - 1) ? x_new_ : tmp_;
+      combine(row, Tableau::c[i], i, x, h, arg);
+      sys(static_cast<const state_type&>(arg), k_[i], t + Tableau::c[i] * h);
+    }
+    if (!Tableau::fsal) combine(Tableau::b, 1.0, stages, x, h, x_new_);
+  }
+
+  // out = x + h sum_{j < count} w_j k_j, written as x + h (wsum k_1 + sum_{j>1} w_j (k_j - k_1)) with
+  // wsum = sum_j w_j exactly (c_i, 1 or 0): the rounding of large coefficients (Vern6's reach 176)
+  // then multiplies k_j - k_1 = O(h) and not k_j, so it does not leave an O(h) consistency defect.
+  void combine(const std::array<double, stages>& w, double wsum, int count, const state_type& x, double h,
+               state_type& out) const {
+    const std::size_t n = x.size();
+    for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * weighted(w, wsum, count, m);
+  }
+
+  // sum_{j < count} w_j k_j[m] in the form of combine().
+  double weighted(const std::array<double, stages>& w, double wsum, int count, std::size_t m) const {
+    const double k1 = k_[0][m];
+    double s = 0.0;
+    for (int j = 1; j < count; ++j) {
+      if (w[j] != 0.0) s += w[j] * (k_[j][m] - k1);
+    }
+    return wsum * k1 + s;
+  }
+
+  // The error norm E of the step just computed (see the top of the file).
+  double error_norm(const state_type& x, double h) const {
+    const std::size_t n = x.size();
+    if constexpr (requires { Tableau::e5; Tableau::e3; }) {
+      double s5 = 0.0, s3 = 0.0;
+      for (std::size_t m = 0; m < n; ++m) {
+        const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
+        const double e5 = weighted(Tableau::e5, 0.0, stages, m) / sc;
+        const double e3 = weighted(Tableau::e3, 0.0, stages, m) / sc;
+        s5 += e5 * e5;
+        s3 += e3 * e3;
+      }
+      if (s5 == 0.0 && s3 == 0.0) return 0.0;
+      return std::abs(h) * s5 / std::sqrt((s5 + 0.01 * s3) * static_cast<double>(n));
+    } else {
+      double s = 0.0;
+      for (std::size_t m = 0; m < n; ++m) {
+        const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
+        const double em = h * weighted(Tableau::e, 0.0, stages, m) / sc;
+        s += em * em;
+      }
+      return std::sqrt(s / static_cast<double>(n));
+    }
+  }
+
+  // Moves (x, t) to the step's end and keeps f(x_new) as the next first stage for FSAL tableaus.
+  void accept(state_type& x, double& t, double h) {
+    if constexpr (Tableau::fsal) {
+      std::swap(k_[0], k_[stages - 1]);
+      x0_ = x_new_;
+      t0_ = t + h;
+      have_k0_ = true;
+    } else {
+      have_k0_ = false;
+    }
+    x.swap(x_new_);
+    t += h;
+  }
+
+  double atol_, rtol_;
+  StepControl control_;
+  std::array<state_type, stages> k_;
+  state_type x_new_, tmp_, x0_;
+  double t0_ = 0.0;
+  bool have_k0_ = false;
+  bool rejected_ = false;
+  double last_error_ = 0.0;
+};
+
+}  // namespace cardan::rk
