@@ -26,19 +26,32 @@ Gray8 pillow_luma(const std::filesystem::path& path, std::uint64_t max_pixels) {
   return luma_from_rgba8(rgba);
 }
 
-FileHashes hash_png_file(const std::filesystem::path& path, int hash_size, std::uint64_t max_pixels) {
-  image::PngFormat format;
-  image::Rgba8 rgba = image::read_png(path, max_pixels, format);
+namespace {
+
+FileHashes hashes_of(const image::Rgba8& rgba, const Gray8& luma, int hash_size) {
   FileHashes h;
-  h.file = path.string();
   h.width = rgba.width;
   h.height = rgba.height;
   h.sha256 = sha256_hex(rgba.pixels.data(), rgba.pixels.size());
-  Gray8 luma = is_pillow_mode_i(format) ? luma_from_gray16(image::read_png_gray16(path, max_pixels))
-                                        : luma_from_rgba8(rgba);
   h.ahash = to_hex(average_hash(luma, hash_size));
   h.dhash = to_hex(dhash(luma, hash_size));
   h.phash = to_hex(phash(luma, hash_size));
+  return h;
+}
+
+}  // namespace
+
+FileHashes hash_rgba8(const image::Rgba8& image, int hash_size) {
+  return hashes_of(image, luma_from_rgba8(image), hash_size);
+}
+
+FileHashes hash_png_file(const std::filesystem::path& path, int hash_size, std::uint64_t max_pixels) {
+  image::PngFormat format;
+  image::Rgba8 rgba = image::read_png(path, max_pixels, format);
+  Gray8 luma = is_pillow_mode_i(format) ? luma_from_gray16(image::read_png_gray16(path, max_pixels))
+                                        : luma_from_rgba8(rgba);
+  FileHashes h = hashes_of(rgba, luma, hash_size);
+  h.file = path.string();
   return h;
 }
 

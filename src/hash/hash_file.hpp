@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hash/pillow.hpp"
+#include "image/png.hpp"
 
 namespace cardan::hash {
 
@@ -21,6 +22,10 @@ struct FileHashes {
 
 // Image.open(path).convert("L") as Pillow 9.4 does it for this file's stored format.
 Gray8 pillow_luma(const std::filesystem::path& path, std::uint64_t max_pixels = 1ull << 28);
+
+// Every hash of an in-memory RGBA8 image, equal to hash_png_file of that image written by
+// image::write_png (which stores 8-bit RGB or RGBA); `file` is left empty.
+FileHashes hash_rgba8(const image::Rgba8& image, int hash_size = 8);
 
 // Reads `path` and computes every hash; hash_size 8 gives 64-bit hashes, 16 gives 256-bit ones.
 // Throws image::PngError (naming the file) for unreadable, truncated, non-PNG or oversized files.

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "hash/dct.hpp"
 #include "hash/hash_file.hpp"
 #include "hash/imagehash.hpp"
@@ -76,6 +78,27 @@ TEST_CASE("every fixture hashes exactly as Python imagehash 4.3.2 on Pillow 9.4"
                   (h16.ahash != e.a16) + (h16.dhash != e.d16) + (h16.phash != e.p16);
   }
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("hashes of an image in memory equal those of the PNG written from it", "[imagehash]") {
+  const fs::path p = fs::temp_directory_path() / ("cardan_hash_mem_" + std::to_string(::getpid()) + ".png");
+  for (bool opaque : {true, false}) {
+    cardan::image::Rgba8 im{83, 41, std::vector<std::uint8_t>(83u * 41u * 4u)};
+    std::uint32_t s = 7;
+    for (std::size_t i = 0; i < im.pixels.size(); ++i) {
+      s = s * 1664525u + 1013904223u;
+      im.pixels[i] = (opaque && i % 4 == 3) ? 255 : std::uint8_t(s >> 24);
+    }
+    cardan::image::write_png(p, im);
+    for (int size : {8, 16}) {
+      FileHashes a = hash_rgba8(im, size), b = hash_png_file(p, size);
+      CHECK(a.sha256 == b.sha256);
+      CHECK(a.ahash == b.ahash);
+      CHECK(a.dhash == b.dhash);
+      CHECK(a.phash == b.phash);
+    }
+  }
+  fs::remove(p);
 }
 
 TEST_CASE("Pillow's fixed-point luma of pure colours", "[pillow]") {
