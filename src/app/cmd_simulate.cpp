@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/common.hpp"
 #include "integrate/integrate.hpp"
+#include "integrate/poincare.hpp"
 #include "io/atomic_file.hpp"
 #include "io/trajectory_csv.hpp"
 #include "scene/scene.hpp"
@@ -18,9 +19,28 @@ namespace {
 struct SimulateOptions {
   std::string scene;
   std::string csv;
+  std::string poincare;
   std::vector<std::string> overrides;
   bool quiet = false;
 };
+
+// The scene's Poincare map as CSV: n, t, then the state columns.
+void write_poincare(const SceneSpec& spec, const Model& model, const std::string& path, bool quiet) {
+  if (!spec.poincare) throw std::runtime_error(spec.file.string() + ": --poincare needs a [poincare] table in the scene");
+  io::AtomicFile file(path);
+  io::TrajectoryCsv csv(file.stream(), model, "n,t", false);
+  std::int64_t points = 0;
+  const RunStats stats = poincare_map(model, spec.integrator, *spec.poincare, initial_state(model, spec.initial),
+                                      [&](std::int64_t n, double t, std::span<const double> x) {
+                                        csv.row(t, x, std::to_string(n) + ",");
+                                        ++points;
+                                      });
+  file.commit();
+  if (!quiet) {
+    std::fprintf(stderr, "cardan: %s: %lld Poincare points, %lld rhs evaluations, %.3f s -> %s\n", spec.name.c_str(),
+                 static_cast<long long>(points), static_cast<long long>(stats.rhs_evals), stats.seconds, path.c_str());
+  }
+}
 
 void run_simulate(const SimulateOptions& o) {
   const SceneSpec spec = load_scene(o.scene, o.overrides);
@@ -42,6 +62,7 @@ void run_simulate(const SimulateOptions& o) {
     throw std::runtime_error(std::string(e.what()) + "\n  the samples before it are in " + partial.string());
   }
   file.commit();
+  if (!o.poincare.empty()) write_poincare(spec, model, o.poincare, o.quiet);
   if (!o.quiet) {
     std::fprintf(stderr, "cardan: %s: %zu samples, %lld steps (%lld rejected), %lld rhs evaluations, %.3f s -> %s\n",
                  spec.name.c_str(), times.size(), static_cast<long long>(stats.steps),
@@ -63,6 +84,7 @@ void add_simulate_command(CLI::App& app) {
       "with 17 significant digits, one row per t = 0, sample_dt, ..., t_end.");
   cmd->add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--csv", o->csv, "Trajectory CSV path (default out/<scene>/trajectory.csv)");
+  cmd->add_option("--poincare", o->poincare, "Also write the [poincare] map as CSV: n, t, state columns");
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE, KEY a toml path, VALUE a TOML literal");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
   cmd->callback([o] { run_simulate(*o); });

@@ -1,6 +1,7 @@
 add_library(cardan_integrate
   integrate.cpp
   errors.cpp
+  poincare.cpp
   rosenbrock.cpp
 )
 # Boost 1.74's uBLAS (under rosenbrock4) calls std::allocator::construct, gone in C++20.

@@ -8,10 +8,12 @@
 //   E = |h| S5 / sqrt(n (S5 + 0.01 S3)),   S5 = sum_i (e5.k / sc_i)^2,  S3 = sum_i (e3.k / sc_i)^2,
 // which behaves as h^8 (5th- and 3rd-order differences, dop853.f and scipy's DOP853).
 //
-// Step control (Hairer, Norsett, Wanner, Solving ODEs I, II.4): with q the order of E,
-//   accept when E <= 1, h_new = h min(fac_max, safety E^(-1/(q+1)))  (no growth right after a
-//   rejection); reject otherwise, h_new = h max(fac_min, safety E^(-1/(q+1))). A NaN or infinite
-//   E is a rejection with the smallest ratio, never a pass.
+// Step control (Hairer, Norsett, Wanner, Solving ODEs I, II.4): with q the order of E and
+// alpha = 1/(q+1) - 0.75 beta (beta = 0 unless Lund stabilisation is asked for, as in dopri5.f),
+//   accept when E <= 1, h_new = h min(fac_max, safety E^(-alpha) E_old^beta), E_old the last accepted
+//   E (at least 1e-4), with no growth right after a rejection; reject otherwise,
+//   h_new = h max(fac_min, safety E^(-alpha)). A NaN or infinite E is a rejection with the smallest
+//   ratio, never a pass.
 //
 // First stage: k_1 = f(x, t) is kept with the (x, t) it belongs to and reused when the next call
 // starts from the same point: after a rejection, and after an accepted step of an FSAL tableau
@@ -35,6 +37,7 @@ struct StepControl {
   double safety = 0.9;   // factor on the optimal step ratio
   double fac_min = 0.2;  // smallest ratio h_new / h
   double fac_max = 10.0; // largest ratio h_new / h
+  double beta = 0.0;     // Lund (PI) stabilisation; 0 is the standard controller
 };
 
 template <class Tableau>
@@ -61,11 +64,17 @@ class EmbeddedRungeKutta {
     stages_from(sys, x, t, h);
     const double err = error_norm(x, h);
     last_error_ = err;
-    const double expo = -1.0 / (Tableau::embedded_order + 1);
+    const double expo = -(1.0 / (Tableau::embedded_order + 1) - 0.75 * control_.beta);
     if (err <= 1.0) {
-      double factor = err == 0.0 ? control_.fac_max : std::min(control_.fac_max, control_.safety * std::pow(err, expo));
+      double factor = control_.fac_max;
+      if (err > 0.0) {
+        factor = control_.safety * std::pow(err, expo);
+        if (control_.beta != 0.0) factor *= std::pow(err_old_, control_.beta);
+        factor = std::min(control_.fac_max, std::max(control_.fac_min, factor));
+      }
       if (rejected_) factor = std::min(1.0, factor);
       rejected_ = false;
+      err_old_ = std::max(err, 1e-4);
       accept(x, t, h);
       dt = h * factor;
       return boost::numeric::odeint::success;
@@ -89,6 +98,7 @@ class EmbeddedRungeKutta {
   void reset() {
     have_k0_ = false;
     rejected_ = false;
+    err_old_ = 1e-4;
   }
 
   // The error norm E of the last step tried.
@@ -187,6 +197,7 @@ class EmbeddedRungeKutta {
   bool have_k0_ = false;
   bool rejected_ = false;
   double last_error_ = 0.0;
+  double err_old_ = 1e-4;
 };
 
 }  // namespace cardan::rk

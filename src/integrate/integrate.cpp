@@ -21,6 +21,7 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "integrate/poincare.hpp"
 #include "integrate/rosenbrock.hpp"
 #include "model/dynamics.hpp"
 
@@ -183,6 +184,64 @@ class Loop {
         stepper.calc_state(target, sample);
         observe(target, sample);
       }
+    }
+  }
+
+  // Dense-output stepping to t_end, handing on the states where x[column] crosses `value`
+  // (direction > 0: upwards, < 0: downwards, 0: both), each located on the interpolant by
+  // Illinois regula falsi to 1e-12 s.
+  template <class Stepper>
+  void crossings(Stepper& stepper, State& x, double t, double t_end, int column, double value, int direction,
+                 std::int64_t max_points, const PointObserver& observe) {
+    const System sys{&dyn_};
+    stepper.initialize(x, t, spec_.dt);
+    State probe(x.size());
+    double g_prev = x[column] - value;
+    std::int64_t n = 0;
+    while (stepper.current_time() < t_end && n < max_points) {
+      const double t_prev = stepper.current_time();
+      try {
+        stepper.do_step(sys);
+      } catch (const odeint::step_adjustment_error&) {
+        check_dt(stepper.current_time(), 0.0);
+      }
+      const State& now = stepper.current_state();
+      const double t_now = stepper.current_time();
+      check_state(now, t_now);
+      check_dt(t_now, stepper.current_time_step());
+      count_step(t_now);
+      const double g_now = now[column] - value;
+      const bool up = g_prev < 0 && g_now >= 0, down = g_prev > 0 && g_now <= 0;
+      if ((up && direction >= 0) || (down && direction <= 0)) {
+        double a = t_prev, b = std::min(t_now, t_end), ga = g_prev, gb = g_now;
+        if (b < t_now) {
+          stepper.calc_state(b, probe);
+          gb = probe[column] - value;
+        }
+        if ((ga < 0) != (gb < 0) || gb == 0) {
+          int side = 0;
+          double root = b;
+          for (int it = 0; it < 200 && b - a > 1e-12; ++it) {
+            root = (a * gb - b * ga) / (gb - ga);
+            if (!(root > a && root < b)) root = 0.5 * (a + b);
+            stepper.calc_state(root, probe);
+            const double gr = probe[column] - value;
+            if ((gr < 0) == (ga < 0)) {
+              a = root, ga = gr;
+              if (side == -1) gb *= 0.5;
+              side = -1;
+            } else {
+              b = root, gb = gr;
+              if (side == 1) ga *= 0.5;
+              side = 1;
+            }
+            if (gr == 0) break;
+          }
+          stepper.calc_state(root, probe);
+          observe(n++, root, std::span<const double>(probe.data(), probe.size()));
+        }
+      }
+      g_prev = g_now;
     }
   }
 
@@ -353,6 +412,28 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
     for (const auto& n : method_names()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("integrator.method: unknown method \"" + m + "\" (known: " + known + ")");
   }
+  loop.stats.rhs_evals = loop.dyn_.evaluations;
+  loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return loop.stats;
+}
+
+RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
+                           double t_end, int column, double value, int direction, std::int64_t max_points,
+                           const PointObserver& observe) {
+  if (spec.method != "dopri5") {
+    throw std::invalid_argument("poincare: section maps are located on a dense-output interpolant; use "
+                                "integrator.method = \"dopri5\" (got \"" + spec.method + "\")");
+  }
+  if (column < 0 || column >= model.state_size()) throw std::invalid_argument("poincare.section: no such state column");
+  const auto start = std::chrono::steady_clock::now();
+  const std::function<double(std::int64_t)> none = [](std::int64_t) { return 0.0; };
+  const Observer ignore = [](double, std::span<const double>) {};
+  Loop loop(model, spec, 0, none, ignore);
+  loop.check_state(x0, t0);
+  using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+  using Controlled = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>;
+  odeint::dense_output_runge_kutta<Controlled> stepper(Controlled(Checker(spec.atol, spec.rtol, 1.0, 0.0)));
+  loop.crossings(stepper, x0, t0, t_end, column, value, direction, max_points, observe);
   loop.stats.rhs_evals = loop.dyn_.evaluations;
   loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return loop.stats;

@@ -12,19 +12,21 @@ std::string format_double(double v) {
   return buf;
 }
 
-TrajectoryCsv::TrajectoryCsv(std::ostream& out, const Model& model, const std::string& first_columns)
-    : out_(out), model_(model) {
+TrajectoryCsv::TrajectoryCsv(std::ostream& out, const Model& model, const std::string& first_columns, bool derived)
+    : out_(out), model_(model), derived_(derived) {
   out_ << first_columns;
   for (const auto& n : model.state_names()) out_ << ',' << n;
-  out_ << ",jacobi,energy,drive_torque,dLdt\n";
+  out_ << (derived ? ",jacobi,energy,drive_torque,dLdt\n" : "\n");
 }
 
 void TrajectoryCsv::row(double t, std::span<const double> x, const std::string& prefix) {
-  const int d = model_.dofs();
-  const Energies e = energies(model_, x.subspan(0, d), x.subspan(d, d), t);
   std::string line = prefix + format_double(t);
   for (double v : x) (line += ',') += format_double(v);
-  for (double v : {e.h, e.energy(), e.drive_torque, e.dLdt}) (line += ',') += format_double(v);
+  if (derived_) {
+    const int d = model_.dofs();
+    const Energies e = energies(model_, x.subspan(0, d), x.subspan(d, d), t);
+    for (double v : {e.h, e.energy(), e.drive_torque, e.dLdt}) (line += ',') += format_double(v);
+  }
   line += '\n';
   out_ << line;
 }

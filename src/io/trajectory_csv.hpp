@@ -13,13 +13,15 @@ namespace cardan::io {
 class TrajectoryCsv {
  public:
   // Writes the header.
-  TrajectoryCsv(std::ostream& out, const Model& model, const std::string& first_columns = "t");
+  // With derived = false, only t and the state (Poincare points).
+  TrajectoryCsv(std::ostream& out, const Model& model, const std::string& first_columns = "t", bool derived = true);
   // One row at (t, x); `prefix` is written before t (e.g. "n," for Poincare points).
   void row(double t, std::span<const double> x, const std::string& prefix = "");
 
  private:
   std::ostream& out_;
   const Model& model_;
+  bool derived_;
 };
 
 // %.17g, so a double reads back exactly.

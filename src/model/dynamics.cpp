@@ -31,33 +31,35 @@ Eigen::Matrix3d point_inertia(double m, const Eigen::Vector3d& d) {
 
 using detail::Composite;
 
-// Cholesky factorisation in place (lower triangle); throws on a pivot at rounding level.
-void cholesky_solve(MatrixX& M, VectorX& b) {
+// Solves M x = b by Cholesky on a plain row-major copy (n <= 16): small fixed loops the compiler
+// unrolls well. Throws SingularMassMatrix on a pivot at rounding level.
+void cholesky_solve(const MatrixX& M, VectorX& b) {
   const int n = static_cast<int>(M.rows());
+  double L[16 * 16], inv[16];
   double scale = 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(M(i, i)));
   const double tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
   for (int j = 0; j < n; ++j) {
     double d = M(j, j);
-    for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
+    for (int k = 0; k < j; ++k) d -= L[j * 16 + k] * L[j * 16 + k];
     if (!(d > tiny)) throw SingularMassMatrix(j, d, scale);
     const double ljj = std::sqrt(d);
-    M(j, j) = ljj;
+    inv[j] = 1.0 / ljj;
     for (int i = j + 1; i < n; ++i) {
       double s = M(i, j);
-      for (int k = 0; k < j; ++k) s -= M(i, k) * M(j, k);
-      M(i, j) = s / ljj;
+      for (int k = 0; k < j; ++k) s -= L[i * 16 + k] * L[j * 16 + k];
+      L[i * 16 + j] = s * inv[j];
     }
   }
   for (int i = 0; i < n; ++i) {
     double s = b(i);
-    for (int k = 0; k < i; ++k) s -= M(i, k) * b(k);
-    b(i) = s / M(i, i);
+    for (int k = 0; k < i; ++k) s -= L[i * 16 + k] * b(k);
+    b(i) = s * inv[i];
   }
   for (int i = n - 1; i >= 0; --i) {
     double s = b(i);
-    for (int k = i + 1; k < n; ++k) s -= M(k, i) * b(k);
-    b(i) = s / M(i, i);
+    for (int k = i + 1; k < n; ++k) s -= L[k * 16 + i] * b(k);
+    b(i) = s * inv[i];
   }
 }
 

@@ -18,6 +18,11 @@ void require(bool ok, int link, const char* field, const std::string& why) {
 
 Model Model::compile(const ModelSpec& spec) {
   if (spec.links.empty()) throw std::invalid_argument("model.link: the chain needs at least one link");
+  if (spec.links.size() > 8) {
+    // The dynamics keep their matrices on the stack (16 x 16 at most) for speed.
+    throw std::invalid_argument("model.link: at most 8 links (16 degrees of freedom) are supported, got " +
+                                std::to_string(spec.links.size()));
+  }
   if (!(spec.gravity >= 0) || !std::isfinite(spec.gravity)) throw std::invalid_argument("model.gravity: must be a finite number >= 0");
   if (!std::isfinite(spec.omega)) throw std::invalid_argument("model.omega: must be finite");
   if (!std::isfinite(spec.psi0)) throw std::invalid_argument("model.psi0: must be finite");
