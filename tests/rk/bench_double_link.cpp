@@ -7,11 +7,14 @@
 // Steps are cut to land on the sample times, as the stepping loop of integrate.cpp does; the
 // first trial step is 1e-3 s. odeint's dopri5 and fehlberg78 run through cardan::integrate_at.
 //
-// Usage: cardan_bench_rk [--quick]   (--quick: tolerances 1e-6, 1e-8, 1e-10 only)
+// Usage: cardan_bench_rk [--quick|--full] [METHOD]   (--quick: tolerances 1e-6, 1e-8, 1e-10 only)
+// Methods: verner65, verner87, verner98, dop853 (dop853.f's controller), dop853_scipyctl (scipy's
+// step ratio limits), *_pi04 (Lund stabilisation beta = 0.04), and odeint's dopri5, fehlberg78.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -63,6 +66,10 @@ Result run(const cardan::Model& model, Stepper stepper, const State& x0, const s
       } else {
         ++r.rejected;
         dt = step;
+        if (dt < 1e-12) {
+          std::fprintf(stderr, "step size underflow at t = %g\n", t);
+          std::exit(1);
+        }
       }
     }
     r.samples.push_back(x);
@@ -104,6 +111,9 @@ Result run_method(const std::string& m, const cardan::Model& model, double tol, 
   if (m == "verner98") return run(model, Verner98(tol, tol), x0, times);
   if (m == "dop853") return run(model, Dop853(tol, tol), x0, times);
   if (m == "dop853_scipyctl") return run(model, Dop853(tol, tol, scipy_control), x0, times);
+  if (m == "verner87_pi04") return run(model, Verner87(tol, tol, {0.9, 0.2, 10.0, 0.04}), x0, times);
+  if (m == "verner98_pi04") return run(model, Verner98(tol, tol, {0.9, 0.2, 10.0, 0.04}), x0, times);
+  if (m == "dop853_pi04") return run(model, Dop853(tol, tol, {0.9, 0.333, 6.0, 0.04}), x0, times);
   return run_odeint(model, m, tol, x0, times);
 }
 
@@ -130,8 +140,10 @@ int main(int argc, char** argv) {
   } else {
     for (int k = 6; k <= 13; ++k) tols.push_back(std::pow(10.0, -k));
   }
-  const std::vector<std::string> methods = {"verner65", "verner87", "verner98", "dop853", "dop853_scipyctl",
-                                            "dopri5", "fehlberg78"};
+  std::vector<std::string> methods = {"verner65", "verner87", "verner98", "dop853", "dop853_scipyctl",
+                                      "verner87_pi04", "verner98_pi04", "dop853_pi04",
+                                      "dopri5", "fehlberg78"};
+  if (argc > 2) methods = {argv[2]};
   std::printf("%-16s %8s %10s %10s %8s %8s %9s\n", "method", "tol", "error", "rhs_evals", "steps", "rejected", "seconds");
   for (const auto& m : methods) {
     double prev_err = 0, prev_evals = 0;
