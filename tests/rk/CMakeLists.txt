@@ -1,6 +1,7 @@
 add_executable(cardan_tests_rk
   test_tableaus.cpp
   test_steppers.cpp
+  test_double_link.cpp
 )
 target_link_libraries(cardan_tests_rk PRIVATE cardan_test_main cardan_integrate Catch2::Catch2 cardan_options)
 catch_discover_tests(cardan_tests_rk)
