@@ -7,9 +7,10 @@ add_library(cardan_plot
   layout.cpp
   gl_plot.cpp
   figure_output.cpp
+  figure_data.cpp
 )
 target_include_directories(cardan_plot PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_plot PUBLIC Freetype::Freetype cardan_gl cardan_image cardan_scene PRIVATE cardan_options)
+target_link_libraries(cardan_plot PUBLIC Freetype::Freetype cardan_gl cardan_image cardan_scene PRIVATE cardan_integrate cardan_model cardan_options)
 
 # The figure-drawing benchmark of issue 5 (nine panels, 35000 points each, 3000x2000 px).
 add_executable(cardan_plot_bench bench_main.cpp)

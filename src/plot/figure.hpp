@@ -49,6 +49,7 @@ enum class Corner { upper_left, upper_right, lower_left, lower_right };
 
 struct Legend {
   bool show = true;                  // shown when some series has a name
+  bool automatic = true;             // the corner covering the fewest points, else `corner`
   Corner corner = Corner::upper_right;
 };
 

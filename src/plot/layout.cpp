@@ -10,6 +10,7 @@
 #include "plot/layout.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -180,7 +181,7 @@ FigureLayout layout_figure(const Figure& fig, FontCache& fonts) {
     g.x_labels = p.x.ticks && (!fig.outer_labels_only || !shared_x || bottom);
     g.y_labels = p.y.ticks && (!fig.outer_labels_only || !shared_y || left);
     int x_target = std::clamp(static_cast<int>(cell_w / (7.0 * tick_px)), 2, 8);
-    int y_target = std::clamp(static_cast<int>(cell_h / (3.2 * tick_px)), 2, 8);
+    int y_target = std::clamp(static_cast<int>(cell_h / (5.0 * tick_px)), 2, 7);
     if (p.x.ticks) g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, x_target);
     if (p.y.ticks) g.y_ticks = make_ticks(g.y.lo, g.y.hi, g.y_scale, y_target);
     PanelText& t = text[i];
@@ -382,7 +383,26 @@ FigureLayout layout_figure(const Figure& fig, FontCache& fonts) {
         text_w = std::max(text_w, l.advance);
       }
       double w = pad + sample + pad + text_w + pad, h = pad + row_h * entries.size() + pad;
-      auto [bx, by] = boxed_corner(w, h, p.legend.corner);
+      Corner corner = p.legend.corner;
+      if (p.legend.automatic) {
+        // The corner whose box covers the fewest data points (first in order on ties).
+        std::size_t best = SIZE_MAX;
+        for (Corner c : {Corner::upper_right, Corner::upper_left, Corner::lower_right, Corner::lower_left}) {
+          if (!p.corner_label.empty() && c == p.corner) continue;
+          auto [cx, cy] = boxed_corner(w, h, c);
+          std::size_t n = 0;
+          for (const Series& se : p.series)
+            for (std::size_t k = 0; k < se.x.size(); ++k) {
+              double x = g.px(se.x[k]), y = g.py(se.y[k]);
+              n += x >= cx && x <= cx + w && y >= cy && y <= cy + h;
+            }
+          if (n < best) {
+            best = n;
+            corner = c;
+          }
+        }
+      }
+      auto [bx, by] = boxed_corner(w, h, corner);
       Color bg = fig.background;
       bg.a = 0.85f;
       Rect box{static_cast<float>(bx), static_cast<float>(by), static_cast<float>(bx + w), static_cast<float>(by + h)};
