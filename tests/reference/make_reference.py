@@ -204,7 +204,7 @@ def flist(xs):
     return "[" + ", ".join(fmt(x) for x in xs) + "]"
 
 
-def write_toml(case, path, extra=""):
+def write_toml(case, path, extra="", tol=1e-12):
     """Scene file in cardan's format, numbers written so they round-trip exactly."""
     out = [f'[scene]\nname = "{case["name"]}"\n',
            f'[model]\nkinematics = "{case["kinematics"]}"\ngravity = {fmt(case["gravity"])}\n'
@@ -216,7 +216,7 @@ def write_toml(case, path, extra=""):
                    f'radius = {fmt(lk["radius"])}\n')
     out.append(f'[initial]\nphi = {flist(case["phi"])}\ntheta = {flist(case["theta"])}\n'
                f'dphi = {flist(case["dphi"])}\ndtheta = {flist(case["dtheta"])}\n')
-    out.append('[integrator]\nmethod = "dopri5"\nrtol = 1e-12\natol = 1e-12\n')
+    out.append(f'[integrator]\nmethod = "dopri5"\nrtol = {tol!r}\natol = {tol!r}\n')
     out.append(f'[simulation]\nt_end = {fmt(case["t_end"])}\nsample_dt = {fmt(case["sample_dt"])}\n')
     if extra:
         out.append(extra)
@@ -378,8 +378,10 @@ def strobe_case(case, sym, report, periods=16):
     if dstop > 1e-9 or d12 > 1e-8 or div > 1e-5:
         raise RuntimeError("strobe_double: reference not trustworthy")
     base = os.path.join(HERE, "strobe_double")
-    extra = (f'[poincare]\nkind = "strobe"\nperiods = {periods}\ntransient = 0\nphase = 0.0\n')
-    write_toml(scase, base + ".toml", extra)
+    # cardan writes points n = 0 .. periods - 1; 1e-13 because dopri5 at 1e-12 is off by 8e-8 at n = 15.
+    extra = (f'[poincare]\nkind = "strobe"\nperiods = {periods + 1}   # points n = 0 .. {periods}\n'
+             f'transient = 0\nphase = 0.0\n')
+    write_toml(scase, base + ".toml", extra, tol=1e-13)
     rows = [[k, times[k]] + list(dense[k, :4 * n]) for k in range(periods + 1)]
     write_csv(base + ".csv", ["n", "t"] + state_header(n), rows)
 
