@@ -325,7 +325,7 @@ def run_case(case, sym, report):
     if case["name"] in AUTONOMOUS:
         line += f"; Jacobi drift max|h - h0| = {float(np.max(np.abs(h - h[0]))):.2e}"
     if n == 1:
-        rad, evr = integrate(num, y0, times, 1e-12, method="Radau")
+        rad, _ = integrate(num, y0, times, 1e-12, method="Radau")
         line += f"; Radau 1e-12 vs DOP853 1e-13 = {angle_diff(ref, rad, n):.2e}"
     line += f"  [{time.time() - t0:.0f}s]"
     print(line, flush=True)
