@@ -25,7 +25,9 @@ void main() {
   float width = v_color.a;
   if (width > 0.0) {
     float a = atan(v_local.y, v_local.x);
-    float aa = max(fwidth(a), 1e-4);
+    // Clamped: on thin links the 2x2 pixel quad straddles the silhouette, where the
+    // extrapolated angle jumps and an unclamped fwidth would smear the stripe into dashes.
+    float aa = clamp(fwidth(a), 1e-4, 0.15);
     float inside = 1.0 - smoothstep(-aa, aa, abs(a) - 0.5 * width);
     base = mix(base, v_stripe.rgb, inside);
   }
@@ -35,9 +37,11 @@ void main() {
   float key = max(dot(n, u_key_dir), 0.0);
   float fill = max(dot(n, u_fill_dir), 0.0);
   float sky = 0.5 + 0.5 * n.z;
-  vec3 ambient = mix(vec3(0.10, 0.09, 0.08), vec3(0.22, 0.24, 0.28), sky);
+  vec3 ambient = mix(vec3(0.16, 0.15, 0.14), vec3(0.32, 0.34, 0.38), sky);
   vec3 h = normalize(u_key_dir + v);
   float spec = pow(max(dot(n, h), 0.0), 48.0) * step(0.0, dot(n, u_key_dir));
-  vec3 c = base * (ambient + 0.85 * key + 0.25 * fill) + vec3(0.35) * spec;
+  // A little rim light keeps thin links, seen mostly edge-on, from going dark.
+  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
+  vec3 c = base * (ambient + 0.9 * key + 0.3 * fill + 0.25 * rim) + vec3(0.3) * spec;
   frag = vec4(srgb_encode(c), 1.0);
 }

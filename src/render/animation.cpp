@@ -263,8 +263,10 @@ AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, c
   } else {
     plan.box = reach_bounds(style);
   }
-  plan.camera = frame_camera(plan.camera_spec, plan.box, static_cast<double>(a.width) / a.height);
   plan.floor = floor_under(plan.box, style.reach);
+  // Frame the floor under the chain too, so the shadows show (not for a fixed camera).
+  if (plan.spec.style.floor) plan.box.add(Eigen::Vector3d(plan.floor.center.x(), plan.floor.center.y(), plan.floor.z));
+  plan.camera = frame_camera(plan.camera_spec, plan.box, static_cast<double>(a.width) / a.height);
   plan.dir = out_root / scene.name / a.name;
   return plan;
 }

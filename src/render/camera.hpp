@@ -12,7 +12,7 @@
 //   elevation_deg = 18      #   and up from the horizontal
 //   up       = [0, 0, 1]
 //   fov_deg  = 35           # vertical field of view
-//   margin   = 1.08         # >= 1: room left around the fitted extent
+//   margin   = 1.04         # >= 1: room left around the fitted extent
 #pragma once
 
 #include <optional>
@@ -37,7 +37,7 @@ struct CameraSpec {
   double elevation_deg = 18;
   Eigen::Vector3d up{0, 0, 1};
   double fov_deg = 35;                    // vertical
-  double margin = 1.08;
+  double margin = 1.04;
 };
 
 // Reads a [camera] table (every key optional); errors name file, line and key.

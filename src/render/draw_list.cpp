@@ -72,7 +72,7 @@ void resolve_style(const Model& model, Style& style) {
   style.link_radius.resize(model.link.size());
   style.link_color.resize(model.link.size());
   for (std::size_t i = 0; i < model.link.size(); ++i) {
-    style.link_radius[i] = std::max(model.link[i].radius, 0.014 * style.reach);
+    style.link_radius[i] = std::max(model.link[i].radius, 0.018 * style.reach);
     style.link_color[i] = link_color(static_cast<int>(i));
   }
 }

@@ -1,9 +1,11 @@
 // Drawing a DrawList with GL 4.5 core. Order per frame:
-//   clear -> floor (grid and soft contact shadows in its fragment shader, alpha-faded edge, no
-//   depth write) -> opaque meshes (instanced unit cylinder and unit sphere, back faces culled)
-//   -> trails (alpha, depth-tested, no depth write) -> points -> labels (screen space).
-// Shadows as floor-shader maths rather than flattened geometry: on llvmpipe a planar shadow
-// pass cost ~8 ms per 720p frame, the analytic one is nearly free and softer.
+//   clear -> floor (grid, alpha-faded edge, no depth write) -> soft contact shadows (one
+//   instanced quad per caster, blended with GL_MIN) -> opaque meshes (instanced unit cylinder
+//   and unit sphere, back faces culled) -> trails (alpha, depth-tested, no depth write) ->
+//   points -> labels (screen space).
+// Shadows are analytic (distance to the caster seen from above) on small quads: on llvmpipe a
+// flattened-geometry shadow pass cost ~8 ms per 720p frame and a per-floor-pixel loop over
+// the casters ~5 ms; the quads cost little and give soft edges.
 // One instance is 23 floats: origin(3), R columns(9), scale(3), colour+stripe width(4),
 // stripe colour+taper(4). Triads become cylinders with cone heads here.
 #include "render/renderer.hpp"
@@ -23,7 +25,6 @@ namespace {
 constexpr int kFloats = 23;
 constexpr int kSegments = 40;              // around a cylinder
 constexpr int kSlices = 32, kStacks = 16;  // of the sphere
-constexpr std::size_t kMaxCasters = 32;    // shadow casters (shaders/floor.frag.glsl)
 
 // Appends one instance to `out`.
 void push_instance(std::vector<float>& out, const Eigen::Vector3d& origin, const Eigen::Matrix3d& R,
@@ -74,7 +75,8 @@ Renderer::Renderer(int width, int height, int samples)
       mesh_program_("mesh.vert", "mesh.frag"),
       floor_program_("floor.vert", "floor.frag"),
       line_program_("line.vert", "line.frag"),
-      text_program_("text.vert", "text.frag") {
+      text_program_("text.vert", "text.frag"),
+      shadow_program_("shadow.vert", "shadow.frag") {
   using namespace gl;
   // Unit cylinder: radius 1, z in [0, 1]; side with radial normals, two flat caps.
   std::vector<float> v;
@@ -139,6 +141,21 @@ Renderer::Renderer(int width, int height, int samples)
   VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   EnableVertexAttribArray(0);
 
+  // Shadow quads: the floor's corners per vertex, one caster (a.xyz, r, b.xyz) per instance.
+  GenVertexArrays(1, &shadow_vao_);
+  GenBuffers(1, &shadow_vbo_);
+  BindVertexArray(shadow_vao_);
+  BindBuffer(GL_ARRAY_BUFFER, floor_vbo_);
+  VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  EnableVertexAttribArray(0);
+  BindBuffer(GL_ARRAY_BUFFER, shadow_vbo_);
+  VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 7 * sizeof(float), nullptr);
+  VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 7 * sizeof(float), reinterpret_cast<void*>(4 * sizeof(float)));
+  EnableVertexAttribArray(1);
+  EnableVertexAttribArray(2);
+  VertexAttribDivisor(1, 1);
+  VertexAttribDivisor(2, 1);
+
   GenVertexArrays(1, &line_vao_);
   GenBuffers(1, &line_vbo_);
   GenVertexArrays(1, &text_vao_);
@@ -154,10 +171,10 @@ Renderer::~Renderer() {
     DeleteBuffers(1, &m->vbo);
     DeleteBuffers(1, &m->ibo);
   }
-  const GLuint vaos[] = {floor_vao_, line_vao_, text_vao_};
-  const GLuint bufs[] = {instance_vbo_, floor_vbo_, line_vbo_, text_vbo_};
-  DeleteVertexArrays(3, vaos);
-  DeleteBuffers(4, bufs);
+  const GLuint vaos[] = {floor_vao_, shadow_vao_, line_vao_, text_vao_};
+  const GLuint bufs[] = {instance_vbo_, floor_vbo_, shadow_vbo_, line_vbo_, text_vbo_};
+  DeleteVertexArrays(4, vaos);
+  DeleteBuffers(5, bufs);
   for (auto& [size, a] : atlases_) DeleteTextures(1, &a.texture);
 }
 
@@ -261,29 +278,9 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
     Uniform1f(floor_program_.uniform("u_spacing"), static_cast<float>(f.spacing));
     Uniform3f(floor_program_.uniform("u_floor_color"), f.color.r, f.color.g, f.color.b);
     Uniform3f(floor_program_.uniform("u_line_color"), f.line_color.r, f.line_color.g, f.line_color.b);
-    Uniform3f(floor_program_.uniform("u_shadow_color"), f.shadow_color.r, f.shadow_color.g, f.shadow_color.b);
-    caster_a_.clear();
-    caster_b_.clear();
-    if (f.shadows) {
-      auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
-        if (caster_b_.size() / 3 >= kMaxCasters) return;
-        caster_a_.insert(caster_a_.end(), {static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z()),
-                                           static_cast<float>(r)});
-        caster_b_.insert(caster_b_.end(), {static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())});
-      };
-      for (const Cylinder& c : list.cylinders)
-        if (c.casts_shadow) add(c.base, c.base + c.length * c.world_R.col(2), c.radius);
-      for (const Sphere& sp : list.spheres)
-        if (sp.casts_shadow) add(sp.center, sp.center, sp.radius);
-    }
-    const GLsizei casters = static_cast<GLsizei>(caster_b_.size() / 3);
-    Uniform1i(floor_program_.uniform("u_casters"), casters);
-    if (casters > 0) {
-      Uniform4fv(floor_program_.uniform("u_caster_a"), casters, caster_a_.data());
-      Uniform3fv(floor_program_.uniform("u_caster_b"), casters, caster_b_.data());
-    }
     BindVertexArray(floor_vao_);
     DrawArrays(GL_TRIANGLES, 0, 6);
+    if (f.shadows) draw_shadows(list, vp);
   }
 
   mesh_program_.use();
@@ -368,6 +365,35 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
   BindVertexArray(0);
   target_.resolve();
   check_error("drawing a frame");
+}
+
+void Renderer::draw_shadows(const DrawList& list, const float* vp) {
+  using namespace gl;
+  casters_.clear();
+  auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+    for (double x : {a.x(), a.y(), a.z(), r, b.x(), b.y(), b.z()}) casters_.push_back(static_cast<float>(x));
+  };
+  for (const Cylinder& c : list.cylinders)
+    if (c.casts_shadow) add(c.base, c.base + c.length * c.world_R.col(2), c.radius);
+  for (const Sphere& sp : list.spheres)
+    if (sp.casts_shadow) add(sp.center, sp.center, sp.radius);
+  if (casters_.empty()) return;
+  BindVertexArray(shadow_vao_);
+  BindBuffer(GL_ARRAY_BUFFER, shadow_vbo_);
+  if (casters_.size() > shadow_capacity_) {
+    shadow_capacity_ = casters_.size() * 2;
+    BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_capacity_ * sizeof(float)), nullptr, GL_STREAM_DRAW);
+  }
+  BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(casters_.size() * sizeof(float)), casters_.data());
+  const Floor& f = list.floor;
+  shadow_program_.use();
+  UniformMatrix4fv(shadow_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
+  Uniform1f(shadow_program_.uniform("u_floor_z"), static_cast<float>(f.z));
+  Uniform3f(shadow_program_.uniform("u_floor_color"), f.color.r, f.color.g, f.color.b);
+  Uniform3f(shadow_program_.uniform("u_shadow_color"), f.shadow_color.r, f.shadow_color.g, f.shadow_color.b);
+  BlendEquation(GL_MIN);
+  DrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(casters_.size() / 7));
+  BlendEquation(GL_FUNC_ADD);
 }
 
 const Renderer::Atlas& Renderer::atlas(int pixel_size) {

@@ -54,13 +54,16 @@ class Renderer {
   void pack_instances(const DrawList& list);
   const Atlas& atlas(int pixel_size);
   void draw_labels(const DrawList& list);
+  void draw_shadows(const DrawList& list, const float* view_proj);
 
   gl::RenderTarget target_;
-  gl::Program mesh_program_, floor_program_, line_program_, text_program_;
+  gl::Program mesh_program_, floor_program_, line_program_, text_program_, shadow_program_;
   Mesh cylinder_, sphere_;
   GLuint instance_vbo_ = 0;
   std::size_t instance_capacity_ = 0;    // floats
   GLuint floor_vao_ = 0, floor_vbo_ = 0;
+  GLuint shadow_vao_ = 0, shadow_vbo_ = 0;
+  std::size_t shadow_capacity_ = 0;      // floats
   GLuint line_vao_ = 0, line_vbo_ = 0;
   std::size_t line_capacity_ = 0;        // floats
   GLuint text_vao_ = 0, text_vbo_ = 0;
@@ -68,7 +71,7 @@ class Renderer {
   // Scratch reused frame to frame (no allocation once warm).
   std::vector<float> instances_;         // cylinders, then spheres
   std::size_t cylinder_instances_ = 0, sphere_instances_ = 0;
-  std::vector<float> caster_a_, caster_b_;   // shadow casters for the floor shader
+  std::vector<float> casters_;           // shadow casters: a.xyz, radius, b.xyz
   std::vector<float> line_vertices_;
   std::vector<float> text_vertices_;
   std::map<int, Atlas> atlases_;
