@@ -21,7 +21,9 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "integrate/dop853.hpp"
 #include "integrate/poincare.hpp"
+#include "integrate/verner.hpp"
 #include "integrate/rosenbrock.hpp"
 #include "model/dynamics.hpp"
 
@@ -329,8 +331,9 @@ auto controlled_stepper(const IntegratorSpec& s) {
 }  // namespace
 
 std::vector<std::string> method_names() {
-  std::vector<std::string> names = {"rk4", "dopri5", "cash_karp54", "fehlberg78", "bulirsch_stoer", "rosenbrock4",
-                                    "adams_bashforth_moulton"};
+  std::vector<std::string> names = {"rk4",         "dopri5",   "cash_karp54", "fehlberg78",
+                                    "bulirsch_stoer", "rosenbrock4", "adams_bashforth_moulton",
+                                    "verner65",    "verner87", "verner98",    "dop853"};
   return names;
 }
 
@@ -403,6 +406,18 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
     loop.controlled(stepper, sys, x0, t0);
   } else if (m == "bulirsch_stoer") {
     odeint::bulirsch_stoer<State> stepper(spec.atol, spec.rtol, 1.0, 0.0);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "verner65") {
+    rk::Verner65 stepper(spec.atol, spec.rtol);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "verner87") {
+    rk::Verner87 stepper(spec.atol, spec.rtol);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "verner98") {
+    rk::Verner98 stepper(spec.atol, spec.rtol);
+    loop.controlled(stepper, sys, x0, t0);
+  } else if (m == "dop853") {
+    rk::Dop853 stepper(spec.atol, spec.rtol);
     loop.controlled(stepper, sys, x0, t0);
   } else if (m == "rosenbrock4") {
     StiffLoop hooks(loop);
