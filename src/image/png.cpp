@@ -2,12 +2,13 @@
 //
 // libpng reports errors by longjmp. Every function here that calls libpng after a setjmp keeps
 // only trivially destructible locals, so the jump skips no destructor; buffers are owned by the
-// caller and the jump is turned into a PngError that names the file.
+// caller and the jump is turned into a PngError that names the file. Separate calls share no
+// state, so threads may read and write different files at once.
 //
 // Writing is deterministic: no tIME, no text chunks, zlib level `compression`, one fixed row
 // filter, RGB when every alpha is 255, RGBA otherwise. Filter UP: on two 1920x1080 test frames
 // at level 1 it gave the smallest files (1-8% below SUB and adaptive) at SUB's speed and a third
-// of adaptive filtering's CPU time. The file goes to "<path>.tmp-<pid>", is flushed,
+// of adaptive filtering's CPU time. The file goes to "<path>.tmp-<pid>-<n>", is flushed,
 // closed and checked, and only then renamed over `path`; on any failure the temporary is removed.
 //
 // Reading expands palette, low-depth grey, tRNS and grey to RGBA8; 16-bit samples keep their high
@@ -18,6 +19,7 @@
 #include "image/png.hpp"
 
 #include <cerrno>
+#include <atomic>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -99,6 +101,10 @@ bool open_and_read_header(Reader& r, const std::filesystem::path& path) {
   }
   unsigned char signature[8];
   std::size_t got = std::fread(signature, 1, sizeof signature, r.io.file);
+  if (got < sizeof signature && std::ferror(r.io.file)) {
+    std::snprintf(r.io.message, sizeof r.io.message, "cannot read: %s", std::strerror(errno));
+    return false;
+  }
   if (got < sizeof signature || png_sig_cmp(signature, 0, sizeof signature) != 0) {
     std::snprintf(r.io.message, sizeof r.io.message, "%s",
                   got == 0 ? "file is empty, not a PNG" : "not a PNG file (bad signature)");
@@ -299,8 +305,10 @@ void write_png(const std::filesystem::path& path, const Rgba8& image, const PngO
     rows[y] = const_cast<png_bytep>(source + from * w * channels);
   }
 
+  // pid and a counter: unique across processes and across threads writing the same path.
+  static std::atomic<unsigned> serial{0};
   std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid());
+  temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
   Writer wr;
   wr.io.file = std::fopen(temporary.c_str(), "wb");
   if (wr.io.file == nullptr) fail(std::string("cannot create file: ") + std::strerror(errno));

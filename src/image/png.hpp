@@ -29,7 +29,8 @@ class PngError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes `image` to `path` via `path` + ".tmp-<pid>" and a rename; throws PngError naming the file.
+// Writes `image` to `path` via `path` + ".tmp-<pid>-<n>" and a rename; throws PngError naming the
+// file. On failure the temporary is removed and an existing file at `path` is left as it was.
 void write_png(const std::filesystem::path& path, const Rgba8& image, const PngOptions& options = {});
 
 // Reads any PNG as RGBA8 (alpha 255 where the file has none); refuses images above max_pixels.

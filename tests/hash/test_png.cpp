@@ -232,6 +232,8 @@ TEST_CASE("read_png rejects missing, empty, non-PNG and truncated files with cle
   fs::path missing = dir.path / "missing.png";
   CHECK_THAT(error_of([&] { read_png(missing); }), Catch::Contains(missing.string()) &&
                                                        Catch::Contains("cannot open"));
+  CHECK_THAT(error_of([&] { read_png(dir.path); }), Catch::Contains("cannot read") &&
+                                                     Catch::Contains("Is a directory"));
   write_file(dir.path / "empty.png", "");
   CHECK_THAT(error_of([&] { read_png(dir.path / "empty.png"); }), Catch::Contains("empty"));
   write_file(dir.path / "text.png", "this is not a picture, just some text\n");
