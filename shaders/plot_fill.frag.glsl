@@ -1,6 +1,6 @@
 #version 450 core
 // A flat colour.
-uniform vec4 u_color;      // linear rgb, alpha
+uniform vec4 u_color;      // sRGB rgb, alpha (straight)
 
 out vec4 frag;
 

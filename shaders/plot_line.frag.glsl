@@ -1,26 +1,17 @@
 #version 450 core
 // Distance to the segment (round caps) -> coverage over a 1 px ramp; dashes cut by arc length.
-// On an sRGB target coverage is mapped so that linear-light blending gives the same result as
-// blending the coverage in sRGB (how FreeType and print expect edges to look).
 in vec2 v_local;
 flat in float v_length;
 flat in float v_dist;
 
 uniform float u_width;       // drawn width, px (>= 1; thinner lines fade through u_color.a)
-uniform float u_srgb_target; // 1: the target encodes sRGB and blends in linear light
-uniform vec4 u_color;        // linear rgb, alpha
+uniform vec4 u_color;        // sRGB rgb, alpha (straight)
 uniform vec4 u_clip;         // x0, y0, x1, y1 in px (y down)
 uniform vec2 u_viewport;
 uniform vec4 u_dash;         // on, off, on, off in px
 uniform float u_dash_total;  // 0: solid
 
 out vec4 frag;
-
-float coverage_alpha(float c) {
-  float x = 1.0 - c;
-  float lin = x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4);
-  return 1.0 - lin;
-}
 
 void main() {
   vec2 px = vec2(gl_FragCoord.x, u_viewport.y - gl_FragCoord.y);
@@ -34,5 +25,5 @@ void main() {
     if (!on) discard;
   }
   if (c <= 0.0) discard;
-  frag = vec4(u_color.rgb, u_color.a * (u_srgb_target > 0.5 ? coverage_alpha(c) : c));
+  frag = vec4(u_color.rgb, u_color.a * c);
 }

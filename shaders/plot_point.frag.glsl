@@ -1,19 +1,12 @@
 #version 450 core
-// A disc with a 1 px smooth edge (coverage mapped as in plot_line.frag).
+// A disc with a 1 px smooth edge.
 uniform float u_diameter;   // px (>= 1; smaller points fade through u_color.a)
 uniform float u_half;       // half the sprite size, px
-uniform float u_srgb_target; // 1: the target encodes sRGB and blends in linear light
-uniform vec4 u_color;       // linear rgb, alpha
+uniform vec4 u_color;       // sRGB rgb, alpha (straight)
 uniform vec4 u_clip;        // x0, y0, x1, y1 in px (y down)
 uniform vec2 u_viewport;
 
 out vec4 frag;
-
-float coverage_alpha(float c) {
-  float x = 1.0 - c;
-  float lin = x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4);
-  return 1.0 - lin;
-}
 
 void main() {
   vec2 px = vec2(gl_FragCoord.x, u_viewport.y - gl_FragCoord.y);
@@ -21,5 +14,5 @@ void main() {
   vec2 local = (gl_PointCoord - vec2(0.5)) * (2.0 * u_half);
   float c = clamp(0.5 * u_diameter + 0.5 - length(local), 0.0, 1.0);
   if (c <= 0.0) discard;
-  frag = vec4(u_color.rgb, u_color.a * (u_srgb_target > 0.5 ? coverage_alpha(c) : c));
+  frag = vec4(u_color.rgb, u_color.a * c);
 }

@@ -1,9 +1,8 @@
 // DrawList -> GL. Pixel coordinates (origin top-left, y down) go to clip space as
 // x_ndc = 2 x / W - 1, y_ndc = 1 - 2 y / H; the read-back (bottom row first) is flipped so the
 // image is top row first and pixel (i, j) of the image is the DrawList's [i, i+1) x [j, j+1).
-// Colours are sRGB in the Figure. When the render target is sRGB-encoded and blends in linear
-// light (render/gl_util.hpp; probed once), they are converted to linear light here and edge
-// coverage is remapped in the shaders, so edges and text look the same either way.
+// Colours are sRGB values and are blended as such (as FreeType coverage and print expect; the
+// same as Agg/matplotlib), in an RGBA8 framebuffer of this file's own.
 #include "plot/gl_plot.hpp"
 
 #include <chrono>
@@ -19,12 +18,70 @@
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/gl_util.hpp"
+#include <span>
+#include <string>
 
 namespace cardan::plot {
 
 namespace {
 
-float to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+// The figure's framebuffer: one single-sample RGBA8 colour buffer, no depth. (gl::RenderTarget
+// is multisampled with depth and a resolve buffer; on llvmpipe allocating those at 3000x2000
+// costs 0.8 s of CPU, against 0.09 s for this, and every edge here is antialiased in its shader.)
+class PlotTarget {
+ public:
+  PlotTarget(int width, int height) : width_(width), height_(height) {
+    GLint max_size = 0, dims[2] = {0, 0};
+    gl::GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    gl::GetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+    if (width > max_size || height > max_size || width > dims[0] || height > dims[1])
+      throw gl::GlError("figure size " + std::to_string(width) + "x" + std::to_string(height) +
+                        " is outside what this OpenGL can render (at most " + std::to_string(std::min(max_size, dims[0])) +
+                        " pixels per side)");
+    gl::GenRenderbuffers(1, &color_);
+    gl::BindRenderbuffer(GL_RENDERBUFFER, color_);
+    gl::RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl::BindRenderbuffer(GL_RENDERBUFFER, 0);
+    gl::GenFramebuffers(1, &fbo_);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
+    GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release();
+      throw gl::GlError("figure framebuffer is incomplete (status " + std::to_string(status) + ")");
+    }
+    gl::check_error("allocating the figure framebuffer");
+  }
+  ~PlotTarget() { release(); }
+  PlotTarget(const PlotTarget&) = delete;
+  PlotTarget& operator=(const PlotTarget&) = delete;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  void bind() const {
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::Viewport(0, 0, width_, height_);
+    gl::Disable(GL_FRAMEBUFFER_SRGB);
+  }
+  // RGBA8, bottom row first.
+  void read(std::span<std::uint8_t> out) const {
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl::ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.data());
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  }
+
+ private:
+  void release() {
+    if (fbo_) gl::DeleteFramebuffers(1, &fbo_);
+    if (color_) gl::DeleteRenderbuffers(1, &color_);
+    fbo_ = color_ = 0;
+  }
+  int width_, height_;
+  GLuint fbo_ = 0, color_ = 0;
+};
 
 // RAII vertex array + instance buffer, reused across draws.
 struct InstanceBuffer {
@@ -79,10 +136,8 @@ struct GlPlotter::Impl {
   GLuint empty_vao = 0;
   std::map<const GlyphAtlas*, AtlasTexture> textures;
   std::vector<float> scratch;
-  std::unique_ptr<gl::RenderTarget> target;   // kept while figures keep their size
+  std::unique_ptr<PlotTarget> target;   // kept while figures keep their size
   float viewport[2] = {0, 0};
-
-  bool srgb_target = probe_srgb();
 
   Impl() {
     gl::GenVertexArrays(1, &empty_vao);
@@ -104,26 +159,10 @@ struct GlPlotter::Impl {
     gl::DeleteVertexArrays(1, &empty_vao);
   }
 
-  void set_color(const gl::Program& p, const Color& c) const {
-    if (srgb_target)
-      gl::Uniform4f(p.uniform("u_color"), to_linear(c.r), to_linear(c.g), to_linear(c.b), c.a);
-    else
-      gl::Uniform4f(p.uniform("u_color"), c.r, c.g, c.b, c.a);
-    gl::Uniform1f(p.uniform("u_srgb_target"), srgb_target ? 1.0f : 0.0f);
+  static void set_color(const gl::Program& p, const Color& c) {
+    gl::Uniform4f(p.uniform("u_color"), c.r, c.g, c.b, c.a);
   }
 
-  // Whether render targets encode sRGB (and blend in linear light): clear a small one to linear
-  // 0.5 and see whether it reads back as 188 (sRGB) or 128.
-  static bool probe_srgb() {
-    gl::RenderTarget t(4, 4, 1);
-    t.bind();
-    gl::ClearColor(0.5f, 0.5f, 0.5f, 1.0f);
-    gl::Clear(GL_COLOR_BUFFER_BIT);
-    t.resolve();
-    std::vector<std::uint8_t> px(4 * 4 * 4);
-    t.read(px);
-    return px[0] > 160;
-  }
 
   void set_clip(const gl::Program& p, const std::optional<Rect>& clip) {
     Rect r = clip.value_or(Rect{-1e9f, -1e9f, 1e9f, 1e9f});
@@ -264,9 +303,9 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   lap("start");
   if (!m.target || m.target->width() != list.width || m.target->height() != list.height) {
     m.target.reset();
-    m.target = std::make_unique<gl::RenderTarget>(list.width, list.height, 1);
+    m.target = std::make_unique<PlotTarget>(list.width, list.height);
   }
-  gl::RenderTarget& target = *m.target;
+  PlotTarget& target = *m.target;
   lap("target");
   target.bind();
   m.viewport[0] = static_cast<float>(list.width);
@@ -277,10 +316,7 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   gl::Enable(GL_BLEND);
   gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   const Color& bg = list.background;
-  if (m.srgb_target)
-    gl::ClearColor(to_linear(bg.r), to_linear(bg.g), to_linear(bg.b), bg.a);
-  else
-    gl::ClearColor(bg.r, bg.g, bg.b, bg.a);
+  gl::ClearColor(bg.r, bg.g, bg.b, bg.a);
   gl::Clear(GL_COLOR_BUFFER_BIT);
   lap("clear");
   for (const DrawCmd& c : list.commands) {
@@ -292,8 +328,6 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   }
   lap("rest");
   gl::check_error("drawing the figure");
-  target.resolve();
-  lap("resolve");
   image::Rgba8 out;
   out.width = list.width;
   out.height = list.height;
