@@ -8,8 +8,31 @@
 // butterflies with factor 2 first), then combine mirrored outputs with twiddles cos(pi (k+1) / 2N).
 // Only powers of two are needed here (phash sizes 32 and 64), so only radix 4 and 2 are ported.
 //
-// Ported from pocketfft (C++ header-only version, BSD-3-Clause, (C) 2010-2019 Max-Planck-Society,
-// author Martin Reinecke), as vendored by SciPy 1.10.
+// The twiddle tables, radb2 / radb4 and the DCT pre- and post-processing are ported from pocketfft
+// (pocketfft_hdronly.hpp, as vendored by SciPy) and checked bit for bit against the installed
+// SciPy 1.10.1 (tests/hash/python: 11,000+ random and fixture images, plus raw DCT rows).
+// pocketfft's licence:
+//   Copyright (C) 2010-2019 Max-Planck-Society, Copyright (C) 2019 Peter Bell.
+//   Authors: Martin Reinecke, Peter Bell. All rights reserved.
+//   Redistribution and use in source and binary forms, with or without modification, are
+//   permitted provided that the following conditions are met:
+//   * Redistributions of source code must retain the above copyright notice, this list of
+//     conditions and the following disclaimer.
+//   * Redistributions in binary form must reproduce the above copyright notice, this list of
+//     conditions and the following disclaimer in the documentation and/or other materials
+//     provided with the distribution.
+//   * Neither the name of the copyright holder nor the names of its contributors may be used to
+//     endorse or promote products derived from this software without specific prior written
+//     permission.
+//   THIS SOFTWARE IS PROVIDED BY THE COPYRIGHT HOLDERS AND CONTRIBUTORS "AS IS" AND ANY EXPRESS OR
+//   IMPLIED WARRANTIES, INCLUDING, BUT NOT LIMITED TO, THE IMPLIED WARRANTIES OF MERCHANTABILITY
+//   AND FITNESS FOR A PARTICULAR PURPOSE ARE DISCLAIMED. IN NO EVENT SHALL THE COPYRIGHT HOLDER OR
+//   CONTRIBUTORS BE LIABLE FOR ANY DIRECT, INDIRECT, INCIDENTAL, SPECIAL, EXEMPLARY, OR
+//   CONSEQUENTIAL DAMAGES (INCLUDING, BUT NOT LIMITED TO, PROCUREMENT OF SUBSTITUTE GOODS OR
+//   SERVICES; LOSS OF USE, DATA, OR PROFITS; OR BUSINESS INTERRUPTION) HOWEVER CAUSED AND ON ANY
+//   THEORY OF LIABILITY, WHETHER IN CONTRACT, STRICT LIABILITY, OR TORT (INCLUDING NEGLIGENCE OR
+//   OTHERWISE) ARISING IN ANY WAY OUT OF THE USE OF THIS SOFTWARE, EVEN IF ADVISED OF THE
+//   POSSIBILITY OF SUCH DAMAGE.
 #include "hash/dct.hpp"
 
 #include <cmath>

@@ -10,7 +10,10 @@
 //   then fixed point: k = round-half-away(w * 2^22); out = clip8((2^21 + sum in * k) >> 22).
 // lanczos(t) = sinc(t) sinc(t / 3) on [-3, 3), sinc(t) = sin(pi t) / (pi t).
 // Only rows that the vertical pass reads are resampled horizontally (as Pillow does); this
-// changes no value.
+// changes no value. Checked against Pillow's published resample test data and, bit for bit,
+// against the installed Pillow 9.4 (tests/hash). Pillow is under the HPND licence:
+// Copyright (c) 1997-2011 Secret Labs AB, (c) 1995-2011 Fredrik Lundh, (c) 2010-2023 Jeffrey A.
+// Clark (Alex) and contributors.
 #include "hash/pillow.hpp"
 
 #include <algorithm>
