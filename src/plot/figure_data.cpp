@@ -62,18 +62,21 @@ FigureData compute_figure_data(const SceneSpec& scene, const FigureNeeds& needs,
   if (needs.strobe) d.run.strobe = strobe_columns(poincare_points(scene), links);
   if (needs.sweep) {
     if (!scene.sweep) throw std::invalid_argument(scene.file.string() + ": the figure needs a [sweep]");
+    const auto& values = scene.sweep->values;
+    for (double v : values) d.sweep.push_back({v, {}});
     if (needs.sweep_strobe) {
       for (SweepResult& r : run_sweep(scene, threads)) {
         if (!r.error.empty())
           throw std::runtime_error(scene.sweep->key + " = " + format_number(r.value) + ": " + r.error);
-        d.sweep.push_back({r.value, RunData{{}, strobe_columns(r.points, links)}});
+        d.sweep.at(r.index).run.strobe = strobe_columns(r.points, links);
       }
-    } else {
-      for (std::size_t i = 0; i < scene.sweep->values.size(); ++i) {
+    }
+    if (needs.sweep_trajectory) {
+      for (std::size_t i = 0; i < values.size(); ++i) {
         try {
-          d.sweep.push_back({scene.sweep->values[i], RunData{trajectory(sweep_point(scene, i)), {}}});
+          d.sweep[i].run.trajectory = trajectory(sweep_point(scene, i));
         } catch (const std::exception& e) {
-          throw std::runtime_error(scene.sweep->key + " = " + format_number(scene.sweep->values[i]) + ": " + e.what());
+          throw std::runtime_error(scene.sweep->key + " = " + format_number(values[i]) + ": " + e.what());
         }
       }
     }
@@ -95,9 +98,7 @@ std::vector<std::filesystem::path> render_figure_outputs(const SceneSpec& scene,
     all.strobe |= n.strobe;
     all.sweep |= n.sweep;
     all.sweep_strobe |= n.sweep_strobe;
-    if (n.sweep && !n.sweep_strobe && all.sweep_strobe)
-      throw std::invalid_argument(scene.file.string() + ": sheets of phase plots and of Poincare maps in one scene are not supported; "
-                                  "render them with --only");
+    all.sweep_trajectory |= n.sweep_trajectory;
     chosen.push_back(&o);
   }
   if (chosen.empty()) return {};

@@ -18,7 +18,7 @@ namespace cardan::plot {
 
 // Computes what `needs` asks for: the trajectory at simulation.sample_dt to simulation.t_end,
 // the strobe/section points of [poincare], and each [sweep] value's points (run_sweep on
-// `threads` threads) or trajectory. Method results (workprecision) are not computed here: the
+// `threads` threads) and/or trajectory. Method results (workprecision) are not computed here: the
 // bench fills FigureData::methods. Throws the integrator's errors, naming the sweep value.
 FigureData compute_figure_data(const SceneSpec& scene, const FigureNeeds& needs, int threads);
 

@@ -164,7 +164,6 @@ PanelPlan read_panel(TableReader& r, const std::string& kind, const ColumnChoice
   p.y_max = r.optional_number("y_max");
   if (p.x_min && p.x_max && !(*p.x_min < *p.x_max)) r.fail(kind == "timeseries" ? "t_max" : "x_max", "must be above the minimum");
   if (p.y_min && p.y_max && !(*p.y_min < *p.y_max)) r.fail("y_max", "must be above y_min");
-  if (auto t = r.optional_string("panel_title")) p.title = *t;
   return p;
 }
 
@@ -441,6 +440,7 @@ FigureNeeds figure_needs(const SceneSpec& scene, const OutputSpec& output) {
   if (plan.kind == "sheet") {
     n.sweep = true;
     n.sweep_strobe = plan.panels[0].kind == "poincare";
+    n.sweep_trajectory = !n.sweep_strobe;
   } else if (plan.kind == "orbit") {
     n.sweep = true;
     n.sweep_strobe = true;

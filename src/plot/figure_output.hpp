@@ -87,7 +87,8 @@ struct FigureNeeds {
   bool trajectory = false;   // RunData::trajectory of the run
   bool strobe = false;       // RunData::strobe of the run (needs [poincare])
   bool sweep = false;        // FigureData::sweep (needs [sweep])
-  bool sweep_strobe = false; // strobe points of each sweep run (else their trajectories)
+  bool sweep_strobe = false; // strobe points of each sweep run
+  bool sweep_trajectory = false; // trajectory of each sweep run
   bool methods = false;      // FigureData::methods
 };
 

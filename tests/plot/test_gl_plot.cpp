@@ -167,3 +167,36 @@ TEST_CASE("a y-axis label is drawn rotated, reading upwards", "[plot][gl]") {
   CHECK(ymax - ymin > 4 * (xmax - xmin));
   CHECK(std::fabs((ymin + ymax) / 2.0 - (g.plot.y0 + g.plot.y1) / 2) < 3);
 }
+
+TEST_CASE("dashed lines have gaps of the pattern's length", "[plot][gl]") {
+  Figure f = bare_figure(500, 300);
+  Series s;
+  s.x = {0, 10};
+  s.y = {5, 5};
+  s.width = 2 * 72.0 / 100;               // 2 px
+  s.dash = {10 * 72.0 / 100, 5 * 72.0 / 100};   // 10 px on, 5 px off
+  f.panels[0].series.push_back(s);
+  FontCache fonts;
+  FigureLayout l;
+  image::Rgba8 im = render_figure(f, l, fonts, &context());
+  const PanelGeometry& g = l.panels[0];
+  int y = static_cast<int>(std::floor(g.py(5)));
+  int on = 0, off = 0;
+  for (int x = static_cast<int>(g.plot.x0) + 2; x < static_cast<int>(g.plot.x1) - 2; ++x) (dark(im, x, y) > 128 ? on : off)++;
+  CHECK(static_cast<double>(on) / (on + off) == Approx(10.0 / 15.0).margin(0.05));
+}
+
+TEST_CASE("the same figure gives the same bytes", "[plot][gl]") {
+  Figure f = bare_figure(400, 300);
+  Series s;
+  s.kind = SeriesKind::scatter;
+  for (int k = 0; k < 5000; ++k) {
+    s.x.push_back(5 + 4 * std::sin(k * 0.37));
+    s.y.push_back(5 + 4 * std::cos(k * 0.51));
+  }
+  f.panels[0].series.push_back(s);
+  f.panels[0].corner_label = "k = 35.005";
+  image::Rgba8 a = render_figure(f, &context());
+  image::Rgba8 b = render_figure(f, &context());
+  CHECK(a.pixels == b.pixels);
+}
