@@ -44,6 +44,7 @@ namespace cardan::gl {
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                   \
   X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)               \
   X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                             \
+  X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)                           \
   X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                           \
   X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                     \
   X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                           \

@@ -127,14 +127,30 @@ RenderTarget::RenderTarget(int width, int height, int samples) : width_(width), 
 
 RenderTarget::~RenderTarget() {
   const GLuint fbos[] = {msaa_fbo_, resolve_fbo_};
-  const GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_};
+  const GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_, saved_color_};
   DeleteFramebuffers(2, fbos);
-  DeleteRenderbuffers(3, rbs);
+  DeleteRenderbuffers(saved_color_ ? 4 : 3, rbs);
 }
 
 void RenderTarget::bind() const {
   BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
   Viewport(0, 0, width_, height_);
+}
+
+void RenderTarget::save_color() {
+  if (saved_color_ == 0) {
+    GenRenderbuffers(1, &saved_color_);
+    BindRenderbuffer(GL_RENDERBUFFER, saved_color_);
+    RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, width_, height_);
+    BindRenderbuffer(GL_RENDERBUFFER, 0);
+    check_error("allocating the saved colour buffer");
+  }
+  CopyImageSubData(msaa_color_, GL_RENDERBUFFER, 0, 0, 0, 0, saved_color_, GL_RENDERBUFFER, 0, 0, 0, 0, width_, height_, 1);
+}
+
+void RenderTarget::restore_color() const {
+  if (saved_color_ == 0) throw GlError("RenderTarget::restore_color before save_color");
+  CopyImageSubData(saved_color_, GL_RENDERBUFFER, 0, 0, 0, 0, msaa_color_, GL_RENDERBUFFER, 0, 0, 0, 0, width_, height_, 1);
 }
 
 void RenderTarget::resolve() const {

@@ -45,6 +45,10 @@ class RenderTarget {
   int samples() const { return samples_; }
   // Binds the multisampled framebuffer for drawing and sets the viewport.
   void bind() const;
+  // Copies the multisampled colour (every sample) into a spare buffer, and back: a frame's
+  // static part (background, floor) is drawn once and restored by a memory copy afterwards.
+  void save_color();
+  void restore_color() const;
   // Resolves the samples into the single-sample framebuffer.
   void resolve() const;
   // Reads the resolved image as RGBA8, bottom row first; out.size() must be width*height*4.
@@ -54,6 +58,7 @@ class RenderTarget {
   int width_, height_, samples_;
   GLuint msaa_fbo_ = 0, resolve_fbo_ = 0;
   GLuint msaa_color_ = 0, msaa_depth_ = 0, resolve_color_ = 0;
+  GLuint saved_color_ = 0;   // allocated by the first save_color()
 };
 
 }  // namespace cardan::gl

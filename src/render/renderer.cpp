@@ -1,5 +1,6 @@
 // Drawing a DrawList with GL 4.5 core. Order per frame:
-//   clear -> floor (grid, alpha-faded edge, no depth write) -> soft contact shadows (one
+//   clear -> floor (grid, alpha-faded edge, no depth write; both saved and restored while the
+//   camera and floor stay the same) -> soft contact shadows (one
 //   instanced quad per caster, blended with GL_MIN) -> opaque meshes (instanced unit cylinder
 //   and unit sphere, back faces culled) -> trails (alpha, depth-tested, no depth write) ->
 //   points -> labels (screen space).
@@ -11,6 +12,7 @@
 #include "render/renderer.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -252,14 +254,31 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
   using namespace gl;
   const float scale_px = static_cast<float>(height()) / 720.0f;
   target_.bind();
-  const Color bg = encode_srgb(list.background);
-  ClearColor(bg.r, bg.g, bg.b, 1.0f);
-  ClearDepth(1.0);
-  Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
   float vp[16];
   to_floats(camera.view_proj(), vp);
   pack_instances(list);
+
+  // The background and floor depend only on the camera and the floor: drawn once, then
+  // restored by copying the saved samples (on llvmpipe the 4x floor costs ~8 ms a 720p frame,
+  // the copy ~1 ms). The copy holds exactly the bytes drawing would give.
+  const Floor& f = list.floor;
+  const float static_key[] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], vp[6], vp[7], vp[8], vp[9], vp[10], vp[11], vp[12],
+                       vp[13], vp[14], vp[15], list.background.r, list.background.g, list.background.b,
+                       static_cast<float>(f.enabled), static_cast<float>(f.z), static_cast<float>(f.center.x()),
+                       static_cast<float>(f.center.y()), static_cast<float>(f.half_size), static_cast<float>(f.spacing),
+                       f.color.r, f.color.g, f.color.b, f.line_color.r, f.line_color.g, f.line_color.b};
+  // Without a floor a clear is cheaper than the copy.
+  const bool cached = f.enabled && static_key_.size() == std::size(static_key) &&
+                      std::equal(std::begin(static_key), std::end(static_key), static_key_.begin());
+  ClearDepth(1.0);
+  if (cached) {
+    target_.restore_color();
+    Clear(GL_DEPTH_BUFFER_BIT);
+  } else {
+    const Color bg = encode_srgb(list.background);
+    ClearColor(bg.r, bg.g, bg.b, 1.0f);
+    Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
 
   // Floor.
   Enable(GL_BLEND);
@@ -268,8 +287,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
   Disable(GL_CULL_FACE);
   DepthMask(GL_FALSE);
   Disable(GL_DEPTH_TEST);
-  const Floor& f = list.floor;
-  if (f.enabled) {
+  if (f.enabled && !cached) {
     floor_program_.use();
     UniformMatrix4fv(floor_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
     Uniform2f(floor_program_.uniform("u_center"), static_cast<float>(f.center.x()), static_cast<float>(f.center.y()));
@@ -280,8 +298,12 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
     Uniform3f(floor_program_.uniform("u_line_color"), f.line_color.r, f.line_color.g, f.line_color.b);
     BindVertexArray(floor_vao_);
     DrawArrays(GL_TRIANGLES, 0, 6);
-    if (f.shadows) draw_shadows(list, vp);
   }
+  if (f.enabled && !cached) {
+    target_.save_color();
+    static_key_.assign(std::begin(static_key), std::end(static_key));
+  }
+  if (f.enabled && f.shadows) draw_shadows(list, vp);
 
   mesh_program_.use();
   UniformMatrix4fv(mesh_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);

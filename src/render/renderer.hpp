@@ -71,6 +71,7 @@ class Renderer {
   // Scratch reused frame to frame (no allocation once warm).
   std::vector<float> instances_;         // cylinders, then spheres
   std::size_t cylinder_instances_ = 0, sphere_instances_ = 0;
+  std::vector<float> static_key_;        // camera and floor of the saved background
   std::vector<float> casters_;           // shadow casters: a.xyz, radius, b.xyz
   std::vector<float> line_vertices_;
   std::vector<float> text_vertices_;

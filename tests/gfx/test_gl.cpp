@@ -133,3 +133,41 @@ TEST_CASE("a link's projected centre is link-coloured, the background elsewhere"
     CHECK(stray == 0);
   }
 }
+
+TEST_CASE("the saved floor gives the bytes a fresh drawing gives", "[gl]") {
+  gl::Context ctx;
+  ModelSpec s;
+  s.kinematics = Kinematics::hooke;
+  s.omega = 2;
+  s.links = {LinkSpec{}, LinkSpec{}};
+  const Model m = Model::compile(s);
+  Style style;
+  style.labels = false;
+  resolve_style(m, style);
+  const Bounds box = reach_bounds(style);
+  const Camera cam = frame_camera(CameraSpec{}, box, 4.0 / 3.0);
+  const Floor floor = floor_under(box, style.reach);
+  std::vector<LinkPose> a, b;
+  const double qa[4] = {0.4, -0.2, 0.3, 0.6}, qb[4] = {-0.5, 0.1, 0.9, -0.3};
+  link_poses(m, qa, 0.1, a);
+  link_poses(m, qb, 0.7, b);
+  DrawList da, db;
+  build_draw_list(m, a, 0.1, style, floor, nullptr, da);
+  build_draw_list(m, b, 0.7, style, floor, nullptr, db);
+  auto frame = [](Renderer& r, const DrawList& d, const Camera& c) {
+    std::vector<std::uint8_t> px(std::size_t(r.width()) * r.height() * 4);
+    r.draw(d, c);
+    r.read(px);
+    return px;
+  };
+  Renderer warm(320, 240, 4), fresh(320, 240, 4);
+  frame(warm, da, cam);                          // draws and saves the floor
+  const auto restored = frame(warm, db, cam);    // restores it
+  const auto drawn = frame(fresh, db, cam);      // draws it
+  CHECK(restored == drawn);
+  // A camera change is noticed: the floor is drawn anew, not restored from the old view.
+  Camera moved = cam;
+  moved.eye += Eigen::Vector3d(0.3, 0.0, 0.2);
+  Renderer fresh2(320, 240, 4);
+  CHECK(frame(warm, db, moved) == frame(fresh2, db, moved));
+}
