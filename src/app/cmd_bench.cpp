@@ -152,11 +152,11 @@ std::vector<std::vector<double>> trajectory(const Model& model, const Integrator
   return out;
 }
 
-// Drift of the invariant from an untimed run sampled 16 times finer: max |h - h0| where h is
+// Drift of the invariant from an untimed run sampled 16 times finer (and at least every 2 ms): max |h - h0| where h is
 // conserved, else the power-balance residual max |h - h0 + int (dL/dt + sum c q'^2) dt| (Simpson).
 double invariant_drift(const Model& model, const IntegratorSpec& s, const std::vector<double>& x0, double t_end,
                        double sample_dt) {
-  const double dt = sample_dt / 16;
+  const double dt = std::min(sample_dt / 16, 0.002);
   const auto times = sample_times(t_end, dt);
   const int d = model.dofs();
   std::vector<double> h, p;

@@ -337,6 +337,15 @@ std::vector<std::string> method_names() {
   return names;
 }
 
+std::string resolve_method(const Model& model, const std::string& method) {
+  if (method != "auto") return method;
+  for (const Link& l : model.link) {
+    const double J = l.inertia.x() + l.mass * l.com * l.com;
+    if (J > 0 && std::sqrt(l.stiffness / J) > 300.0) return "rosenbrock4";
+  }
+  return "verner87";
+}
+
 std::vector<double> sample_times(double t_end, double dt) {
   if (!(dt > 0) || !(t_end >= 0)) throw std::invalid_argument("sample times need sample_dt > 0 and t_end >= 0");
   const auto n = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-9));
@@ -376,7 +385,7 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
   Loop loop(model, spec, count, time, observe);
   loop.check_state(x0, t0);
   const System sys{&loop.dyn_};
-  const std::string& m = spec.method;
+  const std::string m = resolve_method(model, spec.method);
 
   if (m == "rk4") {
     odeint::runge_kutta4<State> rk4;
@@ -435,7 +444,7 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
                            double t_end, int column, double value, int direction, std::int64_t max_points,
                            const PointObserver& observe) {
-  if (spec.method != "dopri5") {
+  if (spec.method != "dopri5" && spec.method != "auto") {
     throw std::invalid_argument("poincare: section maps are located on a dense-output interpolant; use "
                                 "integrator.method = \"dopri5\" (got \"" + spec.method + "\")");
   }

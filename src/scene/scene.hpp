@@ -21,9 +21,9 @@
 namespace cardan {
 
 // Integrator names a scene may give in integrator.method (the integrate stage implements them).
-inline constexpr std::array<std::string_view, 11> integrator_methods{
-    "rk4",         "dopri5",       "cash_karp54", "fehlberg78", "bulirsch_stoer", "rosenbrock4",
-    "adams_bashforth_moulton",     "verner65",    "verner87",   "verner98",       "dop853"};
+inline constexpr std::array<std::string_view, 12> integrator_methods{
+    "auto",        "rk4",          "dopri5",      "cash_karp54", "fehlberg78", "bulirsch_stoer",
+    "rosenbrock4", "adams_bashforth_moulton",     "verner65",    "verner87",   "verner98", "dop853"};
 
 // Top-level tables read by later stages from SceneSpec::source; the loader only lets them through.
 inline constexpr std::array<std::string_view, 4> stage_tables{"camera", "render", "figure", "hashes"};

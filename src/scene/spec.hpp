@@ -44,7 +44,7 @@ struct InitialSpec {                            // one entry per link
 };
 
 struct IntegratorSpec {
-  std::string method = "dopri5";
+  std::string method = "auto";                  // "auto": verner87, or rosenbrock4 for stiff joints
   double rtol = 1e-10;
   double atol = 1e-10;
   double dt = 1e-3;                             // s: fixed step (rk4), first trial step otherwise
