@@ -3,11 +3,13 @@
 #include "plot/figure_data.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "integrate/integrate.hpp"
 #include "integrate/poincare.hpp"
 #include "model/model.hpp"
+#include "plot/gl_plot.hpp"
 #include "render/gl_context.hpp"
 #include "scene/scene.hpp"
 #include "scene/table_reader.hpp"
@@ -105,12 +107,14 @@ std::vector<std::filesystem::path> render_figure_outputs(const SceneSpec& scene,
   FigureData data = compute_figure_data(scene, all, threads);
   std::optional<gl::Context> own;
   if (!context) context = &own.emplace();
+  context->make_current();
+  GlPlotter plotter;
   std::vector<std::filesystem::path> written;
   std::filesystem::path dir = out_root / scene.name;
   std::filesystem::create_directories(dir);
   for (const OutputSpec* o : chosen) {
     std::filesystem::path png = dir / (o->name + ".png");
-    render_figure_output(scene, *o, data, png, context);
+    render_figure_output(scene, *o, data, png, plotter);
     written.push_back(png);
   }
   return written;

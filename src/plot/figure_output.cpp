@@ -556,4 +556,15 @@ void render_figure_output(const SceneSpec& scene, const OutputSpec& output, cons
   image::write_png(png, im, o);
 }
 
+void render_figure_output(const SceneSpec& scene, const OutputSpec& output, const FigureData& data,
+                          const std::filesystem::path& png, GlPlotter& plotter) {
+  Figure f = build_figure(scene, output, data);
+  FontCache fonts;
+  FigureLayout layout = layout_figure(f, fonts);
+  image::Rgba8 im = plotter.draw(layout.draw);
+  image::PngOptions o;
+  o.dpi = f.dpi;
+  image::write_png(png, im, o);
+}
+
 }  // namespace cardan::plot

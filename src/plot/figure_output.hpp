@@ -105,6 +105,12 @@ Figure build_figure(const SceneSpec& scene, const OutputSpec& output, const Figu
 void render_figure_output(const SceneSpec& scene, const OutputSpec& output, const FigureData& data,
                           const std::filesystem::path& png, gl::Context* context = nullptr);
 
+class GlPlotter;
+
+// The same with a plotter kept across outputs (its shaders are compiled once; its context must be current).
+void render_figure_output(const SceneSpec& scene, const OutputSpec& output, const FigureData& data,
+                          const std::filesystem::path& png, GlPlotter& plotter);
+
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 
