@@ -17,7 +17,7 @@ namespace cardan::hash {
 namespace {
 
 void check_size(int hash_size) {
-  if (hash_size < 2) throw std::invalid_argument("Hash size must be greater than or equal to 2");
+  if (hash_size < 2) throw std::invalid_argument("hash_size must be at least 2");
 }
 
 int hex_value(char c) {
