@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,12 @@ double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+// The 1-minute load average (other work on the machine slows a benchmark down), or -1.
+double load_average() {
+  double l[1] = {-1};
+  return getloadavg(l, 1) == 1 ? l[0] : -1;
 }
 
 void run_render(const RenderCommand& o) {
@@ -76,10 +83,11 @@ void run_render(const RenderCommand& o) {
           "bench %s/%s: %dx%d, %dx MSAA, %lld frames in %.3f s = %.1f fps end to end (simulate, render, PNG written)\n"
           "  GL thread per frame: simulate %.2f ms, draw+finish %.2f ms, read-back %.2f ms, wait for a free buffer %.2f ms\n"
           "  PNG encode+write: %.2f ms per frame on one thread (%d encode threads)\n"
+          "  CPU (all threads) %.2f ms per frame; load average at the end %.2f\n"
           "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
           spec.name.c_str(), plan.spec.name.c_str(), plan.spec.width, plan.spec.height, plan.spec.samples,
           static_cast<long long>(s.frames), s.seconds, fps, 1e3 * s.simulate / n, 1e3 * s.draw / n,
-          1e3 * s.readback / n, 1e3 * s.wait / n, 1e3 * s.encode / n, options.threads,
+          1e3 * s.readback / n, 1e3 * s.wait / n, 1e3 * s.encode / n, options.threads, 1e3 * s.cpu / n, load_average(),
           static_cast<double>(s.bytes) / n / 1024.0, peak_rss_mib(), s.renderer.c_str());
     }
   }

@@ -21,6 +21,7 @@
 #include <system_error>
 #include <thread>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "image/png.hpp"
@@ -34,6 +35,14 @@ namespace cardan::render {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the process so far (all threads), s.
+double process_cpu() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 // MemAvailable from /proc/meminfo in bytes (0 when unknown).
 std::uint64_t available_memory() {
@@ -276,6 +285,7 @@ AnimationStats render_animation(const AnimationPlan& plan, const RenderOptions& 
   const Model& model = plan.model;
   AnimationStats stats;
   const auto t_begin = Clock::now();
+  const double cpu_begin = process_cpu();
   std::filesystem::create_directories(plan.dir);
 
   gl::Context context;
@@ -329,6 +339,7 @@ AnimationStats render_animation(const AnimationPlan& plan, const RenderOptions& 
   stats.encode = pool.encode_seconds();
   stats.bytes = pool.bytes();
   stats.seconds = seconds_since(t_begin);
+  stats.cpu = process_cpu() - cpu_begin;
   return stats;
 }
 

@@ -82,6 +82,7 @@ struct AnimationStats {
   double readback = 0;              // s in glReadPixels
   double encode = 0;                // s of PNG encoding and writing, summed over the workers
   double wait = 0;                  // s the renderer waited for a free frame buffer
+  double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
   std::uint64_t bytes = 0;          // PNG bytes written
   std::string renderer;             // GL_RENDERER
 };
