@@ -9,6 +9,7 @@
 #include <iterator>
 #include <numbers>
 #include <string>
+#include <tuple>
 
 #include "image/png.hpp"
 #include "render/animation.hpp"
@@ -86,39 +87,38 @@ bool is_background(const image::Rgba8& img, Eigen::Vector2d p) {
 }  // namespace
 
 TEST_CASE("animation: frame i shows the state at t_start + i / fps", "[gl]") {
-  const SceneSpec scene = parse_scene(swing_scene(R"(
-[[output]]
-name = "swing"
+  const std::string keys = R"(
 kind = "animation"
 width = 320
 height = 240
-fps = 4
-t_start = 0.0
-t_end = 1.0
 floor = false
 labels = false
 triads = false
 trail = 0
-)"),
+)";
+  const SceneSpec scene = parse_scene(swing_scene("[[output]]\nname = \"quarters\"\nfps = 4\nt_end = 1.0\n" + keys +
+                                                  "[[output]]\nname = \"late\"\nfps = 2\nt_start = 0.5\nt_end = 1.6\n" + keys),
                                       "swing.toml");
   const fs::path root = fresh_dir("exact_times");
-  const AnimationPlan plan = plan_animation(scene, scene.outputs[0], root);
-  REQUIRE(plan.times.size() == 5);
-  const AnimationStats stats = render_animation(plan, RenderOptions{2, false});
-  CHECK(stats.frames == 5);
-  for (int i = 0; i < 5; ++i) {
-    const double t = 0.25 * i;
-    const double theta = kA * std::cos(2 * std::numbers::pi * t);
-    // P_2 = -L (cos phi sin theta, -sin phi, cos phi cos theta) with phi = 0 (MODEL.md).
-    const Eigen::Vector3d tip(-std::sin(theta), 0, -std::cos(theta));
-    const Eigen::Vector3d mirrored(std::sin(theta), 0, -std::cos(theta));
-    const image::Rgba8 img = image::read_png(plan.dir / frame_name(i));
-    Eigen::Vector2d p, q;
-    REQUIRE(plan.camera.project(tip, img.width, img.height, p));
-    REQUIRE(plan.camera.project(mirrored, img.width, img.height, q));
-    INFO("frame " << i << " t = " << t << " tip at " << p.transpose());
-    CHECK(is_link(img, p));
-    if (std::abs(theta) > 0.1) CHECK(is_background(img, q));   // not the state at another time
+  for (const auto& [index, t_start, fps, frames] : {std::tuple{0, 0.0, 4.0, 5}, std::tuple{1, 0.5, 2.0, 3}}) {
+    const AnimationPlan plan = plan_animation(scene, scene.outputs[index], root);
+    REQUIRE(plan.times.size() == static_cast<std::size_t>(frames));
+    const AnimationStats stats = render_animation(plan, RenderOptions{2, false});
+    CHECK(stats.frames == frames);
+    for (int i = 0; i < frames; ++i) {
+      const double t = t_start + i / fps;
+      const double theta = kA * std::cos(2 * std::numbers::pi * t);
+      // P_2 = -L (cos phi sin theta, -sin phi, cos phi cos theta) with phi = 0 (MODEL.md).
+      const Eigen::Vector3d tip(-std::sin(theta), 0, -std::cos(theta));
+      const Eigen::Vector3d mirrored(std::sin(theta), 0, -std::cos(theta));
+      const image::Rgba8 img = image::read_png(plan.dir / frame_name(i));
+      Eigen::Vector2d p, q;
+      REQUIRE(plan.camera.project(tip, img.width, img.height, p));
+      REQUIRE(plan.camera.project(mirrored, img.width, img.height, q));
+      INFO(scene.outputs[index].name << " frame " << i << " t = " << t << " tip at " << p.transpose());
+      CHECK(is_link(img, p));
+      if (std::abs(theta) > 0.1) CHECK(is_background(img, q));   // not the state at another time
+    }
   }
 }
 
