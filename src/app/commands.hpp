@@ -7,7 +7,10 @@ namespace cardan::app {
 
 void add_simulate_command(CLI::App& app);
 void add_hash_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_figure_command(CLI::App& app);
 
 }  // namespace cardan::app
 

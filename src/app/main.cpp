@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
   cardan::app::add_simulate_command(app);
   cardan::app::add_hash_command(app);
+  cardan::app::add_bench_command(app);
+  cardan::app::add_sweep_command(app);
   cardan::app::add_render_command(app);
+  cardan::app::add_figure_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
