@@ -11,7 +11,7 @@
 //   a_C = a_P + alpha x r + w x (w x r),   r = C - P.
 #pragma once
 
-#include <vector>
+#include <array>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -36,12 +36,16 @@ struct LinkKinematics {
   Eigen::Matrix3d inertia_world;      // R diag(I) R^T about C
 };
 
+inline constexpr int kMaxLinks = 8;  // Model::compile refuses more
+
 struct Chain {
-  std::vector<LinkKinematics> link;
-  std::vector<Axis> axis;             // axis[j] for dof j (j < 2N); the drive axis apart
+  std::array<LinkKinematics, kMaxLinks> link;
+  std::array<Axis, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N); the drive axis apart
   Axis drive;
 
-  // Fills link[] and axes; with velocities = false, skips rates (poses only).
+  // Fills link[] and axes; with velocities = false, skips rates (poses only). NL > 0 fixes the
+  // number of links at compile time (so the loops unroll); NL = 0 takes it from the model.
+  template <int NL>
   void forward(const Model& model, const double* q, const double* qd, double t, bool velocities);
 };
 

@@ -33,8 +33,9 @@ using detail::Composite;
 
 // Solves M x = b by Cholesky on a plain row-major copy (n <= 16): small fixed loops the compiler
 // unrolls well. Throws SingularMassMatrix on a pivot at rounding level.
+template <int ND>
 void cholesky_solve(const MatrixX& M, VectorX& b) {
-  const int n = static_cast<int>(M.rows());
+  const int n = ND > 0 ? ND : static_cast<int>(M.rows());
   double L[16 * 16], inv[16];
   double scale = 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(M(i, i)));
@@ -76,13 +77,24 @@ Dynamics::Dynamics(const Model& model) : model_(&model) {
 
 void Dynamics::equations(const double* q, const double* qd, double t, MatrixX& M, VectorX& f,
                          VectorX* drive_row, double* drive_bias) const {
+  // The usual chains get loops of fixed length; the formulation is the same for all.
+  switch (model_->links()) {
+    case 1: return equations_n<1>(q, qd, t, M, f, drive_row, drive_bias);
+    case 2: return equations_n<2>(q, qd, t, M, f, drive_row, drive_bias);
+    case 3: return equations_n<3>(q, qd, t, M, f, drive_row, drive_bias);
+    default: return equations_n<0>(q, qd, t, M, f, drive_row, drive_bias);
+  }
+}
+
+template <int NL>
+void Dynamics::equations_n(const double* q, const double* qd, double t, MatrixX& M, VectorX& f,
+                           VectorX* drive_row, double* drive_bias) const {
   const Model& model = *model_;
-  const int n = model.links(), dofs = model.dofs();
-  chain_.forward(model, q, qd, t, true);
+  const int n = NL > 0 ? NL : model.links(), dofs = 2 * n;
+  chain_.template forward<NL>(model, q, qd, t, true);
   const Eigen::Vector3d up(0, 0, 1);
 
   // Backward pass: composites of links l..N about P_l. Kept per link for the mass matrix.
-  composites_.resize(n);
   Composite* c = composites_.data();
   for (int l = n - 1; l >= 0; --l) {
     const detail::LinkKinematics& k = chain_.link[l];
@@ -140,10 +152,21 @@ void Dynamics::equations(const double* q, const double* qd, double t, MatrixX& M
   }
 }
 
+template <int NL>
+void Dynamics::accelerations_n(const double* q, const double* qd, double t, double* qdd) const {
+  equations_n<NL>(q, qd, t, M_, f_, nullptr, nullptr);
+  cholesky_solve<2 * NL>(M_, f_);
+  const int dofs = NL > 0 ? 2 * NL : model_->dofs();
+  for (int i = 0; i < dofs; ++i) qdd[i] = f_(i);
+}
+
 void Dynamics::accelerations_general(const double* q, const double* qd, double t, double* qdd) const {
-  equations(q, qd, t, M_, f_);
-  cholesky_solve(M_, f_);
-  for (int i = 0; i < model_->dofs(); ++i) qdd[i] = f_(i);
+  switch (model_->links()) {
+    case 1: return accelerations_n<1>(q, qd, t, qdd);
+    case 2: return accelerations_n<2>(q, qd, t, qdd);
+    case 3: return accelerations_n<3>(q, qd, t, qdd);
+    default: return accelerations_n<0>(q, qd, t, qdd);
+  }
 }
 
 void Dynamics::accelerations(const double* q, const double* qd, double t, double* qdd) const {

@@ -2,6 +2,7 @@
 // for odeint, x = (q, q').
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -66,7 +67,13 @@ class Dynamics {
  private:
   const Model* model_;
   mutable detail::Chain chain_;
-  mutable std::vector<detail::Composite> composites_;
+  template <int NL>
+  void accelerations_n(const double* q, const double* qd, double t, double* qdd) const;
+  template <int NL>
+  void equations_n(const double* q, const double* qd, double t, MatrixX& M, VectorX& f, VectorX* drive_row,
+                   double* drive_bias) const;
+
+  mutable std::array<detail::Composite, detail::kMaxLinks> composites_;
   mutable MatrixX M_;
   mutable VectorX f_;
 };

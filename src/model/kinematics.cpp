@@ -6,10 +6,9 @@
 namespace cardan {
 namespace detail {
 
+template <int NL>
 void Chain::forward(const Model& model, const double* q, const double* qd, double t, bool velocities) {
-  const int n = model.links();
-  link.resize(n);
-  axis.resize(2 * n);
+  const int n = NL > 0 ? NL : model.links();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), alpha = Eigen::Vector3d::Zero();
   Eigen::Vector3d P = Eigen::Vector3d::Zero(), vP = Eigen::Vector3d::Zero(), aP = Eigen::Vector3d::Zero();
@@ -60,11 +59,16 @@ void Chain::forward(const Model& model, const double* q, const double* qd, doubl
   }
 }
 
+template void Chain::forward<0>(const Model&, const double*, const double*, double, bool);
+template void Chain::forward<1>(const Model&, const double*, const double*, double, bool);
+template void Chain::forward<2>(const Model&, const double*, const double*, double, bool);
+template void Chain::forward<3>(const Model&, const double*, const double*, double, bool);
+
 }  // namespace detail
 
 void link_poses(const Model& model, std::span<const double> q, double t, std::vector<LinkPose>& out) {
   detail::Chain chain;
-  chain.forward(model, q.data(), nullptr, t, false);
+  chain.forward<0>(model, q.data(), nullptr, t, false);
   out.resize(model.links());
   for (int i = 0; i < model.links(); ++i) {
     const detail::LinkKinematics& k = chain.link[i];
