@@ -169,6 +169,25 @@ void remove_stale_frames(const std::filesystem::path& dir, std::int64_t count) {
     if (std::stoll(digits) >= count) std::filesystem::remove(entry.path(), ec);
   }
 }
+// For --resume: removes temporaries (*.tmp-*) an interrupted run left in `dir`, and says which of
+// the `count` frames are complete: present and decoding fully to width x height (others are removed).
+std::vector<char> complete_frames(const std::filesystem::path& dir, std::int64_t count, int width, int height) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.path().filename().string().find(".tmp-") != std::string::npos) std::filesystem::remove(entry.path(), ec);
+  std::vector<char> done(static_cast<std::size_t>(count), 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    const std::filesystem::path f = dir / frame_name(i);
+    if (!std::filesystem::exists(f, ec)) continue;
+    try {
+      const image::Rgba8 im = image::read_png(f);
+      done[static_cast<std::size_t>(i)] = im.width == width && im.height == height;
+    } catch (const std::exception&) {
+    }
+    if (!done[static_cast<std::size_t>(i)]) std::filesystem::remove(f, ec);
+  }
+  return done;
+}
 }  // namespace
 
 std::string frame_name(std::int64_t i) {
@@ -300,6 +319,8 @@ AnimationStats render_animation(const AnimationPlan& plan, const RenderOptions& 
   DrawList list;
   std::int64_t frame = 0;
   const std::int64_t count = static_cast<std::int64_t>(plan.times.size());
+  const std::vector<char> keep =
+      options.resume ? complete_frames(plan.dir, count, a.width, a.height) : std::vector<char>(plan.times.size(), 0);
   const bool progress = options.progress;
   auto last_print = Clock::now();
   auto left_observer = Clock::now();
@@ -309,6 +330,12 @@ AnimationStats render_animation(const AnimationPlan& plan, const RenderOptions& 
     stats.simulate += std::chrono::duration<double>(t0 - left_observer).count();
     link_poses(model, x.first(static_cast<std::size_t>(model.dofs())), t, poses);
     trails.push(poses);
+    if (keep[static_cast<std::size_t>(frame)]) {  // resume: the trail still needs every pose
+      ++frame;
+      ++stats.kept;
+      left_observer = Clock::now();
+      return;
+    }
     build_draw_list(model, poses, t, a.style, plan.floor, a.style.trail_seconds > 0 ? &trails : nullptr, list);
     renderer.draw(list, plan.camera);
     renderer.finish();

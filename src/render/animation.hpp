@@ -72,6 +72,7 @@ std::uint64_t animation_memory_bytes(int width, int height, int samples, int slo
 struct RenderOptions {
   int threads = 2;                  // PNG encoding threads (>= 1)
   bool progress = false;            // a progress line on stderr
+  bool resume = false;              // keep complete frames already there (each decoded), drop *.tmp-*, render the rest
 };
 
 struct AnimationStats {
@@ -85,6 +86,7 @@ struct AnimationStats {
   double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
   std::uint64_t bytes = 0;          // PNG bytes written
   std::string renderer;             // GL_RENDERER
+  std::int64_t kept = 0;            // frames kept from an earlier run (resume)
 };
 
 // Renders every frame of the plan; frames from an earlier, longer run beyond the last one are
