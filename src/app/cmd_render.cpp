@@ -1,4 +1,5 @@
 // `cardan render`: the animation outputs of a scene as PNG frame sequences.
+#include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 
 #include "app/commands.hpp"
 #include "app/common.hpp"
+#include "app/render_outputs.hpp"
 #include "render/animation.hpp"
 #include "scene/scene.hpp"
 
@@ -26,8 +28,22 @@ struct RenderCommand {
   int threads = 0;
   bool quiet = false;
   bool bench = false;
+  bool resume = false;
   std::vector<std::string> overrides;
+  std::string write_hashes, add_hashes;  // hash library to write / to add alternate baselines to
 };
+
+// --write-hashes / --add-hashes: every animation and figure PNG rendered, hashed into a library.
+void render_with_hashes(const RenderCommand& o, const SceneSpec& spec) {
+  SceneRenderOptions ro{o.only, o.threads > 0 ? o.threads : static_cast<int>(std::max(2u, std::thread::hardware_concurrency())), o.quiet};
+  const SceneRender r = render_scene_outputs(spec, o.out, ro);
+  const std::string& path = o.write_hashes.empty() ? o.add_hashes : o.write_hashes;
+  hash::Library lib = o.write_hashes.empty() && std::filesystem::exists(path) ? hash::load_library(path) : hash::Library{};
+  lib.stack = r.stack;
+  for (const hash::RenderedHash& h : hash_rendered(r.files, o.out)) hash::add_baseline(lib, h, r.stack.label());
+  hash::save_library(path, lib);
+  if (!o.quiet) std::fprintf(stderr, "cardan: %zu file(s) hashed into %s\n", r.files.size(), path.c_str());
+}
 
 // Peak resident memory of this process so far, in MiB.
 double peak_rss_mib() {
@@ -43,8 +59,12 @@ double load_average() {
 }
 
 void run_render(const RenderCommand& o) {
+  // A file size limit (RLIMIT_FSIZE) then fails the write with EFBIG, reported like a full disk,
+  // instead of killing the process half-way through a frame.
+  signal(SIGXFSZ, SIG_IGN);
   const SceneSpec spec = load_scene(o.scene, o.overrides);
   print_warnings(spec, o.quiet);
+  if (!o.write_hashes.empty() || !o.add_hashes.empty()) return render_with_hashes(o, spec);
   std::vector<const OutputSpec*> chosen;
   for (const OutputSpec& out : spec.outputs) {
     if (!o.only.empty() && out.name != o.only) continue;
@@ -70,8 +90,12 @@ void run_render(const RenderCommand& o) {
   const unsigned hw = std::thread::hardware_concurrency();
   options.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
   options.progress = !o.quiet && isatty(STDERR_FILENO);
+  options.resume = o.resume;
   for (const render::AnimationPlan& plan : plans) {
     const render::AnimationStats s = render::render_animation(plan, options);
+    if (o.resume && !o.quiet)
+      std::fprintf(stderr, "cardan: %s/%s: resumed, %lld complete frame(s) kept\n", spec.name.c_str(),
+                   plan.spec.name.c_str(), static_cast<long long>(s.kept));
     const double fps = s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0;
     if (!o.quiet)
       std::fprintf(stderr, "cardan: %s/%s: %lld frames %dx%d -> %s (%.2f s, %.1f fps)\n", spec.name.c_str(),
@@ -111,6 +135,13 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE, KEY a toml path, VALUE a TOML literal");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors (and --bench figures)");
+  auto* wh = cmd->add_option("--write-hashes", o->write_hashes,
+                              "Also draw the figure outputs and write every PNG's SHA-256 and phash to this hash library (for `cardan check`)");
+  cmd->add_option("--add-hashes", o->add_hashes, "As --write-hashes, adding alternate baselines to an existing library")
+      ->excludes(wh);
+  cmd->add_flag("--resume", o->resume,
+                "Continue an interrupted render: keep the frames already written (each decoded to check it), "
+                "remove stale temporaries, render only the missing ones (same bytes as one uninterrupted run)");
   cmd->add_flag("--bench", o->bench, "Print frames per second and the split render / read-back / encode");
   cmd->callback([o] { run_render(*o); });
 }

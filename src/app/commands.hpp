@@ -11,6 +11,7 @@ void add_bench_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_figure_command(CLI::App& app);
+void add_check_command(CLI::App& app);
 
 }  // namespace cardan::app
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cardan::app::add_sweep_command(app);
   cardan::app::add_render_command(app);
   cardan::app::add_figure_command(app);
+  cardan::app::add_check_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
