@@ -1,0 +1,74 @@
+#!/bin/bash
+# Golden image tests: each scene of scenes/ (and scenes/hard/) rendered small and compared with
+# tests/golden/<name>.hashes (a `cardan check` hash library).
+#
+#   tests/golden/golden.sh CARDAN check NAME [WORK_DIR]   one scene (what ctest runs)
+#   tests/golden/golden.sh CARDAN bless NAME              rewrite that scene's library
+#   tests/golden/golden.sh CARDAN list                    the names
+#
+# Sizes, frame counts and periods are cut down with --set so that all of them take well under a
+# minute; scenes without [[output]] get a small animation and a figure. Excluded:
+# scenes/hard/zero_inertia_link2.toml, whose runs must stop (singular mass matrix) by design.
+set -euo pipefail
+
+cardan=$1
+mode=$2
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+
+# A 96x72 animation of 3 frames (t = 0, 0.5, 1 s) and a 240x160 figure of `kind`.
+added_outputs() {
+  local kind=$1
+  echo "output=[{name=\"golden\", kind=\"animation\", width=96, height=72, fps=2, t_end=1.0}, {name=\"fig\", kind=\"$kind\", width=240, height=160, dpi=72}]"
+}
+
+# Scene file and --set overrides of NAME, one per line after the file.
+scene_args() {
+  case $1 in
+    double) printf '%s\n' scenes/double.toml simulation.t_end=2 \
+      'output[0].width=96' 'output[0].height=72' 'output[0].fps=2' 'output[0].t_end=1.0' ;;
+    swing) printf '%s\n' scenes/swing.toml simulation.t_end=2 \
+      'output[0].width=96' 'output[0].height=72' 'output[0].fps=2' 'output[0].t_end=1.0' \
+      'output[1].width=64' 'output[1].height=64' 'output[1].fps=2' 'output[1].t_end=1.0' ;;
+    single) printf '%s\n' scenes/single.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
+    kseries) printf '%s\n' scenes/kseries.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
+      'sweep.values=[33.0, 36.0]' \
+      'output=[{name="sheet", kind="sheet", width=240, height=160, dpi=72}, {name="golden", kind="animation", width=96, height=72, fps=2, t_end=1.0}]' ;;
+    chaotic_double) printf '%s\n' scenes/hard/chaotic_double.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
+    fast_drive) printf '%s\n' scenes/hard/fast_drive.toml simulation.t_end=1 "$(added_outputs timeseries)" ;;
+    long_single) printf '%s\n' scenes/hard/long_single.toml simulation.t_end=125.66370614359172 \
+      poincare.periods=10 "$(added_outputs poincare)" ;;
+    near_gimbal_lock) printf '%s\n' scenes/hard/near_gimbal_lock.toml simulation.t_end=2 "$(added_outputs timeseries)" ;;
+    past_pi) printf '%s\n' scenes/hard/past_pi.toml simulation.t_end=2 "$(added_outputs timeseries)" ;;
+    stiff_joint) printf '%s\n' scenes/hard/stiff_joint.toml simulation.t_end=1 "$(added_outputs timeseries)" ;;
+    *) echo "golden.sh: unknown golden scene '$1' (see: golden.sh CARDAN list)" >&2; exit 2 ;;
+  esac
+}
+
+names="double swing single kseries chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+
+if [ "$mode" = list ]; then
+  echo $names
+  exit 0
+fi
+
+name=$3
+mapfile -t lines < <(scene_args "$name")
+scene=$root/${lines[0]}
+sets=()
+for s in "${lines[@]:1}"; do sets+=(--set "$s"); done
+library=$here/$name.hashes
+
+case $mode in
+  check)
+    work=${4:-$(mktemp -d)}
+    rm -rf "$work/out"
+    mkdir -p "$work"
+    exec "$cardan" check "$scene" "${sets[@]}" --hashes "$library" --out "$work/out" --threads 2 --quiet ;;
+  bless)
+    work=$(mktemp -d)
+    "$cardan" render "$scene" "${sets[@]}" --out "$work" --threads 2 --quiet --write-hashes "$library"
+    rm -rf "$work"
+    echo "golden: blessed $library" ;;
+  *) echo "golden.sh: mode must be check, bless or list" >&2; exit 2 ;;
+esac

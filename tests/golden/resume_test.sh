@@ -1,0 +1,46 @@
+#!/bin/bash
+# `cardan render --resume` after an interruption ends with the same bytes as one uninterrupted run.
+#   resume_test.sh CARDAN WORK_DIR
+# 1. Made-up interruption: frames deleted, one truncated, a stale temporary left; --resume keeps the
+#    complete frames (and says how many), renders the rest, removes the temporary.
+# 2. A real one: the render is killed (SIGINT, then SIGKILL) once frame 5 exists, then resumed.
+set -euo pipefail
+cardan=$1
+work=$2
+root=$(cd "$(dirname "$0")/../.." && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "resume_test: $*" >&2; exit 1; }
+small=(--set simulation.t_end=3 --set 'output[0].width=96' --set 'output[0].height=72' --set 'output[0].fps=10'
+       --set 'output[0].t_end=2')
+"$cardan" render "$root/scenes/double.toml" "${small[@]}" --out "$work/a" --threads 2 --quiet
+"$cardan" render "$root/scenes/double.toml" "${small[@]}" --out "$work/b" --threads 2 --quiet
+d=$work/b/double/swing
+n=$(ls "$work/a/double/swing" | wc -l)
+[ "$n" -eq 21 ] || fail "expected 21 frames, got $n"
+for i in $(seq 5 20); do [ "$i" -eq 12 ] || rm "$d/$(printf 'frame_%06d.png' "$i")"; done
+head -c 300 "$work/a/double/swing/frame_000004.png" > "$d/frame_000004.png"
+echo junk > "$d/frame_000007.png.tmp-999-0"
+"$cardan" render "$root/scenes/double.toml" "${small[@]}" --out "$work/b" --threads 2 --resume 2> "$work/b.log"
+grep -q "5 complete frame(s) kept" "$work/b.log" || fail "frames 0-3 and 12 not reported kept: $(cat "$work/b.log")"
+ls "$d" | grep -q 'tmp-' && fail "a stale temporary is left: $(ls "$d")"
+diff -r "$work/a" "$work/b" > /dev/null || fail "resumed frames differ from the uninterrupted run"
+
+# Real interruption of a longer render.
+long=(--set simulation.t_end=12 --set 'output[0].width=160' --set 'output[0].height=120' --set 'output[0].fps=20'
+      --set 'output[0].t_end=10')
+"$cardan" render "$root/scenes/double.toml" "${long[@]}" --out "$work/c" --threads 2 --quiet
+for sig in INT KILL; do
+  rm -rf "$work/d"
+  # Background jobs of a script ignore SIGINT; --default-signal gives it back its default action.
+  env --default-signal=INT "$cardan" render "$root/scenes/double.toml" "${long[@]}" --out "$work/d" --threads 2 --quiet &
+  pid=$!
+  for _ in $(seq 600); do [ -e "$work/d/double/swing/frame_000005.png" ] && break; sleep 0.05; done
+  kill -$sig $pid 2>/dev/null || true
+  wait $pid 2>/dev/null && echo "resume_test: note: the render finished before SIG$sig" >&2 || true
+  have=$(ls "$work/d/double/swing" 2>/dev/null | grep -c '^frame_.*png$' || true)
+  echo "resume_test: SIG$sig left $have of 201 frames"
+  "$cardan" render "$root/scenes/double.toml" "${long[@]}" --out "$work/d" --threads 2 --resume 2> "$work/d.log"
+  diff -r "$work/c" "$work/d" > /dev/null || fail "after SIG$sig and --resume the frames differ"
+done
+echo "resume_test: ok"
