@@ -18,6 +18,7 @@
 #include "io/atomic_file.hpp"
 #include "model/dynamics.hpp"
 #include "model/energy.hpp"
+#include "plot/figure_output.hpp"
 #include "scene/scene.hpp"
 
 namespace cardan::app {
@@ -32,7 +33,7 @@ struct BenchOptions {
   std::vector<std::string> methods;
   std::vector<double> tolerances{1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
   std::vector<double> dts{0.04, 0.02, 0.01, 0.005};
-  std::string json, csv;
+  std::string json, csv, plot;
   std::vector<std::string> overrides;
   int repeats = 5;
   bool quiet = false;
@@ -146,32 +147,76 @@ std::vector<std::vector<double>> trajectory(const Model& model, const Integrator
   std::vector<std::vector<double>> out;
   out.reserve(times.size());
   const RunStats st = integrate_at(model, s, x0, 0.0, times, [&](double, std::span<const double> x) {
-    out.emplace_back(x.begin(), x.begin() + model.dofs());
+    out.emplace_back(x.begin(), x.end());
   });
   if (stats) *stats = st;
   return out;
 }
 
-// Drift of the invariant from an untimed run sampled 16 times finer (and at least every 2 ms): max |h - h0| where h is
-// conserved, else the power-balance residual max |h - h0 + int (dL/dt + sum c q'^2) dt| (Simpson).
-double invariant_drift(const Model& model, const IntegratorSpec& s, const std::vector<double>& x0, double t_end,
-                       double sample_dt) {
-  const double dt = std::min(sample_dt / 16, 0.002);
-  const auto times = sample_times(t_end, dt);
+// The work done on the chain up to each sample time, W(t_i) = int_0^t_i (dL/dt + sum c q'^2) dt,
+// from a reference run sampled finely (Simpson's rule), so that h(t) - h(0) + W(t) = 0.
+std::vector<double> reference_work(const Model& model, const IntegratorSpec& s, const std::vector<double>& x0,
+                                   const std::vector<double>& times) {
+  const double sample_dt = times.size() > 1 ? times[1] - times[0] : 1.0;
+  const int sub = 2 * static_cast<int>(std::ceil(sample_dt / 0.002 / 2));  // even, spacing <= 2 ms
+  const double dt = sample_dt / sub;
   const int d = model.dofs();
-  std::vector<double> h, p;
-  integrate_at(model, s, x0, 0.0, times, [&](double t, std::span<const double> x) {
+  std::vector<double> p;
+  const auto fine = sample_times(times.back(), dt);
+  integrate_at(model, s, x0, 0.0, fine, [&](double t, std::span<const double> x) {
     const Energies e = energies(model, x.subspan(0, d), x.subspan(d, d), t);
-    h.push_back(e.h);
     p.push_back(e.dLdt + e.dissipation);
   });
-  double worst = 0, integral = 0;
-  const bool conserved = model.autonomous() && model.link[0].damping == 0;
-  for (std::size_t i = 2; i < h.size(); i += 2) {
-    integral += dt / 3 * (p[i - 2] + 4 * p[i - 1] + p[i]);
-    worst = std::max(worst, std::abs(h[i] - h[0] + (conserved ? 0.0 : integral)));
+  std::vector<double> work(times.size(), 0.0);
+  double w = 0;
+  for (std::size_t i = 2, k = 1; i < p.size(); i += 2) {
+    w += dt / 3 * (p[i - 2] + 4 * p[i - 1] + p[i]);
+    if (i % static_cast<std::size_t>(sub) == 0 && k < work.size()) work[k++] = w;
+  }
+  return work;
+}
+
+// The invariant's drift along a run's samples: max |h - h0| where h is conserved, else the
+// power-balance residual max |h - h0 + W| with W from reference_work.
+double invariant_drift(const Model& model, const std::vector<std::vector<double>>& states,
+                       const std::vector<double>& times, const std::vector<double>& work) {
+  const int d = model.dofs();
+  const bool conserved = model.autonomous() && std::all_of(model.link.begin(), model.link.end(),
+                                                           [](const Link& l) { return l.damping == 0; });
+  double h0 = 0, worst = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    std::span<const double> x(states[i]);
+    const double h = energies(model, x.subspan(0, d), x.subspan(d, d), times[i]).h;
+    if (i == 0) h0 = h;
+    worst = std::max(worst, std::abs(h - h0 + (conserved ? 0.0 : work[i])));
   }
   return worst;
+}
+
+// The work-precision plot: to `path` when given, and for each workprecision [[output]] of the
+// scene to out/<scene>/<name>.png.
+void write_plots(const SceneSpec& spec, const std::vector<Point>& points, const std::string& path) {
+  plot::FigureData data;
+  for (const auto& p : points) {
+    auto it = std::find_if(data.methods.begin(), data.methods.end(), [&](const auto& m) { return m.method == p.method; });
+    if (it == data.methods.end()) it = data.methods.insert(data.methods.end(), plot::MethodResult{p.method, {}, {}, {}});
+    it->error.push_back(p.error);
+    it->seconds.push_back(p.seconds);
+    it->evaluations.push_back(static_cast<double>(p.rhs_evals));
+  }
+  if (!path.empty()) {
+    OutputSpec out;
+    out.name = "workprecision";
+    out.kind = "workprecision";
+    out.table = toml::parse("name = \"workprecision\"\nkind = \"workprecision\"\ntitle = \"Work-precision: " +
+                            spec.name + "\"\n");
+    plot::render_figure_output(spec, out, data, path);
+  }
+  for (const auto& out : spec.outputs) {
+    if (out.kind == "workprecision") {
+      plot::render_figure_output(spec, out, data, std::filesystem::path("out") / spec.name / (out.name + ".png"));
+    }
+  }
 }
 
 void run_workprecision(const BenchOptions& o) {
@@ -196,10 +241,15 @@ void run_workprecision(const BenchOptions& o) {
   auto max_error = [&](const std::vector<std::vector<double>>& a) {
     double e = 0;
     for (std::size_t i = 0; i < a.size(); ++i)
-      for (std::size_t k = 0; k < a[i].size(); ++k) e = std::max(e, std::abs(a[i][k] - reference[i][k]));
+      for (int k = 0; k < model.dofs(); ++k) e = std::max(e, std::abs(a[i][k] - reference[i][k]));
     return e;
   };
   const double ref_uncertainty = max_error(check);
+  const std::vector<double> work = reference_work(model, ref_spec, x0, times);
+  // Sensitivity of the dynamics: the reference again from phi_1 + 1e-10.
+  std::vector<double> nudged_x0 = x0;
+  nudged_x0[0] += 1e-10;
+  const double growth = max_error(trajectory(model, ref_spec, nudged_x0, times, nullptr)) / 1e-10;
 
   std::vector<Point> points;
   for (const auto& m : methods) {
@@ -220,8 +270,8 @@ void run_workprecision(const BenchOptions& o) {
           p.error = max_error(traj);
           p.rhs_evals = st.rhs_evals;
           p.steps = st.steps;
+          if (r == 0) p.invariant_drift = invariant_drift(model, traj, times, work);
         }
-        p.invariant_drift = invariant_drift(model, s, x0, spec.simulation.t_end, spec.simulation.sample_dt);
       } catch (const NumericalError& e) {
         if (!o.quiet) std::fprintf(stderr, "cardan: bench: %s at %g: %s\n", m.c_str(), knob, e.what());
         continue;
@@ -243,8 +293,9 @@ void run_workprecision(const BenchOptions& o) {
               "  which differs from %s at the same tolerance by %.2g rad (its own uncertainty)\n",
               ref_spec.method.c_str(), check_spec.method.c_str(), ref_uncertainty);
   std::printf("invariant: %s; time: minimum of %d runs; * = Pareto front (no point both faster and more accurate)\n",
-              model.autonomous() ? "Jacobi integral drift max |h - h0|"
-                                 : "power-balance residual max |h - h0 + int(dL/dt + sum c q'^2) dt| (L depends on t)",
+              model.autonomous() ? "Jacobi integral drift max |h - h0| at the samples"
+                                 : "power-balance residual max |h - h0 + W| at the samples, W = int(dL/dt + sum c q'^2) dt "
+                                   "from the reference (L depends on t)",
               o.repeats);
   std::printf("  %-24s %10s %10s %11s %9s %11s %11s\n", "method", "rtol/dt", "error", "rhs evals", "steps", "seconds",
               "invariant");
@@ -253,9 +304,13 @@ void run_workprecision(const BenchOptions& o) {
                 fixed_step(p.method) ? p.dt : p.rtol, p.error, static_cast<long long>(p.rhs_evals),
                 static_cast<long long>(p.steps), p.seconds, p.invariant_drift);
   }
-  if (!model.autonomous()) {
-    std::printf("note: where the motion is chaotic, errors at long times grow with the dynamics' own sensitivity to\n"
-                "  perturbations, whatever the method: compare methods at equal cost, not errors to the tolerance.\n");
+  std::printf("sensitivity: a change of 1e-10 rad in phi_1 at t = 0 changes the samples by up to %.3g times that\n",
+              growth);
+  if (growth > 1e3) {
+    std::printf("  the motion amplifies small errors %.2g-fold over the run (chaos, or close to it): an error much\n"
+                "  larger than the tolerance is the dynamics' amplification of the method's local errors, not a fault\n"
+                "  of the method; compare methods at equal cost.\n",
+                growth);
   }
   auto number = [](double v) {
     char b[40];
@@ -276,6 +331,7 @@ void run_workprecision(const BenchOptions& o) {
     f.stream() << "]\n";
     f.commit();
   }
+  write_plots(spec, points, o.plot);
   if (!o.csv.empty()) {
     io::AtomicFile f(o.csv);
     f.stream() << "method,rtol,dt,error,rhs_evals,steps,seconds,invariant_drift,pareto\n";
@@ -297,7 +353,8 @@ void add_bench_command(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  cardan bench --rhs --json out/rhs.json\n"
-      "  cardan bench scenes/double.toml --methods dopri5,fehlberg78 --tolerances 1e-8,1e-10 --json out/wp.json");
+      "  cardan bench scenes/double.toml --methods dopri5,fehlberg78 --tolerances 1e-8,1e-10 --json out/wp.json\n"
+      "  cardan bench scenes/double.toml --plot out/double/workprecision.png");
   cmd->add_option("scene", o->scene, "Scene to run (work-precision mode)")->check(CLI::ExistingFile);
   cmd->add_flag("--rhs", o->rhs, "Time one right-hand-side evaluation for 1, 2 and 5 links");
   cmd->add_option("--methods", o->methods, "Methods to compare (default: all)")->delimiter(',');
@@ -306,6 +363,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--repeats", o->repeats, "Runs per point; the minimum time is kept")->check(CLI::PositiveNumber);
   cmd->add_option("--json", o->json, "Write the results as JSON");
   cmd->add_option("--csv", o->csv, "Write the results as CSV");
+  cmd->add_option("--plot", o->plot, "Draw the work-precision plot (error against time and evaluations) as PNG");
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or warnings");
   cmd->callback([o] {
