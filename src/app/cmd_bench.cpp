@@ -198,8 +198,11 @@ double invariant_drift(const Model& model, const std::vector<std::vector<double>
 void write_plots(const SceneSpec& spec, const std::vector<Point>& points, const std::string& path) {
   plot::FigureData data;
   for (const auto& p : points) {
-    auto it = std::find_if(data.methods.begin(), data.methods.end(), [&](const auto& m) { return m.method == p.method; });
-    if (it == data.methods.end()) it = data.methods.insert(data.methods.end(), plot::MethodResult{p.method, {}, {}, {}});
+    // Method names are labels in the plot's markup, where _ starts a subscript.
+    std::string label;
+    for (char c : p.method) (c == '_' ? label += "\\_" : label += c);
+    auto it = std::find_if(data.methods.begin(), data.methods.end(), [&](const auto& m) { return m.method == label; });
+    if (it == data.methods.end()) it = data.methods.insert(data.methods.end(), plot::MethodResult{label, {}, {}, {}});
     it->error.push_back(p.error);
     it->seconds.push_back(p.seconds);
     it->evaluations.push_back(static_cast<double>(p.rhs_evals));

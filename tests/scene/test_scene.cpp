@@ -190,7 +190,7 @@ TEST_CASE("missing tables take defaults and the name is the file stem", "[scene]
   CHECK(s.model.kinematics == cardan::Kinematics::gimbal);
   CHECK(s.model.gravity == 9.81);
   CHECK(s.model.links[0].com == 10.0);
-  CHECK(s.integrator.method == "dopri5");
+  CHECK(s.integrator.method == "auto");
   CHECK(s.simulation.t_end == 10.0);
   CHECK_FALSE(s.poincare);
   CHECK(s.outputs.empty());
