@@ -92,6 +92,8 @@ void run_check(const CheckCommand& o) {
 
   int passed = 0, near = 0, failed = 0;
   const std::filesystem::path failures = out / "check-failures";
+  std::error_code ec_clean;
+  std::filesystem::remove_all(failures, ec_clean);  // images of an earlier check in the same --out
   for (std::size_t i = 0; i < results.size(); ++i) {
     const hash::Comparison& c = results[i];
     switch (c.verdict) {
