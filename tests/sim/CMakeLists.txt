@@ -8,3 +8,6 @@ add_executable(cardan_tests_sim
 target_link_libraries(cardan_tests_sim PRIVATE cardan_test_main cardan_integrate cardan_io Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_sim PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(cardan_tests_sim)
+
+add_test(NAME cardan_sweep_merge_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_merge_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
