@@ -4,6 +4,7 @@
 #
 #   tests/golden/golden.sh CARDAN check NAME [WORK_DIR]   one scene (what ctest runs)
 #   tests/golden/golden.sh CARDAN bless NAME              rewrite that scene's library
+#   tests/golden/golden.sh CARDAN add NAME                add this machine's pixels as alternates
 #   tests/golden/golden.sh CARDAN list                    the names
 #
 # Sizes, frame counts and periods are cut down with --set so that all of them take well under a
@@ -64,11 +65,17 @@ case $mode in
     work=${4:-$(mktemp -d)}
     rm -rf "$work/out"
     mkdir -p "$work"
-    exec "$cardan" check "$scene" "${sets[@]}" --hashes "$library" --out "$work/out" --threads 2 --quiet ;;
-  bless)
+    # Strict by default: any pixel change of the project's own renders is a failure. On a machine whose
+    # llvmpipe rounds differently, CARDAN_GOLDEN_TOLERANCE=N accepts phash distances <= N as near,
+    # or bless.sh --add adds that machine's pixels as alternate baselines.
+    if [ -n "${CARDAN_GOLDEN_TOLERANCE:-}" ]; then mode_args=(--tolerance "$CARDAN_GOLDEN_TOLERANCE"); else mode_args=(--strict); fi
+    exec "$cardan" check "$scene" "${sets[@]}" --hashes "$library" --out "$work/out" --threads 2 --quiet "${mode_args[@]}" ;;
+  bless | add)
     work=$(mktemp -d)
-    "$cardan" render "$scene" "${sets[@]}" --out "$work" --threads 2 --quiet --write-hashes "$library"
+    flag=--write-hashes
+    [ "$mode" = add ] && flag=--add-hashes
+    "$cardan" render "$scene" "${sets[@]}" --out "$work" --threads 2 --quiet $flag "$library"
     rm -rf "$work"
     echo "golden: blessed $library" ;;
-  *) echo "golden.sh: mode must be check, bless or list" >&2; exit 2 ;;
+  *) echo "golden.sh: mode must be check, bless, add or list" >&2; exit 2 ;;
 esac
