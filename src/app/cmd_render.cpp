@@ -1,4 +1,5 @@
-// `cardan render`: the animation outputs of a scene as PNG frame sequences.
+// `cardan render`: every output of a scene: animations as PNG frame sequences (with their
+// [[output.overlay]] panels), figure outputs as PNGs (plot/figure_data.hpp).
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -14,6 +15,9 @@
 #include "app/commands.hpp"
 #include "app/common.hpp"
 #include "app/render_outputs.hpp"
+#include "plot/figure_data.hpp"
+#include "plot/figure_output.hpp"
+#include "plot/overlay.hpp"
 #include "render/animation.hpp"
 #include "scene/scene.hpp"
 
@@ -66,32 +70,48 @@ void run_render(const RenderCommand& o) {
   print_warnings(spec, o.quiet);
   if (!o.write_hashes.empty() || !o.add_hashes.empty()) return render_with_hashes(o, spec);
   std::vector<const OutputSpec*> chosen;
+  bool figures = false;
   for (const OutputSpec& out : spec.outputs) {
     if (!o.only.empty() && out.name != o.only) continue;
     if (out.kind == "animation") chosen.push_back(&out);
+    else if (plot::is_figure_kind(out.kind)) figures = true;
     else if (!o.only.empty())
       throw std::runtime_error(spec.file.string() + ": output \"" + o.only + "\" is of kind \"" + out.kind +
-                               "\", not \"animation\"");
+                               "\", neither \"animation\" nor a figure kind");
   }
-  if (chosen.empty()) {
+  if (chosen.empty() && !figures) {
     if (!o.only.empty()) {
       std::string names;
       for (const OutputSpec& out : spec.outputs) names += (names.empty() ? "" : ", ") + out.name;
       throw std::runtime_error(spec.file.string() + ": no output named \"" + o.only + "\" (outputs: " +
                                (names.empty() ? "none" : names) + ")");
     }
-    throw std::runtime_error(spec.file.string() + ": no [[output]] of kind \"animation\" to render");
+    throw std::runtime_error(spec.file.string() + ": no [[output]] of kind \"animation\" or a figure kind to render");
   }
+  // Figure keys are checked before anything is rendered, too.
+  for (const OutputSpec& out : spec.outputs)
+    if ((o.only.empty() || out.name == o.only) && plot::is_figure_kind(out.kind)) plot::figure_needs(spec, out);
   // Plan (validate, size-check, frame) every output before rendering any.
   std::vector<render::AnimationPlan> plans;
   for (const OutputSpec* out : chosen) plans.push_back(render::plan_animation(spec, *out, o.out));
+  // Overlay panels: their keys read and their data integrated before the first frame.
+  std::vector<std::unique_ptr<plot::AnimationOverlay>> overlays;
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    overlays.push_back(plot::AnimationOverlay::wanted(*chosen[i])
+                           ? std::make_unique<plot::AnimationOverlay>(spec, *chosen[i], plans[i].times,
+                                                                      plans[i].spec.width, plans[i].spec.height)
+                           : nullptr);
 
   render::RenderOptions options;
   const unsigned hw = std::thread::hardware_concurrency();
   options.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
   options.progress = !o.quiet && isatty(STDERR_FILENO);
   options.resume = o.resume;
-  for (const render::AnimationPlan& plan : plans) {
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const render::AnimationPlan& plan = plans[i];
+    options.overlay = {};
+    if (plot::AnimationOverlay* ov = overlays[i].get())
+      options.overlay = [ov](std::int64_t frame, double, image::Rgba8& pixels) { ov->draw(frame, pixels); };
     const render::AnimationStats s = render::render_animation(plan, options);
     if (o.resume && !o.quiet)
       std::fprintf(stderr, "cardan: %s/%s: resumed, %lld complete frame(s) kept\n", spec.name.c_str(),
@@ -105,15 +125,20 @@ void run_render(const RenderCommand& o) {
       const double n = static_cast<double>(std::max<std::int64_t>(s.frames, 1));
       std::printf(
           "bench %s/%s: %dx%d, %dx MSAA, %lld frames in %.3f s = %.1f fps end to end (simulate, render, PNG written)\n"
-          "  GL thread per frame: simulate %.2f ms, draw+finish %.2f ms, read-back %.2f ms, wait for a free buffer %.2f ms\n"
+          "  GL thread per frame: simulate %.2f ms, draw+finish %.2f ms, read-back %.2f ms, overlays %.2f ms, wait for a free buffer %.2f ms\n"
           "  PNG encode+write: %.2f ms per frame on one thread (%d encode threads)\n"
           "  CPU (all threads) %.2f ms per frame; load average at the end %.2f\n"
           "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
           spec.name.c_str(), plan.spec.name.c_str(), plan.spec.width, plan.spec.height, plan.spec.samples,
           static_cast<long long>(s.frames), s.seconds, fps, 1e3 * s.simulate / n, 1e3 * s.draw / n,
-          1e3 * s.readback / n, 1e3 * s.wait / n, 1e3 * s.encode / n, options.threads, 1e3 * s.cpu / n, load_average(),
+          1e3 * s.readback / n, 1e3 * s.overlay / n, 1e3 * s.wait / n, 1e3 * s.encode / n, options.threads, 1e3 * s.cpu / n, load_average(),
           static_cast<double>(s.bytes) / n / 1024.0, peak_rss_mib(), s.renderer.c_str());
     }
+  }
+  if (figures) {
+    const auto files = plot::render_figure_outputs(spec, o.out, options.threads, o.only);
+    if (!o.quiet)
+      for (const auto& f : files) std::fprintf(stderr, "cardan: %s\n", f.string().c_str());
   }
 }
 
@@ -121,7 +146,7 @@ void run_render(const RenderCommand& o) {
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommand>();
-  CLI::App* cmd = app.add_subcommand("render", "Render the animation outputs of a scene to PNG frames (off-screen)");
+  CLI::App* cmd = app.add_subcommand("render", "Render every output of a scene: animations to PNG frames, figures to PNGs (off-screen)");
   cmd->footer(
       "Frame i of an output shows the state at exactly t_start + i / fps and goes to\n"
       "<out>/<scene>/<output>/frame_<i, 6 digits>.png; the bytes are the same for any --threads.\n"

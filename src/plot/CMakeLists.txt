@@ -8,6 +8,7 @@ add_library(cardan_plot
   gl_plot.cpp
   figure_output.cpp
   figure_data.cpp
+  overlay.cpp
 )
 target_include_directories(cardan_plot PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_plot PUBLIC Freetype::Freetype cardan_gl cardan_image cardan_scene PRIVATE cardan_integrate cardan_model cardan_options)

@@ -231,7 +231,7 @@ AnimationSpec read_animation(const SceneSpec& scene, const OutputSpec& output) {
   a.style.title = scene.name;
   const double frames = std::floor((a.t_end - a.t_start) * a.fps + 1e-9) + 1;
   if (frames > 1e8) r.fail("fps", "asks for " + format_number(frames) + " frames (at most 1e8)");
-  r.allow({"camera"});
+  r.allow({"camera", "overlay"});  // overlay: read by plot/overlay.hpp
   r.finish();
   return a;
 }
@@ -344,6 +344,11 @@ AnimationStats render_animation(const AnimationPlan& plan, const RenderOptions& 
     const auto t2 = Clock::now();
     renderer.read(buffer->pixels);
     const auto t3 = Clock::now();
+    if (options.overlay) {
+      options.overlay(frame, t, *buffer);
+      context.make_current();
+      stats.overlay += seconds_since(t3);
+    }
     pool.submit(buffer, plan.dir / frame_name(frame));
     ++frame;
     stats.draw += std::chrono::duration<double>(t1 - t0).count();

@@ -24,9 +24,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "image/png.hpp"
 #include "model/model.hpp"
 #include "render/camera.hpp"
 #include "render/draw_list.hpp"
@@ -69,9 +71,15 @@ AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, c
 // errs high: multisampled colour and depth, the resolve target, the frame buffers, GL slack).
 std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots);
 
+// Drawn onto frame i (time t; pixels bottom row first, as read back) after read-back, on the GL thread: the
+// plot layer's inset panels (plot/overlay.hpp, [[output.overlay]]). It may make a GL context of
+// its own current; the renderer's is made current again afterwards.
+using FrameOverlay = std::function<void(std::int64_t frame, double t, image::Rgba8& pixels)>;
+
 struct RenderOptions {
   int threads = 2;                  // PNG encoding threads (>= 1)
   bool progress = false;            // a progress line on stderr
+  FrameOverlay overlay;             // empty: none
   bool resume = false;              // keep complete frames already there (each decoded), drop *.tmp-*, render the rest
 };
 
@@ -83,6 +91,7 @@ struct AnimationStats {
   double readback = 0;              // s in glReadPixels
   double encode = 0;                // s of PNG encoding and writing, summed over the workers
   double wait = 0;                  // s the renderer waited for a free frame buffer
+  double overlay = 0;               // s drawing and blending the overlay panels
   double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
   std::uint64_t bytes = 0;          // PNG bytes written
   std::string renderer;             // GL_RENDERER

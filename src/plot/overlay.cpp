@@ -1,0 +1,483 @@
+// Overlay panels (overlay.hpp): one integration -> samples (t, x) in time order, each flagged as a
+// strobe point or not -> per frame, the samples with t <= t_frame (binary search) -> a small
+// Figure (or a text DrawList) -> GlPlotter on the overlay's context -> RGBA8 panel -> blended
+// over the frame: out = (p a + f (255 - a) + 127) / 255 per channel, a the panel's alpha.
+#include "plot/overlay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "integrate/integrate.hpp"
+#include "model/energy.hpp"
+#include "model/model.hpp"
+#include "plot/figure.hpp"
+#include "plot/figure_output.hpp"
+#include "plot/gl_plot.hpp"
+#include "plot/layout.hpp"
+#include "plot/text.hpp"
+#include "render/gl_context.hpp"
+#include "scene/scene.hpp"
+#include "scene/table_reader.hpp"
+
+namespace cardan::plot {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::array<std::string_view, 4> kKinds{"phase", "poincare", "timeseries", "text"};
+constexpr std::array<std::string_view, 4> kCorners{"upper_left", "upper_right", "lower_left", "lower_right"};
+
+struct PanelSpec {
+  std::string kind;
+  std::string x, y;                       // phase, poincare
+  std::vector<std::string> components;    // timeseries
+  int x0 = 0, y0 = 0, width = 0, height = 0;   // px in the frame
+  double window = 0;                      // s; 0: all
+  std::optional<double> x_min, x_max, y_min, y_max;
+  bool wrap = false;
+  double opacity = 0.85;
+  double font_size = 7;
+};
+
+// Column index of a state column name in x (state_columns order), or -1 for "t".
+int column_index(const std::vector<std::string>& names, const std::string& c) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == c) return static_cast<int>(i);
+  return -1;
+}
+
+bool is_angle_column(const std::string& c) { return c.starts_with("phi") || c.starts_with("theta"); }
+
+// [lo, hi] of the finite values, widened by 4 % per side (and to a nonzero span).
+std::pair<double, double> padded_range(const std::vector<double>& v) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double a : v)
+    if (std::isfinite(a)) lo = std::min(lo, a), hi = std::max(hi, a);
+  if (!(lo <= hi)) return {-1, 1};
+  double pad = 0.04 * (hi - lo);
+  if (pad == 0) pad = std::max(1e-3, 0.05 * std::fabs(lo));
+  return {lo - pad, hi + pad};
+}
+
+// Blends a panel (top row first; colour over its own translucent background, alpha the
+// coverage) into the frame (bottom row first) with its top-left corner at (x0, y0) from the top.
+// `premultiplied`: the panel was drawn on a clear (0, 0, 0, 0) background, its colour already
+// carries its alpha.
+void blend(const image::Rgba8& panel, int x0, int y0, image::Rgba8& frame, bool premultiplied) {
+  for (int y = 0; y < panel.height; ++y) {
+    const int fy = frame.height - 1 - (y0 + y);   // the frame is bottom row first
+    if (fy < 0 || fy >= frame.height) continue;
+    for (int x = 0; x < panel.width; ++x) {
+      const int fx = x0 + x;
+      if (fx < 0 || fx >= frame.width) continue;
+      const std::uint8_t* p = &panel.pixels[(static_cast<std::size_t>(y) * panel.width + x) * 4];
+      std::uint8_t* f = &frame.pixels[(static_cast<std::size_t>(fy) * frame.width + fx) * 4];
+      const unsigned a = p[3];
+      if (a == 0) continue;
+      for (int c = 0; c < 3; ++c)
+        f[c] = static_cast<std::uint8_t>(premultiplied ? std::min(255u, p[c] + (f[c] * (255 - a) + 127) / 255)
+                                                       : (p[c] * a + f[c] * (255 - a) + 127) / 255);
+    }
+  }
+}
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+}  // namespace
+
+struct AnimationOverlay::Impl {
+  std::vector<PanelSpec> specs;
+  std::vector<std::string> names;          // state columns
+  std::vector<double> frame_times;
+  // Samples in time order: t, the state, whether a strobe point.
+  std::vector<double> t;
+  std::vector<std::vector<double>> x;      // x[c][i]: column c at sample i
+  std::vector<double> strobe_t;
+  std::vector<std::vector<double>> strobe_x;
+  std::vector<std::size_t> frame_sample;   // sample index of each frame time
+  std::vector<double> h;                   // Jacobi integral at each frame
+  std::string k_text, omega_text;
+  double dpi = 96;
+  int frame_width = 0, frame_height = 0;
+  // Limits over the whole animation, per panel (fixed unless the scene sets them).
+  std::vector<std::array<double, 4>> limits;
+
+  std::unique_ptr<gl::Context> context;
+  FontCache fonts;
+  std::vector<std::unique_ptr<GlPlotter>> plotters;   // one per panel (its target keeps its size)
+
+  // Values of column `c` (or t) over samples [i0, i1).
+  std::vector<double> slice(const std::string& c, std::size_t i0, std::size_t i1, bool wrap) const {
+    const int k = column_index(names, c);
+    const std::vector<double>& src = k < 0 ? t : x[static_cast<std::size_t>(k)];
+    std::vector<double> out(src.begin() + static_cast<std::ptrdiff_t>(i0), src.begin() + static_cast<std::ptrdiff_t>(i1));
+    if (wrap && is_angle_column(c))
+      for (double& v : out) v = wrap_angle(v);
+    return out;
+  }
+  std::vector<double> strobe_slice(const std::string& c, std::size_t n, bool wrap) const {
+    const int k = column_index(names, c);
+    const std::vector<double>& src = k < 0 ? strobe_t : strobe_x[static_cast<std::size_t>(k)];
+    std::vector<double> out(src.begin(), src.begin() + static_cast<std::ptrdiff_t>(n));
+    if (wrap && is_angle_column(c))
+      for (double& v : out) v = wrap_angle(v);
+    return out;
+  }
+  // First sample of the window ending at sample i.
+  std::size_t window_start(const PanelSpec& p, std::size_t i) const {
+    if (p.window <= 0) return 0;
+    const double t0 = t[i] - p.window;
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0 - 1e-12) - t.begin());
+  }
+
+  Figure base(const PanelSpec& p) const {
+    Figure f;
+    f.width = p.width;
+    f.height = p.height;
+    f.dpi = dpi;
+    f.background = {1, 1, 1, static_cast<float>(p.opacity)};
+    f.font_size = p.font_size;
+    f.label_size = p.font_size + 1;
+    f.title_size = p.font_size + 1;
+    f.margin = 4;
+    f.frame_width = 0.6;
+    f.tick_length = 2.5;
+    return f;
+  }
+
+  // Drops points closer than (tx, ty) in both coordinates to the last one kept (about half a
+  // pixel: the stroke looks the same and llvmpipe draws a dense trace in a fraction of the time).
+  static void thin(std::vector<double>& xs, std::vector<double>& ys, double tx, double ty) {
+    if (xs.size() < 3) return;
+    std::size_t kept = 1;
+    for (std::size_t k = 1; k + 1 < xs.size(); ++k)
+      if (std::fabs(xs[k] - xs[kept - 1]) > tx || std::fabs(ys[k] - ys[kept - 1]) > ty) {
+        xs[kept] = xs[k];
+        ys[kept] = ys[k];
+        ++kept;
+      }
+    xs[kept] = xs.back();
+    ys[kept] = ys.back();
+    xs.resize(kept + 1);
+    ys.resize(kept + 1);
+  }
+
+  static Series line(std::vector<double> xs, std::vector<double> ys, bool xw, bool yw) {
+    Series s;
+    s.kind = SeriesKind::line;
+    s.width = 0.8;
+    // Break the line where a wrapped angle jumps by 2 pi.
+    for (std::size_t k = 1; k < xs.size(); ++k)
+      if ((xw && std::fabs(xs[k] - xs[k - 1]) > kPi) || (yw && std::fabs(ys[k] - ys[k - 1]) > kPi)) {
+        xs.insert(xs.begin() + static_cast<std::ptrdiff_t>(k), std::numeric_limits<double>::quiet_NaN());
+        ys.insert(ys.begin() + static_cast<std::ptrdiff_t>(k), std::numeric_limits<double>::quiet_NaN());
+        ++k;
+      }
+    s.x = std::move(xs);
+    s.y = std::move(ys);
+    return s;
+  }
+  static Series marker(double xv, double yv, Color c, double size) {
+    Series s;
+    s.kind = SeriesKind::scatter;
+    s.x = {xv};
+    s.y = {yv};
+    s.auto_color = false;
+    s.color = c;
+    s.point_size = size;
+    return s;
+  }
+
+  // The figure of panel k at frame i.
+  Figure figure(std::size_t k, std::size_t i) const {
+    const PanelSpec& p = specs[k];
+    const std::size_t s = frame_sample[i];
+    Figure f = base(p);
+    Panel panel;
+    panel.legend.show = false;
+    const auto& lim = limits[k];
+    panel.x.min = lim[0], panel.x.max = lim[1], panel.y.min = lim[2], panel.y.max = lim[3];
+    const Color red{0.85f, 0.1f, 0.1f, 1};
+    if (p.kind == "phase" || p.kind == "poincare") {
+      panel.x.label = column_label(p.x);
+      panel.x.unit = column_unit(p.x);
+      panel.y.label = column_label(p.y);
+      panel.y.unit = column_unit(p.y);
+    }
+    if (p.kind == "phase") {
+      const std::size_t i0 = window_start(p, s);
+      auto xs = slice(p.x, i0, s + 1, p.wrap), ys = slice(p.y, i0, s + 1, p.wrap);
+      const double cx = xs.back(), cy = ys.back();
+      thin(xs, ys, 0.5 * (lim[1] - lim[0]) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
+      panel.series.push_back(line(std::move(xs), std::move(ys), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
+      panel.series.back().auto_color = false;
+      panel.series.back().color = {0.0f, 0.45f, 0.70f, 1};
+      panel.series.push_back(marker(cx, cy, red, 4));
+    } else if (p.kind == "poincare") {
+      const double tf = frame_times[i];
+      const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
+      Series pts;
+      pts.kind = SeriesKind::scatter;
+      pts.x = strobe_slice(p.x, n, p.wrap);
+      pts.y = strobe_slice(p.y, n, p.wrap);
+      pts.auto_color = false;
+      pts.color = {0, 0, 0, 1};
+      pts.point_size = 1.8;
+      const bool any = n > 0;
+      const double lx = any ? pts.x.back() : 0, ly = any ? pts.y.back() : 0;
+      panel.series.push_back(std::move(pts));
+      if (any) panel.series.push_back(marker(lx, ly, red, 3.5));
+    } else {  // timeseries
+      const std::size_t i0 = window_start(p, s);
+      panel.x.label = "t";
+      panel.x.unit = "s";
+      panel.x.min = p.window > 0 ? t[s] - p.window : lim[0];
+      panel.x.max = p.window > 0 ? t[s] : lim[1];
+      if (!(*panel.x.min < *panel.x.max)) panel.x.max = *panel.x.min + 1;
+      panel.y.label = p.components.size() == 1 ? column_label(p.components[0]) : "";
+      panel.y.unit = "rad";
+      panel.legend.show = p.components.size() > 1;
+      panel.legend.automatic = false;
+      panel.legend.corner = Corner::upper_left;
+      for (std::size_t c = 0; c < p.components.size(); ++c) {
+        const std::string& col = p.components[c];
+        auto ts = slice("t", i0, s + 1, false), ys = slice(col, i0, s + 1, p.wrap);
+        const double cy = ys.back();
+        thin(ts, ys, 0.5 * (*panel.x.max - *panel.x.min) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
+        Series l = line(std::move(ts), std::move(ys), false, p.wrap && is_angle_column(col));
+        l.name = column_label(col);
+        l.auto_color = false;
+        l.color = cycle_color(c);
+        panel.series.push_back(std::move(l));
+        panel.series.push_back(marker(t[s], cy, cycle_color(c), 3.5));
+      }
+    }
+    f.panels.push_back(std::move(panel));
+    return f;
+  }
+
+  // The text panel's draw list at frame i.
+  DrawList text_list(const PanelSpec& p, std::size_t i) {
+    DrawList list;
+    list.width = p.width;
+    list.height = p.height;
+    list.background = {1, 1, 1, static_cast<float>(p.opacity)};
+    const int px = std::max(6, static_cast<int>(std::lround(p.font_size * dpi / 72.0)));
+    const std::string label = "t = " + fixed(frame_times[i], 2) + " s    " + k_text + "    \\omega = " + omega_text +
+                              " rad/s    h = " + fixed(h[i], 4) + " J";
+    TextCmd cmd;
+    cmd.layout = fonts.layout(label, FontFace::sans, px);
+    cmd.x = std::max(2, static_cast<int>(std::lround(0.4 * px)));
+    cmd.y = static_cast<int>(std::lround(0.5 * (p.height + cmd.layout.ascent - cmd.layout.descent)));
+    cmd.color = {0, 0, 0, 1};
+    list.commands.push_back(std::move(cmd));
+    return list;
+  }
+};
+
+bool AnimationOverlay::wanted(const OutputSpec& output) { return output.table.contains("overlay"); }
+
+AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, std::span<const double> frame_times,
+                                   int width, int height)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  const std::string file = scene.file.string();
+  std::size_t index = 0;
+  for (std::size_t i = 0; i < scene.outputs.size(); ++i)
+    if (&scene.outputs[i] == &output) index = i;
+  TableReader out(output.table, "output[" + std::to_string(index) + "]", file);
+  const std::size_t links = std::max<std::size_t>(1, scene.model.links.size());
+  m.names = state_columns(links);
+  std::vector<std::string_view> views(m.names.begin(), m.names.end());
+  const Choices cols{std::span<const std::string_view>(views)};
+  m.frame_width = width;
+  m.frame_height = height;
+  m.dpi = 96.0 * height / 720.0;
+  m.frame_times.assign(frame_times.begin(), frame_times.end());
+  double dt = scene.simulation.sample_dt;   // lowered by any panel's dt (frame times are samples too)
+  const std::string L = std::to_string(links);
+  bool strobe = false;
+
+  std::vector<TableReader> tables = out.tables("overlay");
+  if (tables.empty()) out.fail("overlay", "must be an array of tables: [[output.overlay]] with kind = \"phase\", ...");
+  for (TableReader& r : tables) {
+    PanelSpec p;
+    p.kind = r.required_string("kind", kKinds);
+    const std::string corner = r.string("corner", p.kind == "text" ? "lower_left" : "upper_right", kCorners);
+    const auto size = r.numbers("size", {0.3, 0.3}, 2, Range::closed(0.02, 1.0));
+    const double margin = r.number("margin", 0.015, Range::closed(0, 0.5));
+    p.opacity = r.number("opacity", p.opacity, Range::closed(0, 1));
+    p.font_size = r.number("font_size", p.font_size, Range::closed(2, 72));
+    p.wrap = r.boolean("wrap", false);
+    if (p.kind == "phase" || p.kind == "poincare") {
+      p.x = r.string("x", "theta" + L, cols);
+      p.y = r.string("y", "phi" + L, cols);
+    } else if (p.kind == "timeseries") {
+      p.components = r.optional_strings("components", cols).value_or(std::vector<std::string>{"phi" + L, "theta" + L});
+      if (p.components.empty()) r.fail("components", "must name at least one column");
+    }
+    if (p.kind == "phase" || p.kind == "timeseries") p.window = r.number("window", p.kind == "phase" ? 0.0 : 20.0, Range::non_negative());
+    if (p.kind != "text") {
+      p.x_min = r.optional_number("x_min");
+      p.x_max = r.optional_number("x_max");
+      p.y_min = r.optional_number("y_min");
+      p.y_max = r.optional_number("y_max");
+      if (p.x_min && p.x_max && !(*p.x_min < *p.x_max)) r.fail("x_max", "must be above x_min");
+      if (p.y_min && p.y_max && !(*p.y_min < *p.y_max)) r.fail("y_max", "must be above y_min");
+    }
+    if (auto d = r.optional_number("dt", Range::positive())) dt = std::min(dt, *d);
+    if (p.kind == "poincare") {
+      strobe = true;
+      if (scene.model.omega == 0) r.fail("kind", "a Poincare overlay needs a driven model (model.omega is 0)");
+    }
+    p.width = std::max(16, static_cast<int>(std::lround(size[0] * width)));
+    p.height = std::max(16, static_cast<int>(std::lround(size[1] * height)));
+    if (p.kind == "text" && !r.has("size"))
+      p.height = static_cast<int>(std::lround(2.0 * p.font_size * m.dpi / 72.0));
+    const int mg = static_cast<int>(std::lround(margin * height));
+    const bool right = corner.ends_with("right"), lower = corner.starts_with("lower");
+    p.x0 = right ? width - mg - p.width : mg;
+    p.y0 = lower ? height - mg - p.height : mg;
+    if (auto pos = r.optional_numbers("position", 2, Range::closed(0, 1))) {
+      p.x0 = static_cast<int>(std::lround((*pos)[0] * width));
+      p.y0 = static_cast<int>(std::lround((*pos)[1] * height));
+    }
+    r.finish();
+    m.specs.push_back(std::move(p));
+  }
+
+  // One run over the merged trace grid, strobe times and frame times.
+  const Model model = Model::compile(scene.model);
+  const double t_last = m.frame_times.empty() ? 0.0 : m.frame_times.back();
+  struct Stop {
+    double t;
+    int what;   // 0 trace, 1 strobe, 2 frame
+  };
+  std::vector<Stop> stops;
+  for (std::int64_t i = 0;; ++i) {
+    const double ti = static_cast<double>(i) * dt;
+    if (ti > t_last) break;
+    stops.push_back({ti, 0});
+  }
+  if (strobe) {
+    const double T = 2 * kPi / model.omega;
+    const double phase = scene.poincare ? scene.poincare->phase : 0.0;
+    const std::int64_t first = scene.poincare ? scene.poincare->transient : 0;
+    for (std::int64_t n = first;; ++n) {
+      const double tn = (phase + static_cast<double>(n)) * T;
+      if (tn > t_last + 1e-9) break;
+      if (tn >= 0) stops.push_back({tn, 1});
+    }
+  }
+  for (double tf : m.frame_times) stops.push_back({tf, 2});
+  std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
+  std::vector<double> times;
+  for (const Stop& s : stops)
+    if (times.empty() || s.t != times.back()) times.push_back(s.t);
+  m.x.assign(m.names.size(), {});
+  m.strobe_x.assign(m.names.size(), {});
+  std::size_t stop = 0;
+  const std::size_t dofs = static_cast<std::size_t>(model.dofs());
+  integrate_at(model, scene.integrator, initial_state(model, scene.initial), 0.0, times,
+               [&](double ti, std::span<const double> xs) {
+                 m.t.push_back(ti);
+                 for (std::size_t c = 0; c < m.names.size(); ++c) m.x[c].push_back(xs[c]);
+                 for (; stop < stops.size() && stops[stop].t == ti; ++stop) {
+                   if (stops[stop].what == 1) {
+                     m.strobe_t.push_back(ti);
+                     for (std::size_t c = 0; c < m.names.size(); ++c) m.strobe_x[c].push_back(xs[c]);
+                   } else if (stops[stop].what == 2) {
+                     m.frame_sample.push_back(m.t.size() - 1);
+                     m.h.push_back(energies(model, xs.first(dofs), xs.subspan(dofs, dofs), ti).h);
+                   }
+                 }
+               });
+
+  // The text's constants: k (one value if all joints share it) and omega.
+  bool same = true;
+  for (const auto& l : scene.model.links) same = same && l.stiffness == scene.model.links.front().stiffness;
+  if (same && !scene.model.links.empty()) {
+    m.k_text = "k = " + format_number(scene.model.links.front().stiffness) + " N m/rad";
+  } else {
+    for (std::size_t i = 0; i < scene.model.links.size(); ++i)
+      m.k_text += std::string(i ? "  " : "") + "k_" + std::to_string(i + 1) + " = " + format_number(scene.model.links[i].stiffness);
+    m.k_text += " N m/rad";
+  }
+  m.omega_text = format_number(scene.model.omega);
+
+  // Fixed limits over what the animation will show.
+  const std::size_t first_sample = m.frame_sample.empty() ? 0 : m.frame_sample.front();
+  for (const PanelSpec& p : m.specs) {
+    std::array<double, 4> lim{0, 1, 0, 1};
+    if (p.kind == "phase" || p.kind == "poincare") {
+      std::vector<double> xs, ys;
+      if (p.kind == "poincare" && !m.strobe_t.empty()) {
+        xs = m.strobe_slice(p.x, m.strobe_t.size(), p.wrap);
+        ys = m.strobe_slice(p.y, m.strobe_t.size(), p.wrap);
+      } else {
+        const std::size_t i0 = m.window_start(p, first_sample);
+        xs = m.slice(p.x, i0, m.t.size(), p.wrap);
+        ys = m.slice(p.y, i0, m.t.size(), p.wrap);
+      }
+      auto [x0, x1] = padded_range(xs);
+      auto [y0, y1] = padded_range(ys);
+      if (p.wrap && is_angle_column(p.x)) x0 = -kPi, x1 = kPi;
+      if (p.wrap && is_angle_column(p.y)) y0 = -kPi, y1 = kPi;
+      lim = {p.x_min.value_or(x0), p.x_max.value_or(x1), p.y_min.value_or(y0), p.y_max.value_or(y1)};
+    } else if (p.kind == "timeseries") {
+      const std::size_t i0 = m.window_start(p, first_sample);
+      std::vector<double> all;
+      for (const std::string& c : p.components) {
+        auto v = m.slice(c, i0, m.t.size(), p.wrap);
+        all.insert(all.end(), v.begin(), v.end());
+      }
+      auto [y0, y1] = padded_range(all);
+      lim = {m.t.empty() ? 0 : m.t[i0], t_last > 0 ? t_last : 1, p.y_min.value_or(y0), p.y_max.value_or(y1)};
+    }
+    if (!(lim[0] < lim[1])) lim[1] = lim[0] + 1;
+    if (!(lim[2] < lim[3])) lim[3] = lim[2] + 1;
+    m.limits.push_back(lim);
+  }
+
+  m.context = std::make_unique<gl::Context>();
+  for (std::size_t k = 0; k < m.specs.size(); ++k) m.plotters.push_back(std::make_unique<GlPlotter>());
+}
+
+AnimationOverlay::~AnimationOverlay() = default;
+
+std::size_t AnimationOverlay::panels() const { return impl_->specs.size(); }
+
+std::array<int, 4> AnimationOverlay::panel_rect(std::size_t k) const {
+  const PanelSpec& p = impl_->specs.at(k);
+  return {p.x0, p.y0, p.width, p.height};
+}
+
+void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
+  Impl& m = *impl_;
+  const auto i = static_cast<std::size_t>(frame);
+  if (i >= m.frame_sample.size()) throw std::out_of_range("AnimationOverlay::draw: no frame " + std::to_string(frame));
+  m.context->make_current();
+  // Each panel is drawn on its own small target (a frame-sized one costs llvmpipe several times
+  // more to clear and read back) over a clear background with its own background as the first
+  // fill: with the plotter's blending the colours come back premultiplied by their alpha.
+  for (std::size_t k = 0; k < m.specs.size(); ++k) {
+    const PanelSpec& p = m.specs[k];
+    DrawList one = p.kind == "text" ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw;
+    one.commands.insert(one.commands.begin(),
+                        FillCmd{{0, 0, static_cast<float>(one.width), static_cast<float>(one.height)}, one.background});
+    one.background = {0, 0, 0, 0};
+    blend(m.plotters[k]->draw(one), p.x0, p.y0, pixels, true);
+  }
+}
+
+}  // namespace cardan::plot

@@ -1,0 +1,68 @@
+// Inset panels drawn over the frames of an animation output, from [[output.overlay]] tables:
+//
+//   [[output.overlay]]
+//   kind = "phase"          # "phase" | "poincare" | "timeseries" | "text"
+//   x = "theta2"            # phase, poincare (default: the last link's theta, phi)
+//   y = "phi2"
+//   components = ["phi2"]   # timeseries (default: the last link's phi and theta)
+//   corner = "upper_right"  # upper_left | upper_right | lower_left | lower_right
+//   position = [0.6, 0.05]  # the panel's top-left corner as fractions of the frame (overrides corner)
+//   size = [0.3, 0.3]       # fractions of the frame's width, height (text: height from the font)
+//   margin = 0.015          # from the frame's edge, a fraction of its height
+//   window = 20.0           # s of history shown (phase, timeseries); default: all since t = 0
+//                           # for phase, 20 s for timeseries
+//   dt = 0.02               # s between trace samples (default simulation.sample_dt; the frame
+//                           # times are samples too; the smallest dt of the panels is used)
+//   x_min, x_max, y_min, y_max   # fixed limits (default: the data over the whole animation)
+//   wrap = false            # angles wrapped to (-pi, pi]
+//   opacity = 0.85          # of the panel's white background
+//   font_size = 7           # pt; the panel's dpi is 96 at 720 rows and scales with the frame
+//
+// phase: the trace (t - window, t] with the current point marked; poincare: the strobe points
+// t_n = (phase + n) T <= t (n >= the [poincare] transient, phase and transient from [poincare] when
+// the scene has one) with the latest marked; timeseries: the components over the window with the
+// current values marked; text: t, k, omega and the Jacobi integral h of the current state.
+//
+// The data come from one integration over [0, last frame time] that stops exactly on the trace
+// grid, the strobe times and the frame times (merged in time order), so the marker is the state
+// at the frame's time. The panels are drawn by GlPlotter on a context of the overlay's own (no
+// renderer state is touched), read back and blended over the frame on the CPU (integer
+// arithmetic: the same bytes on every run).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "image/png.hpp"
+#include "scene/spec.hpp"
+
+namespace cardan::plot {
+
+class AnimationOverlay {
+ public:
+  // Reads the output's overlay tables (SceneError naming file, line, key), integrates the scene
+  // once and creates the GL context the panels are drawn on (it is current on return).
+  AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, std::span<const double> frame_times, int width,
+                   int height);
+  ~AnimationOverlay();
+  AnimationOverlay(const AnimationOverlay&) = delete;
+  AnimationOverlay& operator=(const AnimationOverlay&) = delete;
+
+  // Whether the output has any [[output.overlay]].
+  static bool wanted(const OutputSpec& output);
+
+  // Draws every panel for frame i (at frame_times[i]) onto `frame` (width x height, top row first).
+  void draw(std::int64_t frame, image::Rgba8& pixels);
+
+  // Where panel k lands in the frame, px: x0, y0 (top-left), width, height.
+  std::array<int, 4> panel_rect(std::size_t k) const;
+  std::size_t panels() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cardan::plot
