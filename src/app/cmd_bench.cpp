@@ -286,7 +286,8 @@ void run_workprecision(const BenchOptions& o) {
   if (!o.quiet && isatty_stderr()) std::fprintf(stderr, "\r%40s\r", "");
   for (auto& p : points) {
     p.pareto = std::none_of(points.begin(), points.end(), [&](const Point& q) {
-      return (q.error < p.error && q.seconds <= p.seconds) || (q.error <= p.error && q.seconds < p.seconds);
+      // By evaluations, which repeat exactly; wall times on a shared machine do not.
+      return (q.error < p.error && q.rhs_evals <= p.rhs_evals) || (q.error <= p.error && q.rhs_evals < p.rhs_evals);
     });
   }
   std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.error > b.error; });
@@ -295,7 +296,7 @@ void run_workprecision(const BenchOptions& o) {
   std::printf("error: largest |angle - reference| over the sample times; reference: %s at rtol = atol = 1e-14,\n"
               "  which differs from %s at the same tolerance by %.2g rad (its own uncertainty)\n",
               ref_spec.method.c_str(), check_spec.method.c_str(), ref_uncertainty);
-  std::printf("invariant: %s; time: minimum of %d runs; * = Pareto front (no point both faster and more accurate)\n",
+  std::printf("invariant: %s; time: minimum of %d runs; * = Pareto front (no point with both fewer evaluations and a smaller error)\n",
               model.autonomous() ? "Jacobi integral drift max |h - h0| at the samples"
                                  : "power-balance residual max |h - h0 + W| at the samples, W = int(dL/dt + sum c q'^2) dt "
                                    "from the reference (L depends on t)",
