@@ -222,7 +222,7 @@ struct AnimationOverlay::Impl {
       panel.series.push_back(line(std::move(xs), std::move(ys), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
       panel.series.back().auto_color = false;
       panel.series.back().color = {0.0f, 0.45f, 0.70f, 1};
-      panel.series.push_back(marker(cx, cy, red, 4));
+      panel.series.push_back(marker(cx, cy, red, std::max(4.0, 5.0 * 72.0 / dpi)));
     } else if (p.kind == "poincare") {
       const double tf = frame_times[i];
       const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
@@ -232,11 +232,11 @@ struct AnimationOverlay::Impl {
       pts.y = strobe_slice(p.y, n, p.wrap);
       pts.auto_color = false;
       pts.color = {0, 0, 0, 1};
-      pts.point_size = 1.8;
+      pts.point_size = std::max(1.8, 2.5 * 72.0 / dpi);   // at least 2.5 px
       const bool any = n > 0;
       const double lx = any ? pts.x.back() : 0, ly = any ? pts.y.back() : 0;
       panel.series.push_back(std::move(pts));
-      if (any) panel.series.push_back(marker(lx, ly, red, 3.5));
+      if (any) panel.series.push_back(marker(lx, ly, red, std::max(3.5, 4.5 * 72.0 / dpi)));
     } else {  // timeseries
       const std::size_t i0 = window_start(p, s);
       panel.x.label = "t";
@@ -259,7 +259,7 @@ struct AnimationOverlay::Impl {
         l.auto_color = false;
         l.color = cycle_color(c);
         panel.series.push_back(std::move(l));
-        panel.series.push_back(marker(t[s], cy, cycle_color(c), 3.5));
+        panel.series.push_back(marker(t[s], cy, cycle_color(c), std::max(3.5, 4.5 * 72.0 / dpi)));
       }
     }
     f.panels.push_back(std::move(panel));

@@ -1,0 +1,170 @@
+// Animation overlays (plot/overlay.hpp): keys, placement in the frame, the moving marker, bytes.
+// Frames here are plain grey images, bottom row first as the renderer reads them back.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plot/overlay.hpp"
+#include "scene/error.hpp"
+#include "scene/scene.hpp"
+
+using namespace cardan;
+using namespace cardan::plot;
+
+namespace {
+
+const std::string scene_text = R"([model]
+omega = 0.5
+[[model.link]]
+mass = 1
+length = 20
+com = 10
+inertia = [0.005, 0.005, 33]
+stiffness = 35.005
+[[model.link]]
+mass = 1
+length = 20
+com = 10
+inertia = [0.005, 0.005, 33]
+stiffness = 35.005
+[initial]
+phi = [0.3, 0.1]
+theta = [0.2, 0.1]
+[simulation]
+t_end = 60
+sample_dt = 0.1
+[[output]]
+name = "clip"
+kind = "animation"
+width = 320
+height = 240
+fps = 2
+t_start = 0
+t_end = 40
+)";
+
+constexpr int W = 320, H = 240;
+constexpr std::uint8_t grey[3] = {90, 120, 150};
+
+image::Rgba8 grey_frame() {
+  image::Rgba8 f;
+  f.width = W;
+  f.height = H;
+  f.pixels.resize(static_cast<std::size_t>(W) * H * 4);
+  for (std::size_t i = 0; i < f.pixels.size(); i += 4) f.pixels[i] = grey[0], f.pixels[i + 1] = grey[1], f.pixels[i + 2] = grey[2], f.pixels[i + 3] = 255;
+  return f;
+}
+
+// Pixel (x, y) counted from the top of a bottom-up frame.
+const std::uint8_t* at(const image::Rgba8& f, int x, int y) {
+  return &f.pixels[(static_cast<std::size_t>(H - 1 - y) * W + x) * 4];
+}
+
+bool is_grey(const std::uint8_t* p) { return p[0] == grey[0] && p[1] == grey[1] && p[2] == grey[2]; }
+
+std::vector<double> frame_times() {
+  std::vector<double> t;
+  for (int i = 0; i <= 80; ++i) t.push_back(i * 0.5);
+  return t;
+}
+
+// The centroid (from the top) of the marker's red pixels, or (-1, -1).
+std::pair<double, double> red_centroid(const image::Rgba8& f) {
+  double sx = 0, sy = 0, n = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const std::uint8_t* p = at(f, x, y);
+      if (p[0] > 170 && p[1] < 90 && p[2] < 90) sx += x, sy += y, ++n;
+    }
+  return n > 0 ? std::pair{sx / n, sy / n} : std::pair{-1.0, -1.0};
+}
+
+}  // namespace
+
+TEST_CASE("overlay keys are checked with file, line and key", "[overlay]") {
+  const SceneSpec bad = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\ncorner = \"top\"\n", "inline.toml");
+  const std::vector<double> t = frame_times();
+  try {
+    AnimationOverlay o(bad, bad.outputs[0], t, W, H);
+    FAIL("no error");
+  } catch (const SceneError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("inline.toml") != std::string::npos);
+    CHECK(what.find("output[0].overlay[0].corner") != std::string::npos);
+  }
+  const SceneSpec unknown = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\nsizes = [0.2, 0.2]\n", "inline.toml");
+  CHECK_THROWS_AS(AnimationOverlay(unknown, unknown.outputs[0], t, W, H), SceneError);
+  const SceneSpec poincare = parse_scene(scene_text + "[[output.overlay]]\nkind = \"poincare\"\nx = \"theta3\"\n", "inline.toml");
+  CHECK_THROWS_AS(AnimationOverlay(poincare, poincare.outputs[0], t, W, H), SceneError);
+}
+
+TEST_CASE("an overlay panel lands where it is placed and leaves the rest of the frame alone", "[gl][overlay]") {
+  const SceneSpec spec = parse_scene(scene_text +
+                                         "[[output.overlay]]\nkind = \"phase\"\ncorner = \"upper_right\"\nsize = [0.4, 0.5]\n"
+                                         "opacity = 1.0\nmargin = 0.0\n",
+                                     "inline.toml");
+  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
+  REQUIRE(o.panels() == 1);
+  const auto r = o.panel_rect(0);
+  CHECK(r[0] == W - 128);
+  CHECK(r[1] == 0);
+  CHECK(r[2] == 128);
+  CHECK(r[3] == 120);
+  image::Rgba8 f = grey_frame();
+  o.draw(10, f);
+  // Outside the panel: untouched, exactly.
+  int changed_outside = 0, changed_inside = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const bool inside = x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3];
+      (inside ? changed_inside : changed_outside) += !is_grey(at(f, x, y));
+    }
+  CHECK(changed_outside == 0);
+  // Inside: the opaque white background at the panel's top-left corner (the frame's top right,
+  // so the image is not upside down), and the trace, axes and labels in it.
+  const std::uint8_t* corner = at(f, r[0] + 1, r[1] + 1);
+  CHECK(int(corner[0]) == 255);
+  CHECK(int(corner[1]) == 255);
+  CHECK(int(corner[2]) == 255);
+  CHECK(changed_inside > r[2] * r[3] * 9 / 10);
+  CHECK(is_grey(at(f, r[0] + 1, r[1] + r[3] + 1)));
+}
+
+TEST_CASE("the current-point marker moves with the frame's time, the same bytes on a rerun", "[gl][overlay]") {
+  const SceneSpec spec = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\nx = \"theta2\"\ny = \"phi2\"\ncorner = \"lower_left\"\nsize = [0.5, 0.6]\n",
+                                     "inline.toml");
+  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
+  const auto r = o.panel_rect(0);
+  image::Rgba8 a = grey_frame(), b = grey_frame(), a2 = grey_frame();
+  o.draw(3, a);
+  o.draw(40, b);
+  o.draw(3, a2);
+  CHECK(a.pixels == a2.pixels);
+  const auto ca = red_centroid(a), cb = red_centroid(b);
+  REQUIRE(ca.first >= 0);
+  REQUIRE(cb.first >= 0);
+  for (auto c : {ca, cb}) {
+    CHECK(c.first > r[0]);
+    CHECK(c.first < r[0] + r[2]);
+    CHECK(c.second > r[1]);
+    CHECK(c.second < r[1] + r[3]);
+  }
+  CHECK(std::hypot(ca.first - cb.first, ca.second - cb.second) > 2.0);
+}
+
+TEST_CASE("the Poincare overlay gathers the strobe points up to the frame's time", "[gl][overlay]") {
+  // T = 4 pi = 12.57 s: no strobe point but t = 0 before frame 24 (t = 12 s), three by t = 40 s.
+  const SceneSpec spec = parse_scene(scene_text + "[[output.overlay]]\nkind = \"poincare\"\nopacity = 1.0\nsize = [1.0, 1.0]\nmargin = 0.0\n", "inline.toml");
+  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
+  const auto dark = [](const image::Rgba8& f) {
+    int n = 0;
+    for (std::size_t i = 0; i < f.pixels.size(); i += 4) n += f.pixels[i] < 100 && f.pixels[i + 1] < 100 && f.pixels[i + 2] < 100;
+    return n;
+  };
+  image::Rgba8 early = grey_frame(), late = grey_frame();
+  o.draw(20, early);
+  o.draw(80, late);
+  CHECK(dark(late) > dark(early) + 6);   // three more points of at least 2.5 px
+}
