@@ -386,6 +386,8 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
   loop.check_state(x0, t0);
   const System sys{&loop.dyn_};
   const std::string m = resolve_method(model, spec.method);
+  // Every controlled stepper goes through the same loop, which cuts steps to land on samples.
+  auto adaptive = [&](auto stepper) { loop.controlled(stepper, sys, x0, t0); };
 
   if (m == "rk4") {
     odeint::runge_kutta4<State> rk4;
@@ -408,26 +410,19 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
     odeint::dense_output_runge_kutta<Controlled> stepper(Controlled(Checker(spec.atol, spec.rtol, 1.0, 0.0)));
     loop.dense(stepper, x0, t0);
   } else if (m == "cash_karp54") {
-    auto stepper = controlled_stepper<odeint::runge_kutta_cash_karp54<State>>(spec);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(controlled_stepper<odeint::runge_kutta_cash_karp54<State>>(spec));
   } else if (m == "fehlberg78") {
-    auto stepper = controlled_stepper<odeint::runge_kutta_fehlberg78<State>>(spec);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(controlled_stepper<odeint::runge_kutta_fehlberg78<State>>(spec));
   } else if (m == "bulirsch_stoer") {
-    odeint::bulirsch_stoer<State> stepper(spec.atol, spec.rtol, 1.0, 0.0);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(odeint::bulirsch_stoer<State>(spec.atol, spec.rtol, 1.0, 0.0));
   } else if (m == "verner65") {
-    rk::Verner65 stepper(spec.atol, spec.rtol);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(rk::Verner65(spec.atol, spec.rtol));
   } else if (m == "verner87") {
-    rk::Verner87 stepper(spec.atol, spec.rtol);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(rk::Verner87(spec.atol, spec.rtol));
   } else if (m == "verner98") {
-    rk::Verner98 stepper(spec.atol, spec.rtol);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(rk::Verner98(spec.atol, spec.rtol));
   } else if (m == "dop853") {
-    rk::Dop853 stepper(spec.atol, spec.rtol);
-    loop.controlled(stepper, sys, x0, t0);
+    adaptive(rk::Dop853(spec.atol, spec.rtol));
   } else if (m == "rosenbrock4") {
     StiffLoop hooks(loop);
     detail::run_rosenbrock4(hooks, x0, t0, count, spec.atol, spec.rtol, spec.dt);
