@@ -9,6 +9,7 @@
 #include "hash/hash_file.hpp"
 #include "plot/figure_data.hpp"
 #include "plot/figure_output.hpp"
+#include "plot/overlay.hpp"
 #include "render/animation.hpp"
 #include "render/gl_context.hpp"
 
@@ -37,9 +38,20 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
   // Plan (validate, size-check) every animation before rendering any.
   std::vector<render::AnimationPlan> plans;
   for (const OutputSpec* out : animations) plans.push_back(render::plan_animation(spec, *out, out_root));
+  // Overlay panels as cmd_render.cpp draws them (read and integrated before the first frame).
+  std::vector<std::unique_ptr<plot::AnimationOverlay>> overlays;
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    overlays.push_back(plot::AnimationOverlay::wanted(*animations[i])
+                           ? std::make_unique<plot::AnimationOverlay>(spec, *animations[i], plans[i].times,
+                                                                      plans[i].spec.width, plans[i].spec.height)
+                           : nullptr);
   render::RenderOptions ro;
   ro.threads = options.threads;
-  for (const render::AnimationPlan& plan : plans) {
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const render::AnimationPlan& plan = plans[k];
+    ro.overlay = {};
+    if (plot::AnimationOverlay* ov = overlays[k].get())
+      ro.overlay = [ov](std::int64_t frame, double, image::Rgba8& pixels) { ov->draw(frame, pixels); };
     const render::AnimationStats s = render::render_animation(plan, ro);
     for (std::size_t i = 0; i < plan.times.size(); ++i) result.files.push_back(plan.dir / render::frame_name(std::int64_t(i)));
     if (!options.quiet)

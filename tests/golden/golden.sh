@@ -31,6 +31,8 @@ scene_args() {
     swing) printf '%s\n' scenes/swing.toml simulation.t_end=2 \
       'output[0].width=96' 'output[0].height=72' 'output[0].fps=2' 'output[0].t_end=1.0' \
       'output[1].width=64' 'output[1].height=64' 'output[1].fps=2' 'output[1].t_end=1.0' ;;
+    double_overlay) printf '%s\n' scenes/double_overlay.toml simulation.t_end=10 \
+      'output[0].width=240' 'output[0].height=136' 'output[0].fps=2' 'output[0].t_start=9.0' 'output[0].t_end=10.0' ;;
     single) printf '%s\n' scenes/single.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     kseries) printf '%s\n' scenes/kseries.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
       'sweep.values=[33.0, 36.0]' \
@@ -46,7 +48,7 @@ scene_args() {
   esac
 }
 
-names="double swing single kseries chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+names="double swing double_overlay single kseries chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
 
 if [ "$mode" = list ]; then
   echo $names
