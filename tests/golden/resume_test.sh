@@ -26,6 +26,15 @@ grep -q "5 complete frame(s) kept" "$work/b.log" || fail "frames 0-3 and 12 not 
 ls "$d" | grep -q 'tmp-' && fail "a stale temporary is left: $(ls "$d")"
 diff -r "$work/a" "$work/b" > /dev/null || fail "resumed frames differ from the uninterrupted run"
 
+# With overlay panels (drawn per frame by the plot layer): frames 2-5 missing.
+ov=(--set simulation.t_end=10 --set 'output[0].width=240' --set 'output[0].height=136' --set 'output[0].fps=4'
+    --set 'output[0].t_start=8.0' --set 'output[0].t_end=10.0')
+"$cardan" render "$root/scenes/double_overlay.toml" "${ov[@]}" --out "$work/oa" --threads 2 --quiet
+"$cardan" render "$root/scenes/double_overlay.toml" "${ov[@]}" --out "$work/ob" --threads 2 --quiet
+rm "$work"/ob/double_overlay/overlay/frame_00000[2-5].png
+"$cardan" render "$root/scenes/double_overlay.toml" "${ov[@]}" --out "$work/ob" --threads 2 --quiet --resume
+diff -r "$work/oa" "$work/ob" > /dev/null || fail "resumed overlay frames differ from the uninterrupted run"
+
 # Real interruption of a longer render.
 long=(--set simulation.t_end=12 --set 'output[0].width=160' --set 'output[0].height=120' --set 'output[0].fps=20'
       --set 'output[0].t_end=10')
