@@ -5,6 +5,8 @@
 #include "plot/overlay.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -43,6 +45,7 @@ struct PanelSpec {
   bool wrap = false;
   double opacity = 0.85;
   double font_size = 7;
+  std::string title;                      // markup, above the plot
 };
 
 // Column index of a state column name in x (state_columns order), or -1 for "t".
@@ -204,6 +207,7 @@ struct AnimationOverlay::Impl {
     const std::size_t s = frame_sample[i];
     Figure f = base(p);
     Panel panel;
+    panel.title = p.title;
     panel.legend.show = false;
     const auto& lim = limits[k];
     panel.x.min = lim[0], panel.x.max = lim[1], panel.y.min = lim[2], panel.y.max = lim[3];
@@ -319,6 +323,7 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
     p.opacity = r.number("opacity", p.opacity, Range::closed(0, 1));
     p.font_size = r.number("font_size", p.font_size, Range::closed(2, 72));
     p.wrap = r.boolean("wrap", false);
+    if (p.kind != "text") p.title = r.string("title", "");
     if (p.kind == "phase" || p.kind == "poincare") {
       p.x = r.string("x", "theta" + L, cols);
       p.y = r.string("y", "phi" + L, cols);
@@ -356,18 +361,22 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
     m.specs.push_back(std::move(p));
   }
 
-  // One run over the merged trace grid, strobe times and frame times.
+  // Two runs from t = 0. The first stops on the trace grid before the first frame and on the
+  // strobe times. The second stops on the frame times only, exactly as the animation's own run
+  // does, so the marker and h are the state the 3D frame shows, bit for bit (a run with extra
+  // stops takes other steps, and a chaotic orbit drifts apart visibly over 1000 s).
   const Model model = Model::compile(scene.model);
+  const double t_first = m.frame_times.empty() ? 0.0 : m.frame_times.front();
   const double t_last = m.frame_times.empty() ? 0.0 : m.frame_times.back();
   struct Stop {
     double t;
-    int what;   // 0 trace, 1 strobe, 2 frame
+    bool strobe;
   };
   std::vector<Stop> stops;
   for (std::int64_t i = 0;; ++i) {
     const double ti = static_cast<double>(i) * dt;
-    if (ti > t_last) break;
-    stops.push_back({ti, 0});
+    if (ti >= t_first) break;
+    stops.push_back({ti, false});
   }
   if (strobe) {
     const double T = 2 * kPi / model.omega;
@@ -376,10 +385,9 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
     for (std::int64_t n = first;; ++n) {
       const double tn = (phase + static_cast<double>(n)) * T;
       if (tn > t_last + 1e-9) break;
-      if (tn >= 0) stops.push_back({tn, 1});
+      if (tn >= 0) stops.push_back({tn, true});
     }
   }
-  for (double tf : m.frame_times) stops.push_back({tf, 2});
   std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
   std::vector<double> times;
   for (const Stop& s : stops)
@@ -388,20 +396,25 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
   m.strobe_x.assign(m.names.size(), {});
   std::size_t stop = 0;
   const std::size_t dofs = static_cast<std::size_t>(model.dofs());
-  integrate_at(model, scene.integrator, initial_state(model, scene.initial), 0.0, times,
-               [&](double ti, std::span<const double> xs) {
-                 m.t.push_back(ti);
-                 for (std::size_t c = 0; c < m.names.size(); ++c) m.x[c].push_back(xs[c]);
-                 for (; stop < stops.size() && stops[stop].t == ti; ++stop) {
-                   if (stops[stop].what == 1) {
-                     m.strobe_t.push_back(ti);
-                     for (std::size_t c = 0; c < m.names.size(); ++c) m.strobe_x[c].push_back(xs[c]);
-                   } else if (stops[stop].what == 2) {
-                     m.frame_sample.push_back(m.t.size() - 1);
-                     m.h.push_back(energies(model, xs.first(dofs), xs.subspan(dofs, dofs), ti).h);
-                   }
-                 }
-               });
+  const std::vector<double> x0 = initial_state(model, scene.initial);
+  const auto push_sample = [&](double ti, std::span<const double> xs) {
+    m.t.push_back(ti);
+    for (std::size_t c = 0; c < m.names.size(); ++c) m.x[c].push_back(xs[c]);
+  };
+  if (!times.empty())
+    integrate_at(model, scene.integrator, x0, 0.0, times, [&](double ti, std::span<const double> xs) {
+      if (ti < t_first) push_sample(ti, xs);
+      for (; stop < stops.size() && stops[stop].t == ti; ++stop)
+        if (stops[stop].strobe) {
+          m.strobe_t.push_back(ti);
+          for (std::size_t c = 0; c < m.names.size(); ++c) m.strobe_x[c].push_back(xs[c]);
+        }
+    });
+  integrate_at(model, scene.integrator, x0, 0.0, m.frame_times, [&](double ti, std::span<const double> xs) {
+    push_sample(ti, xs);
+    m.frame_sample.push_back(m.t.size() - 1);
+    m.h.push_back(energies(model, xs.first(dofs), xs.subspan(dofs, dofs), ti).h);
+  });
 
   // The text's constants: k (one value if all joints share it) and omega.
   bool same = true;
@@ -466,7 +479,12 @@ void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
   Impl& m = *impl_;
   const auto i = static_cast<std::size_t>(frame);
   if (i >= m.frame_sample.size()) throw std::out_of_range("AnimationOverlay::draw: no frame " + std::to_string(frame));
+  using Clock = std::chrono::steady_clock;
+  static const bool prof = std::getenv("CARDAN_OVERLAY_PROFILE") != nullptr;
+  auto t0 = Clock::now();
   m.context->make_current();
+  if (prof) std::fprintf(stderr, "overlay frame %lld: make current %.2f ms", static_cast<long long>(frame),
+                         1e3 * std::chrono::duration<double>(Clock::now() - t0).count());
   // Each panel is drawn on its own small target (a frame-sized one costs llvmpipe several times
   // more to clear and read back) over a clear background with its own background as the first
   // fill: with the plotter's blending the colours come back premultiplied by their alpha.
@@ -476,8 +494,17 @@ void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
     one.commands.insert(one.commands.begin(),
                         FillCmd{{0, 0, static_cast<float>(one.width), static_cast<float>(one.height)}, one.background});
     one.background = {0, 0, 0, 0};
-    blend(m.plotters[k]->draw(one), p.x0, p.y0, pixels, true);
+    const auto t1 = Clock::now();
+    const image::Rgba8 drawn = m.plotters[k]->draw(one);
+    const auto t2 = Clock::now();
+    blend(drawn, p.x0, p.y0, pixels, true);
+    if (prof)
+      std::fprintf(stderr, ", %s: layout %.2f draw %.2f blend %.2f", p.kind.c_str(),
+                   1e3 * std::chrono::duration<double>(t1 - t0).count(), 1e3 * std::chrono::duration<double>(t2 - t1).count(),
+                   1e3 * std::chrono::duration<double>(Clock::now() - t2).count());
+    t0 = Clock::now();
   }
+  if (prof) std::fputc('\n', stderr);
 }
 
 }  // namespace cardan::plot

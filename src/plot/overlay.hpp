@@ -15,6 +15,7 @@
 //                           # times are samples too; the smallest dt of the panels is used)
 //   x_min, x_max, y_min, y_max   # fixed limits (default: the data over the whole animation)
 //   wrap = false            # angles wrapped to (-pi, pi]
+//   title = "..."           # markup above the plot (not for text)
 //   opacity = 0.85          # of the panel's white background
 //   font_size = 7           # pt; the panel's dpi is 96 at 720 rows and scales with the frame
 //
@@ -23,11 +24,12 @@
 // the scene has one) with the latest marked; timeseries: the components over the window with the
 // current values marked; text: t, k, omega and the Jacobi integral h of the current state.
 //
-// The data come from one integration over [0, last frame time] that stops exactly on the trace
-// grid, the strobe times and the frame times (merged in time order), so the marker is the state
-// at the frame's time. The panels are drawn by GlPlotter on a context of the overlay's own (no
+// The data come from two integrations from t = 0: one stopping exactly on the trace grid before
+// the first frame and on the strobe times (merged in time order), one stopping on the frame
+// times only, as the animation's own run does, so the marker and h are the state the 3D frame
+// shows, bit for bit. The panels are drawn by GlPlotter on a context of the overlay's own (no
 // renderer state is touched), read back and blended over the frame on the CPU (integer
-// arithmetic: the same bytes on every run).
+// arithmetic: the same bytes on every run). CARDAN_OVERLAY_PROFILE=1 prints each frame's times.
 #pragma once
 
 #include <array>
