@@ -35,8 +35,11 @@ scene_args() {
       'output[0].width=240' 'output[0].height=136' 'output[0].fps=2' 'output[0].t_start=9.0' 'output[0].t_end=10.0' ;;
     single) printf '%s\n' scenes/single.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     kseries) printf '%s\n' scenes/kseries.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
-      'sweep.values=[33.0, 36.0]' \
-      'output=[{name="sheet", kind="sheet", width=240, height=160, dpi=72}, {name="golden", kind="animation", width=96, height=72, fps=2, t_end=1.0}]' ;;
+      'sweep.values=[33.0, 36.0]' 'output[0].width=300' 'output[0].height=200' 'output[0].dpi=30' ;;
+    paper_fig2) printf '%s\n' scenes/paper_fig2.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
+      'output[0].width=330' 'output[0].height=100' 'output[0].dpi=30' ;;
+    paper_fig4) printf '%s\n' scenes/paper_fig4.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
+      'output[0].width=300' 'output[0].height=220' 'output[0].dpi=30' ;;
     chaotic_double) printf '%s\n' scenes/hard/chaotic_double.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     fast_drive) printf '%s\n' scenes/hard/fast_drive.toml simulation.t_end=1 "$(added_outputs timeseries)" ;;
     long_single) printf '%s\n' scenes/hard/long_single.toml simulation.t_end=125.66370614359172 \
@@ -48,7 +51,7 @@ scene_args() {
   esac
 }
 
-names="double swing double_overlay single kseries chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+names="double swing double_overlay single kseries paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
 
 if [ "$mode" = list ]; then
   echo $names
