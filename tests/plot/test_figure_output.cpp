@@ -13,30 +13,14 @@
 #include "render/gl_context.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
+#include "paper_chain.hpp"
 
 using namespace cardan;
 using namespace cardan::plot;
 
 namespace {
 
-const std::string base = R"([model]
-omega = 0.5
-[[model.link]]
-mass = 1
-length = 20
-com = 10
-inertia = [0.005, 0.005, 33]
-stiffness = 35.005
-[[model.link]]
-mass = 1
-length = 20
-com = 10
-inertia = [0.005, 0.005, 33]
-stiffness = 35.005
-[initial]
-phi = [0.3, 0.1]
-theta = [0.2, 0.1]
-[poincare]
+const std::string base = test::paper_double_link + R"([poincare]
 periods = 100
 transient = 10
 [sweep]
