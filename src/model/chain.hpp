@@ -7,8 +7,9 @@
 // Walking down the stack, an axis a (world frame) is fixed in the frame turned so far, whose
 // angular velocity is the running w, so da/dt = w x a. That gives, with q'' = 0 and psi'' = 0,
 // the velocity-product ("bias") accelerations:
-//   alpha += w x (a rate),  w += a rate,
-//   a_C = a_P + alpha x r + w x (w x r),   r = C - P.
+//   alpha += w x (a rate),  w += a rate.
+// Link i lies along -z_i (z_i = R_i e3), so with u = w x z_i and t = alpha x z_i + w x u,
+//   v_C = v_P - e u,  a_C = a_P - e t,  and  v_P, a_P of the next joint lose L u, L t.
 #pragma once
 
 #include <array>
@@ -20,6 +21,57 @@
 
 namespace cardan::detail {
 
+// A symmetric 3x3 matrix (inertia tensors) by its six entries.
+struct Sym3 {
+  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+
+  Eigen::Vector3d operator*(const Eigen::Vector3d& v) const {
+    return {xx * v.x() + xy * v.y() + xz * v.z(), xy * v.x() + yy * v.y() + yz * v.z(),
+            xz * v.x() + yz * v.y() + zz * v.z()};
+  }
+  Sym3& operator+=(const Sym3& o) {
+    xx += o.xx, yy += o.yy, zz += o.zz, xy += o.xy, xz += o.xz, yz += o.yz;
+    return *this;
+  }
+  // this += m (|d|^2 1 - d d^T): a point mass m at offset d (parallel axes).
+  void add_point(double m, const Eigen::Vector3d& d) {
+    const double mx = m * d.x(), my = m * d.y(), mz = m * d.z();
+    xx += my * d.y() + mz * d.z();
+    yy += mx * d.x() + mz * d.z();
+    zz += mx * d.x() + my * d.y();
+    xy -= mx * d.y();
+    xz -= mx * d.z();
+    yz -= my * d.z();
+  }
+  // this += 2 (s.d) 1 - s d^T - d s^T: the cross terms of moving a body with first moment s
+  // (about its old point) by d.
+  void add_shift(const Eigen::Vector3d& s, const Eigen::Vector3d& d) {
+    xx += 2 * (s.y() * d.y() + s.z() * d.z());
+    yy += 2 * (s.x() * d.x() + s.z() * d.z());
+    zz += 2 * (s.x() * d.x() + s.y() * d.y());
+    xy -= s.x() * d.y() + d.x() * s.y();
+    xz -= s.x() * d.z() + d.x() * s.z();
+    yz -= s.y() * d.z() + d.y() * s.z();
+  }
+};
+
+// R diag(I) R^T; for I1 = I2 it is I1 1 + (I3 - I1) z z^T with z = R e3.
+inline Sym3 rotated_inertia(const Eigen::Matrix3d& R, const Eigen::Vector3d& I) {
+  Sym3 s;
+  if (I.x() == I.y()) {
+    const Eigen::Vector3d z = R.col(2), dz = (I.z() - I.x()) * z;
+    s.xx = I.x() + dz.x() * z.x(), s.yy = I.x() + dz.y() * z.y(), s.zz = I.x() + dz.z() * z.z();
+    s.xy = dz.x() * z.y(), s.xz = dz.x() * z.z(), s.yz = dz.y() * z.z();
+    return s;
+  }
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d v = R.col(c), Iv = I[c] * v;
+    s.xx += Iv.x() * v.x(), s.yy += Iv.y() * v.y(), s.zz += Iv.z() * v.z();
+    s.xy += Iv.x() * v.y(), s.xz += Iv.x() * v.z(), s.yz += Iv.y() * v.z();
+  }
+  return s;
+}
+
 struct Axis {
   Eigen::Vector3d a;       // world direction
   Eigen::Vector3d frame_w; // angular velocity of the frame holding a: da/dt = frame_w x a
@@ -28,12 +80,14 @@ struct Axis {
 };
 
 struct LinkKinematics {
+  Eigen::Vector3d p_joint, p_com, p_end;
+  // Poses only (Rates = false):
   Eigen::Matrix3d world_R_link;
   Eigen::Matrix3d world_R_parent;
-  Eigen::Vector3d p_joint, p_com, p_end;
+  // With rates only (Rates = true):
   Eigen::Vector3d w, alpha_bias;      // angular velocity, bias angular acceleration
   Eigen::Vector3d v_com, a_com_bias;  // velocity and bias acceleration of C
-  Eigen::Matrix3d inertia_world;      // R diag(I) R^T about C
+  Sym3 inertia_world;                 // R diag(I) R^T about C
 };
 
 inline constexpr int kMaxLinks = 8;  // Model::compile refuses more
@@ -43,10 +97,12 @@ struct Chain {
   std::array<Axis, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N); the drive axis apart
   Axis drive;
 
-  // Fills link[] and axes; with velocities = false, skips rates (poses only). NL > 0 fixes the
-  // number of links at compile time (so the loops unroll); NL = 0 takes it from the model.
-  template <int NL>
-  void forward(const Model& model, const double* q, const double* qd, double t, bool velocities);
+  // Fills link[] and axes at (q, q', t). Rates = true (dynamics, energies) gives the rates and
+  // inertias but not the poses' rotations (world_R_link, world_R_parent); Rates = false gives
+  // poses only, with qd unused. NL > 0 fixes the number of links at compile time (so the loops
+  // unroll); NL = 0 takes it from the model.
+  template <int NL, bool Rates>
+  void forward(const Model& model, const double* q, const double* qd, double t);
 };
 
 // R <- R * Rot_axis(angle) about local axis `col` (0 = x, 1 = y, 2 = z), in place.

@@ -32,7 +32,7 @@ namespace detail {
 struct Composite {
   double mass = 0;
   Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // sum m (C - P_l)
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about P_l
+  Sym3 inertia;                                            // about P_l
   Eigen::Vector3d force = Eigen::Vector3d::Zero();         // bias force sum
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();        // bias moment about P_l
 };
@@ -69,13 +69,12 @@ class Dynamics {
   mutable detail::Chain chain_;
   template <int NL>
   void accelerations_n(const double* q, const double* qd, double t, double* qdd) const;
+  // M (row-major, 2N x 2N) and f into plain arrays; the drive row too when drive_row is given.
   template <int NL>
-  void equations_n(const double* q, const double* qd, double t, MatrixX& M, VectorX& f, VectorX* drive_row,
+  void equations_n(const double* q, const double* qd, double t, double* M, double* f, double* drive_row,
                    double* drive_bias) const;
 
   mutable std::array<detail::Composite, detail::kMaxLinks> composites_;
-  mutable MatrixX M_;
-  mutable VectorX f_;
 };
 
 // The corrected Eq. (5) of MODEL.md for one axisymmetric gimbal link, with joint damping.

@@ -2,12 +2,13 @@
 #include <cmath>
 
 #include "model/chain.hpp"
+#include "model/sincos.hpp"
 
 namespace cardan {
 namespace detail {
 
-template <int NL>
-void Chain::forward(const Model& model, const double* q, const double* qd, double t, bool velocities) {
+template <int NL, bool Rates>
+void Chain::forward(const Model& model, const double* q, const double* qd, double t) {
   const int n = NL > 0 ? NL : model.links();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), alpha = Eigen::Vector3d::Zero();
@@ -16,20 +17,23 @@ void Chain::forward(const Model& model, const double* q, const double* qd, doubl
 
   for (int i = 0; i < n; ++i) {
     LinkKinematics& k = link[i];
-    k.world_R_parent = R;
+    if constexpr (!Rates) k.world_R_parent = R;
     auto push = [&](int col, double angle, double rate, int dof) {
-      Axis ax{R.col(col), w, dof, i};
-      if (velocities) {
+      Axis& ax = dof >= 0 ? axis[dof] : drive;
+      ax.a = R.col(col);
+      ax.frame_w = w;
+      ax.dof = dof;
+      ax.link = i;
+      if constexpr (Rates) {
         alpha += w.cross(ax.a) * rate;
         w += ax.a * rate;
       }
-      if (dof >= 0) axis[dof] = ax; else drive = ax;
       double sn, cs;
-      ::sincos(angle, &sn, &cs);
+      sin_cos(angle, sn, cs);
       rotate_local(R, col, cs, sn);
     };
     const double phi = q[2 * i], theta = q[2 * i + 1];
-    const double dphi = velocities ? qd[2 * i] : 0.0, dtheta = velocities ? qd[2 * i + 1] : 0.0;
+    const double dphi = Rates ? qd[2 * i] : 0.0, dtheta = Rates ? qd[2 * i + 1] : 0.0;
     if (model.kinematics == Kinematics::gimbal) {
       push(1, theta, dtheta, 2 * i + 1);
       push(0, phi, dphi, 2 * i);
@@ -41,34 +45,35 @@ void Chain::forward(const Model& model, const double* q, const double* qd, doubl
     }
     const Link& L = model.link[i];
     const Eigen::Vector3d z = R.col(2);
-    const Eigen::Vector3d rc = -L.com * z, rn = -L.length * z;
-    k.world_R_link = R;
     k.p_joint = P;
-    k.p_com = P + rc;
-    k.p_end = P + rn;
-    k.inertia_world = R * L.inertia.asDiagonal() * R.transpose();
-    if (velocities) {
+    k.p_com = P - L.com * z;
+    k.p_end = P - L.length * z;
+    if constexpr (!Rates) k.world_R_link = R;
+    if constexpr (Rates) {
+      k.inertia_world = rotated_inertia(R, L.inertia);
+      const Eigen::Vector3d u = w.cross(z), tz = alpha.cross(z) + w.cross(u);
       k.w = w;
       k.alpha_bias = alpha;
-      k.v_com = vP + w.cross(rc);
-      k.a_com_bias = aP + alpha.cross(rc) + w.cross(w.cross(rc));
-      vP += w.cross(rn);
-      aP += alpha.cross(rn) + w.cross(w.cross(rn));
+      k.v_com = vP - L.com * u;
+      k.a_com_bias = aP - L.com * tz;
+      vP -= L.length * u;
+      aP -= L.length * tz;
     }
     P = k.p_end;
   }
 }
 
-template void Chain::forward<0>(const Model&, const double*, const double*, double, bool);
-template void Chain::forward<1>(const Model&, const double*, const double*, double, bool);
-template void Chain::forward<2>(const Model&, const double*, const double*, double, bool);
-template void Chain::forward<3>(const Model&, const double*, const double*, double, bool);
+template void Chain::forward<0, true>(const Model&, const double*, const double*, double);
+template void Chain::forward<0, false>(const Model&, const double*, const double*, double);
+template void Chain::forward<1, true>(const Model&, const double*, const double*, double);
+template void Chain::forward<2, true>(const Model&, const double*, const double*, double);
+template void Chain::forward<3, true>(const Model&, const double*, const double*, double);
 
 }  // namespace detail
 
 void link_poses(const Model& model, std::span<const double> q, double t, std::vector<LinkPose>& out) {
   detail::Chain chain;
-  chain.forward<0>(model, q.data(), nullptr, t, false);
+  chain.forward<0, false>(model, q.data(), nullptr, t);
   out.resize(model.links());
   for (int i = 0; i < model.links(); ++i) {
     const detail::LinkKinematics& k = chain.link[i];

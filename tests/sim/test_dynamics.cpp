@@ -8,6 +8,7 @@
 #include "lagrangian_ad.hpp"
 #include "model/dynamics.hpp"
 #include "model/energy.hpp"
+#include "model/sincos.hpp"
 
 using namespace cardan;
 using namespace cardan::test;
@@ -43,8 +44,9 @@ TEST_CASE("general N-link dynamics equal Lagrange's equations of the rotation-ma
   std::mt19937_64 rng(2);
   for (int n = 1; n <= 4; ++n) {
     for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
-      for (int trial = 0; trial < 10; ++trial) {
-        const Model model = random_model(rng, n, kin, false);
+      for (int trial = 0; trial < 20; ++trial) {
+        // Half the trials with I1 = I2, which takes the axisymmetric form of R diag(I) R^T.
+        const Model model = random_model(rng, n, kin, trial % 2 == 1);
         const auto x = random_state(rng, model);
         const double t = 0.37 * trial;
         Dynamics dyn(model);
@@ -173,4 +175,37 @@ TEST_CASE("link poses follow MODEL.md: the third column of the paper's matrix (1
                                    std::cos(phi) * std::sin(psi),
                                    std::sin(phi) * std::cos(theta) * std::sin(psi) - std::sin(theta) * std::cos(psi));
   CHECK((x1 - x_expected).norm() < 1e-15);
+}
+
+TEST_CASE("joint-angle sin and cos are within 1 ulp of the exact values, and libm's outside pi/4", "[dynamics][sincos]") {
+  // Exact: long double sinl/cosl (64-bit mantissa), rounded errors measured in ulps of the result.
+  auto ulps = [](long double exact, double got) {
+    const double r = static_cast<double>(exact);
+    const double ulp = std::nextafter(std::abs(r), INFINITY) - std::abs(r);
+    return static_cast<double>(std::abs(static_cast<long double>(got) - exact) / ulp);
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.78539816339744830962, 0.78539816339744830962);
+  double worst_sin = 0, worst_cos = 0;
+  for (int i = 0; i < 300000; ++i) {
+    const double x = i < 1200 ? std::ldexp(u(rng), -(i % 60)) : u(rng);  // tiny arguments too
+    double s, c;
+    detail::sin_cos(x, s, c);
+    worst_sin = std::max(worst_sin, ulps(sinl(x), s));
+    worst_cos = std::max(worst_cos, ulps(cosl(x), c));
+  }
+  INFO("worst sin " << worst_sin << " ulp, worst cos " << worst_cos << " ulp");
+  CHECK(worst_sin < 1.0);
+  CHECK(worst_cos < 1.0);
+  for (double x : {0.7854, -0.9, 2.0, -3.5, 1e5, 2.5e5 + 0.3}) {
+    double s, c, ls, lc;
+    detail::sin_cos(x, s, c);
+    ::sincos(x, &ls, &lc);
+    CHECK(s == ls);
+    CHECK(c == lc);
+  }
+  double s, c;
+  detail::sin_cos(std::nan(""), s, c);
+  CHECK(std::isnan(s));
+  CHECK(std::isnan(c));
 }
