@@ -26,6 +26,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <boost/numeric/odeint/stepper/controlled_step_result.hpp>
@@ -50,6 +52,7 @@ class EmbeddedRungeKutta {
   using order_type = unsigned short;
   using stepper_category = boost::numeric::odeint::controlled_stepper_tag;
   static constexpr int stages = Tableau::stages;
+  static constexpr std::size_t kMaxState = 32;  // 4 x 8 links
 
   EmbeddedRungeKutta(double atol, double rtol, StepControl control = {})
       : atol_(atol), rtol_(rtol), control_(control) {}
@@ -110,6 +113,7 @@ class EmbeddedRungeKutta {
   void stages_from(System& sys, const state_type& x, double t, double h) {
     const std::size_t n = x.size();
     if (x_new_.size() != n) {
+      if (n > kMaxState) throw std::length_error("EmbeddedRungeKutta: state larger than kMaxState");
       for (auto& k : k_) k.assign(n, 0.0);
       x_new_.assign(n, 0.0);
       tmp_.assign(n, 0.0);
@@ -121,54 +125,91 @@ class EmbeddedRungeKutta {
       t0_ = t;
       have_k0_ = true;
     }
-    for (int i = 1; i < stages; ++i) {
-      const auto& row = Tableau::a[i];
-      // The FSAL stage is evaluated at x_new itself.
-      state_type& arg = (Tableau::fsal && i == stages - 1) ? x_new_ : tmp_;
-      combine(row, Tableau::c[i], i, x, h, arg);
-      sys(static_cast<const state_type&>(arg), k_[i], t + Tableau::c[i] * h);
-    }
-    if (!Tableau::fsal) combine(Tableau::b, 1.0, stages, x, h, x_new_);
+    // The stage loop is unrolled so that every tableau weight is a compile-time constant: the
+    // zero weights vanish and each stage is a few short loops over the state.
+    [&]<int... I>(std::integer_sequence<int, I...>) {
+      (stage<I + 1>(sys, x, t, h), ...);
+    }(std::make_integer_sequence<int, stages - 1>{});
+    if constexpr (!Tableau::fsal) combine<kRowB>(1.0, x, h, x_new_);
+  }
+
+  template <int I, class System>
+  void stage(System& sys, const state_type& x, double t, double h) {
+    // The FSAL stage is evaluated at x_new itself.
+    state_type& arg = (Tableau::fsal && I == stages - 1) ? x_new_ : tmp_;
+    combine<I>(Tableau::c[I], x, h, arg);
+    sys(static_cast<const state_type&>(arg), k_[I], t + Tableau::c[I] * h);
+  }
+
+  // Weight rows by number: a[i] for i < stages, then b and the error rows.
+  static constexpr int kRowB = stages, kRowE = stages + 1, kRowE5 = stages + 2, kRowE3 = stages + 3;
+  template <int R>
+  static constexpr const std::array<double, stages>& row() {
+    if constexpr (R < stages) return Tableau::a[R];
+    else if constexpr (R == kRowB) return Tableau::b;
+    else if constexpr (R == kRowE) return Tableau::e;
+    else if constexpr (R == kRowE5) return Tableau::e5;
+    else return Tableau::e3;
   }
 
   // out = x + h sum_{j < count} w_j k_j, written as x + h (wsum k_1 + sum_{j>1} w_j (k_j - k_1)) with
   // wsum = sum_j w_j exactly (c_i, 1 or 0): the rounding of large coefficients (Vern6's reach 176)
   // then multiplies k_j - k_1 = O(h) and not k_j, so it does not leave an O(h) consistency defect.
-  void combine(const std::array<double, stages>& w, double wsum, int count, const state_type& x, double h,
-               state_type& out) const {
+  // The weights are row<R>().
+  template <int R>
+  void combine(double wsum, const state_type& x, double h, state_type& out) const {
     const std::size_t n = x.size();
-    for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * weighted(w, wsum, count, m);
+    double s[kMaxState];
+    differences<R>(n, s);
+    const double* k1 = k_[0].data();
+    for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * (wsum * k1[m] + s[m]);
   }
 
-  // sum_{j < count} w_j k_j[m] in the form of combine().
-  double weighted(const std::array<double, stages>& w, double wsum, int count, std::size_t m) const {
-    const double k1 = k_[0][m];
-    double s = 0.0;
-    for (int j = 1; j < count; ++j) {
-      if (w[j] != 0.0) s += w[j] * (k_[j][m] - k1);
-    }
-    return wsum * k1 + s;
+  // s[m] = sum_{0 < j < count(R)} w_j (k_j[m] - k_1[m]) with w = row<R>(), j ascending, zero
+  // weights skipped: the rounding is that of a plain loop over j for each m.
+  template <int R>
+  void differences(std::size_t n, double* s) const {
+    constexpr const std::array<double, stages>& w = row<R>();
+    constexpr int count = R < stages ? R : stages;
+    for (std::size_t m = 0; m < n; ++m) s[m] = 0.0;
+    const double* k1 = k_[0].data();
+    [&]<int... J>(std::integer_sequence<int, J...>) {
+      (
+          [&] {
+            if constexpr (J + 1 < count && w[J + 1] != 0.0) {
+              const double* kj = k_[J + 1].data();
+              for (std::size_t m = 0; m < n; ++m) s[m] += w[J + 1] * (kj[m] - k1[m]);
+            }
+          }(),
+          ...);
+    }(std::make_integer_sequence<int, stages - 1>{});
   }
 
-  // The error norm E of the step just computed (see the top of the file).
+  // The error norm E of the step just computed (see the top of the file). The 0 * k_1 term keeps
+  // a non-finite first stage in E (a NaN E is a rejection).
   double error_norm(const state_type& x, double h) const {
     const std::size_t n = x.size();
     if constexpr (requires { Tableau::e5; Tableau::e3; }) {
+      double d5[kMaxState], d3[kMaxState];
+      differences<kRowE5>(n, d5);
+      differences<kRowE3>(n, d3);
       double s5 = 0.0, s3 = 0.0;
       for (std::size_t m = 0; m < n; ++m) {
         const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
-        const double e5 = weighted(Tableau::e5, 0.0, stages, m) / sc;
-        const double e3 = weighted(Tableau::e3, 0.0, stages, m) / sc;
+        const double e5 = (0.0 * k_[0][m] + d5[m]) / sc;
+        const double e3 = (0.0 * k_[0][m] + d3[m]) / sc;
         s5 += e5 * e5;
         s3 += e3 * e3;
       }
       if (s5 == 0.0 && s3 == 0.0) return 0.0;
       return std::abs(h) * s5 / std::sqrt((s5 + 0.01 * s3) * static_cast<double>(n));
     } else {
+      double d[kMaxState];
+      differences<kRowE>(n, d);
       double s = 0.0;
       for (std::size_t m = 0; m < n; ++m) {
         const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
-        const double em = h * weighted(Tableau::e, 0.0, stages, m) / sc;
+        const double em = h * (0.0 * k_[0][m] + d[m]) / sc;
         s += em * em;
       }
       return std::sqrt(s / static_cast<double>(n));
