@@ -39,7 +39,7 @@ void run_figure(const FigureCommand& o) {
   if (!any)
     throw std::runtime_error(spec.file.string() + (o.only.empty() ? ": no figure [[output]] to draw"
                                                                    : ": no output named \"" + o.only + "\""));
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.threads;  // 0: balanced over all cores (run_sweep)
   auto t0 = std::chrono::steady_clock::now();
   auto files = plot::render_figure_outputs(spec, o.out, threads, o.only);
   double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -62,7 +62,7 @@ void add_figure_command(CLI::App& app) {
   cmd->add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Output root folder (default out)");
   cmd->add_option("--only", o->only, "Draw only the output of this name");
-  cmd->add_option("--threads", o->threads, "Threads for sweeps (default: the number of cores)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", o->threads, "Threads for sweeps (default: all cores, balanced as in cardan sweep)")->check(CLI::Range(1, 256));
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE, KEY a toml path, VALUE a TOML literal");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
   cmd->callback([o] { run_figure(*o); });

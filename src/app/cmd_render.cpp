@@ -39,7 +39,8 @@ struct RenderCommand {
 
 // --write-hashes / --add-hashes: every animation and figure PNG rendered, hashed into a library.
 void render_with_hashes(const RenderCommand& o, const SceneSpec& spec) {
-  SceneRenderOptions ro{o.only, o.threads > 0 ? o.threads : static_cast<int>(std::max(2u, std::thread::hardware_concurrency())), o.quiet};
+  SceneRenderOptions ro{o.only, o.threads > 0 ? o.threads : static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
+                        o.threads, o.quiet};
   const SceneRender r = render_scene_outputs(spec, o.out, ro);
   const std::string& path = o.write_hashes.empty() ? o.add_hashes : o.write_hashes;
   hash::Library lib = o.write_hashes.empty() && std::filesystem::exists(path) ? hash::load_library(path) : hash::Library{};
@@ -136,7 +137,7 @@ void run_render(const RenderCommand& o) {
     }
   }
   if (figures) {
-    const auto files = plot::render_figure_outputs(spec, o.out, options.threads, o.only);
+    const auto files = plot::render_figure_outputs(spec, o.out, o.threads, o.only);  // 0: balanced sweeps
     if (!o.quiet)
       for (const auto& f : files) std::fprintf(stderr, "cardan: %s\n", f.string().c_str());
   }

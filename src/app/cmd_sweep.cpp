@@ -48,7 +48,7 @@ void run_sweep_command(const SweepOptions& o) {
   if (!spec.sweep) throw std::runtime_error(o.scene + ": the scene has no [sweep] table");
   if (!spec.poincare) throw std::runtime_error(o.scene + ": a sweep computes Poincare maps: add a [poincare] table");
   const Shard shard = parse_shard(o.shard);
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.threads;  // 0: balanced over all cores
   std::filesystem::path path = o.out;
   if (path.empty()) {
     path = std::filesystem::path("out") / spec.name /
@@ -171,7 +171,7 @@ void add_sweep_command(CLI::App& app) {
       "Each value's points are those of a run of that value alone, for any --threads and sharding.");
   cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Output CSV (default out/<scene>/sweep.csv, or sweep.shard-I-of-N.csv)");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores, more workers when that evens out the rounds: 9 values on 2 cores run as 3)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (values I-1, I-1+N, ...), for job arrays");
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary");

@@ -59,7 +59,7 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
                    static_cast<long long>(s.frames), plan.dir.string().c_str());
   }
   if (figures) {
-    const auto files = plot::render_figure_outputs(spec, out_root, options.threads, options.only);
+    const auto files = plot::render_figure_outputs(spec, out_root, options.sweep_threads, options.only);
     result.files.insert(result.files.end(), files.begin(), files.end());
   }
   return result;

@@ -14,7 +14,8 @@ namespace cardan::app {
 
 struct SceneRenderOptions {
   std::string only;       // one output by name ("" = all)
-  int threads = 2;        // PNG encoding / sweep threads
+  int threads = 2;        // PNG encoding threads
+  int sweep_threads = 0;  // sweep workers (0: balanced over all cores, run_sweep)
   bool quiet = false;     // no per-output lines on stderr
 };
 

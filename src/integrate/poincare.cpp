@@ -55,6 +55,15 @@ MapPoints poincare_points(const SceneSpec& scene) {
   return out;
 }
 
+int balanced_workers(int cores, std::size_t jobs) {
+  cores = std::max(1, cores);
+  const auto n = static_cast<int>(std::min<std::size_t>(jobs, 1u << 20));
+  if (n <= cores || n % cores == 0) return cores;
+  for (int t = cores + 1; t <= std::min(n, 4 * cores); ++t)
+    if (n % t == 0) return t;
+  return cores;
+}
+
 std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard shard,
                                    const std::function<void(std::size_t, std::size_t)>& progress) {
   if (!scene.sweep) throw std::invalid_argument(scene.file.string() + ": the scene has no [sweep] table");
@@ -88,6 +97,7 @@ std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard sh
       }
     }
   };
+  if (threads <= 0) threads = balanced_workers(static_cast<int>(std::thread::hardware_concurrency()), results.size());
   const int n = std::max(1, std::min<int>(threads, static_cast<int>(results.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);

@@ -54,9 +54,15 @@ struct Shard {
   int index = 1, count = 1;        // this is part `index` of `count` (1-based): values index-1, index-1+count, ...
 };
 
-// Runs the sweep's values that belong to `shard` on `threads` threads. Each value's result is
-// the same as a run of that value alone, whatever the thread count. `progress(done, total)`
-// is called from the workers (serialised).
+// Runs the sweep's values that belong to `shard` on `threads` threads (0: all cores, see
+// balanced_workers). Each value's result is the same as a run of that value alone, whatever the
+// thread count. `progress(done, total)` is called from the workers (serialised).
+// Workers for `jobs` runs of about equal length on `cores` cores. With jobs % cores != 0 the last
+// round would leave cores idle (9 values on 2 cores: 5 rounds for 4.5 rounds of work), so take
+// the smallest count t in (cores, 4 cores] that divides jobs, and let the system share the cores
+// (9 on 2 cores: 3 workers); `cores` when there is none.
+int balanced_workers(int cores, std::size_t jobs);
+
 std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard shard = {},
                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 

@@ -111,3 +111,14 @@ TEST_CASE("each sweep value's points equal a run of that value alone, for any th
   CHECK(shard2[0].points.rows == one[1].points.rows);
   CHECK(one[0].points.rows != one[1].points.rows);  // the swept value matters
 }
+
+TEST_CASE("sweep workers even out the rounds on the cores", "[poincare][sweep]") {
+  CHECK(balanced_workers(2, 9) == 3);   // 4.5 rounds of work instead of 5
+  CHECK(balanced_workers(2, 8) == 2);
+  CHECK(balanced_workers(2, 7) == 7);
+  CHECK(balanced_workers(2, 11) == 2);  // no divisor up to 4 cores: plain
+  CHECK(balanced_workers(2, 1) == 2);   // run_sweep caps workers at the job count
+  CHECK(balanced_workers(4, 9) == 9);
+  CHECK(balanced_workers(0, 5) == 1);   // an unknown core count (0) counts as one
+  CHECK(balanced_workers(1, 9) == 1);
+}
