@@ -2,12 +2,17 @@
 //   cardan bench --rhs                 ns per right-hand-side evaluation, 1, 2 and 5 links
 //   cardan bench SCENE [--methods ...] work-precision: error, evaluations, steps, time per method
 //                                      and tolerance against a far tighter reference
+//   cardan bench SCENE --maps          the scene's Poincare maps at its tolerance against maps at a
+//                                      --tighten times tighter one: point by point, region, density
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <thread>
+#include <tuple>
 
 #include <time.h>
 #include <sstream>
@@ -15,11 +20,14 @@
 #include "app/commands.hpp"
 #include "app/common.hpp"
 #include "integrate/integrate.hpp"
+#include "integrate/map_compare.hpp"
+#include "integrate/poincare.hpp"
 #include "io/atomic_file.hpp"
 #include "model/dynamics.hpp"
 #include "model/energy.hpp"
 #include "plot/figure_output.hpp"
 #include "scene/scene.hpp"
+#include "scene/table_reader.hpp"
 
 namespace cardan::app {
 
@@ -37,6 +45,12 @@ struct BenchOptions {
   std::vector<std::string> overrides;
   int repeats = 5;
   bool quiet = false;
+  bool maps = false;             // --maps: the Poincare maps against a tighter tolerance
+  double tighten = 100;
+  int replicas = 1;
+  int threads = 0;
+  int bins = 16;
+  std::string plane;
 };
 
 double median(std::vector<double> v) {
@@ -349,6 +363,232 @@ void run_workprecision(const BenchOptions& o) {
   }
 }
 
+// --- maps -----------------------------------------------------------------------------------
+
+// The angle columns (the first dofs state columns) of a run's Poincare points.
+AngleMap angle_map(const MapPoints& p, int dofs) {
+  AngleMap m;
+  m.dims = dofs;
+  for (std::int64_t i = 0; i < p.count(); ++i) {
+    const auto row = p.row(i);
+    m.n.push_back(static_cast<std::int64_t>(row[0]));
+    m.angles.insert(m.angles.end(), row.begin() + 2, row.begin() + 2 + dofs);
+  }
+  return m;
+}
+
+// Index of an angle column by name, or -1.
+int angle_column(const Model& model, const std::string& name) {
+  const auto names = model.state_names();
+  for (int c = 0; c < model.dofs(); ++c) if (names[static_cast<std::size_t>(c)] == name) return c;
+  return -1;
+}
+
+// The plane of the density histogram: --plane X,Y; else the x, y of the scene's first sheet or
+// poincare plot when they are angles; else the last link's (theta, phi).
+std::pair<int, int> density_plane(const SceneSpec& spec, const Model& model, const std::string& plane) {
+  if (!plane.empty()) {
+    const auto comma = plane.find(',');
+    const int x = comma == std::string::npos ? -1 : angle_column(model, plane.substr(0, comma));
+    const int y = comma == std::string::npos ? -1 : angle_column(model, plane.substr(comma + 1));
+    if (x < 0 || y < 0) {
+      std::string names;
+      for (int c = 0; c < model.dofs(); ++c) names += (c ? ", " : "") + model.state_names()[static_cast<std::size_t>(c)];
+      throw std::runtime_error("--plane " + plane + ": expected two angle columns X,Y out of " + names);
+    }
+    return {x, y};
+  }
+  for (const auto& out : spec.outputs) {
+    const auto plot = out.table["plot"].value<std::string>();
+    if (out.kind != "sheet" && plot != "poincare") continue;
+    const int x = angle_column(model, out.table["x"].value_or(std::string()));
+    const int y = angle_column(model, out.table["y"].value_or(std::string()));
+    if (x >= 0 && y >= 0) return {x, y};
+  }
+  return {model.dofs() - 1, model.dofs() - 2};
+}
+
+std::string json_string(const std::string& s) {
+  std::string r = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') r += '\\';
+    r += c;
+  }
+  return r + '"';
+}
+
+// The scene's Poincare map(s) at its tolerance against rtol/F, atol/F with the same method.
+void run_maps(const BenchOptions& o) {
+  if (!(o.tighten > 1)) throw std::runtime_error("--tighten must be greater than 1");
+  const SceneSpec spec = load_scene(o.scene, o.overrides);
+  print_warnings(spec, o.quiet);
+  if (!spec.poincare) throw std::runtime_error(o.scene + ": --maps compares Poincare maps: add a [poincare] table");
+  const Model model = Model::compile(spec.model);
+  // The tight scene is the same scene with two more overrides, so that sweep values apply to it
+  // too; replica j is the tight one with the tolerance j x 0.1% tighter still: another run of it.
+  const double tight_rtol = spec.integrator.rtol / o.tighten, tight_atol = spec.integrator.atol / o.tighten;
+  auto with_tolerance = [&](double rtol, double atol) {
+    std::vector<std::string> overrides = o.overrides;
+    overrides.push_back("integrator.rtol=" + format_number(rtol));
+    overrides.push_back("integrator.atol=" + format_number(atol));
+    return load_scene(o.scene, overrides);
+  };
+  std::vector<SceneSpec> scenes{spec, with_tolerance(tight_rtol, tight_atol)};
+  for (int j = 1; j <= o.replicas; ++j) scenes.push_back(with_tolerance(tight_rtol * (1 - 1e-3 * j), tight_atol * (1 - 1e-3 * j)));
+  const std::string method = resolve_method(model, spec.integrator.method);
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  MapCompareOptions opt;
+  std::tie(opt.plane_x, opt.plane_y) = density_plane(spec, model, o.plane);
+  opt.bins = o.bins;
+
+  // runs[s][v]: scene s (loose, tight, replicas) at sweep value v.
+  const bool show = !o.quiet && isatty_stderr();
+  std::vector<std::vector<SweepResult>> runs(scenes.size());
+  const char* labels[] = {"loose", "tight", "replica"};
+  if (spec.sweep) {
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+      runs[k] = run_sweep(scenes[k], threads, {}, [&](std::size_t done, std::size_t total) {
+        if (show) std::fprintf(stderr, "\rcardan: maps %s %zu/%zu values", labels[std::min<std::size_t>(k, 2)], done, total);
+      });
+      if (show) std::fprintf(stderr, "\n");
+    }
+  } else {
+    for (auto& r : runs) r.resize(1);
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t k; (k = next.fetch_add(1)) < scenes.size();) {
+        try {
+          runs[k][0].points = poincare_points(scenes[k]);
+        } catch (const std::exception& e) {
+          runs[k][0].error = e.what();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min<int>(threads, static_cast<int>(scenes.size())); ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+  }
+  std::vector<SweepResult>& loose_runs = runs[0];
+  std::vector<SweepResult>& tight_runs = runs[1];
+
+  struct Row {
+    SweepResult* loose;
+    SweepResult* tight;
+    MapComparison c;
+  };
+  std::vector<Row> rows;
+  int disagree = 0, inconclusive = 0;
+  for (std::size_t i = 0; i < loose_runs.size(); ++i) {
+    Row r{&loose_runs[i], &tight_runs[i], {}};
+    if (!r.loose->error.empty() || !r.tight->error.empty()) {
+      r.c.verdict = MapVerdict::disagree;
+      r.c.reason = "run stopped: " + (r.loose->error.empty() ? "tight: " + r.tight->error : r.loose->error);
+    } else {
+      const AngleMap tight_map = angle_map(r.tight->points, model.dofs());
+      r.c = compare_maps(angle_map(r.loose->points, model.dofs()), tight_map, opt);
+      std::vector<MapComparison> replicas;
+      for (std::size_t k = 2; k < runs.size(); ++k) {
+        if (runs[k][i].error.empty()) replicas.push_back(compare_maps(angle_map(runs[k][i].points, model.dofs()), tight_map, opt));
+      }
+      if (!replicas.empty()) judge_with_replicas(r.c, replicas, opt);
+    }
+    disagree += r.c.verdict == MapVerdict::disagree;
+    inconclusive += r.c.verdict == MapVerdict::inconclusive;
+    rows.push_back(std::move(r));
+  }
+
+  const auto names = model.state_names();
+  std::string angles;
+  for (int c = 0; c < model.dofs(); ++c) angles += (c ? ", " : "") + names[static_cast<std::size_t>(c)];
+  std::printf("maps of %s (%s %s, points n = %lld .. %lld), %s at rtol %.3g atol %.3g against %g times tighter "
+              "(rtol %.3g atol %.3g)\n",
+              spec.name.c_str(), spec.poincare->kind.c_str(), spec.poincare->kind == "strobe" ? "every period" : "crossings",
+              static_cast<long long>(spec.poincare->transient), static_cast<long long>(spec.poincare->periods - 1),
+              method.c_str(), spec.integrator.rtol, spec.integrator.atol, o.tighten, tight_rtol, tight_atol);
+  std::printf("  point by point: largest angle difference over the points both maps have; first n where it exceeds %.0e rad;\n"
+              "    growth: decorr if the largest difference exceeds a tenth of the region (chaos, or a phase drift that\n"
+              "    large), else p in D(n) ~ n^p, D(n) the\n"
+              "    largest difference up to n, from the middle point to the last (regular orbit: slow phase drift)\n"
+              "  region: bounding boxes in %s; largest bound difference, rad and %% of the union extent (floor: the\n"
+              "    tight map's first half against its second half)\n"
+              "  density: total-variation distance of %dx%d histograms in (%s, %s) over the union box; floor: the same\n"
+              "    statistic for the tight map's even/odd points and its first/second halves, the larger one used\n"
+              "  verdict: regular-agree if every point agrees to %.0e rad; else chaotic-agree if box %% <= %.0f (or\n"
+              "    <= %.1f x its floor, when larger) and TV <= %.1f x its floor; else inconclusive if a replica (the\n"
+              "    tight run again at its tolerance less j x 0.1%%) differs from the tight map as much (TV rep, box rep:\n"
+              "    the largest over the replicas);\n"
+              "    else DISAGREE\n",
+              opt.point_tolerance, angles.c_str(), opt.bins, opt.bins, names[static_cast<std::size_t>(opt.plane_x)].c_str(),
+              names[static_cast<std::size_t>(opt.plane_y)].c_str(), opt.point_tolerance, 100 * opt.box_tolerance,
+              opt.noise_factor, opt.noise_factor);
+  if (spec.sweep) std::printf("  value: %s\n", spec.sweep->key.c_str());
+  std::printf("%8s %7s %10s %9s %7s %10s %6s %6s %6s %7s %7s %7s %7s %11s %11s  %s\n", "value", "points", "max diff",
+              "first n", "growth", "box diff", "box %", "floor", "rep", "TV", "evenodd", "halves", "TV rep", "rhs loose", "rhs tight",
+              "verdict");
+  for (const auto& r : rows) {
+    const auto& c = r.c;
+    const std::string value = spec.sweep ? format_number(r.loose->value) : std::string("-");
+    const std::string first = c.first_exceed < 0 ? std::string("never") : std::to_string(c.first_exceed);
+    char rep_box[16] = "-", rep_tv[16] = "-";
+    if (c.replicas > 0) {
+      std::snprintf(rep_box, sizeof rep_box, "%.2f", 100 * c.replica_box_rel);
+      std::snprintf(rep_tv, sizeof rep_tv, "%.4f", c.replica_tv);
+    }
+    char growth[16];
+    if (c.decorrelated) std::snprintf(growth, sizeof growth, "decorr");
+    else std::snprintf(growth, sizeof growth, "n^%.1f", c.growth_exponent);
+    std::printf("%8s %7lld %10.2e %9s %7s %10.2e %6.2f %6.2f %6s %7.4f %7.4f %7.4f %7s %11lld %11lld  %s\n", value.c_str(),
+                static_cast<long long>(c.points), c.max_point_diff, first.c_str(), growth, c.box_diff, 100 * c.box_rel,
+                100 * c.box_noise_rel, rep_box, c.tv, c.tv_noise_parity, c.tv_noise_halves, rep_tv,
+                static_cast<long long>(r.loose->points.stats.rhs_evals),
+                static_cast<long long>(r.tight->points.stats.rhs_evals), std::string(verdict_name(c.verdict)).c_str());
+  }
+  for (const auto& r : rows) {
+    std::printf("  %s: %s\n", spec.sweep ? format_number(r.loose->value).c_str() : spec.name.c_str(), r.c.reason.c_str());
+  }
+  std::printf("%zu map(s): %zu agree, %d disagree, %d inconclusive\n", rows.size(),
+              rows.size() - static_cast<std::size_t>(disagree + inconclusive), disagree, inconclusive);
+
+  if (!o.json.empty()) {
+    auto number = [](double v) {
+      if (!std::isfinite(v)) return std::string("null");
+      char b[40];
+      std::snprintf(b, sizeof b, "%.6g", v);
+      return std::string(b);
+    };
+    io::AtomicFile f(o.json);
+    f.stream() << "[\n";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      const auto& c = r.c;
+      f.stream() << "  {\"key\": " << (spec.sweep ? json_string(spec.sweep->key) : "null")
+                 << ", \"value\": " << (spec.sweep ? format_number(r.loose->value) : "null")
+                 << ", \"method\": " << json_string(method) << ", \"rtol\": " << number(spec.integrator.rtol)
+                 << ", \"atol\": " << number(spec.integrator.atol) << ", \"tight_rtol\": " << number(tight_rtol)
+                 << ", \"tight_atol\": " << number(tight_atol) << ", \"points\": " << c.points
+                 << ", \"points_tight\": " << c.points_b << ", \"max_point_diff\": " << number(c.max_point_diff)
+                 << ", \"first_exceed\": " << (c.first_exceed < 0 ? "null" : std::to_string(c.first_exceed))
+                 << ", \"decorrelated\": " << (c.decorrelated ? "true" : "false")
+                 << ", \"growth_exponent\": " << number(c.growth_exponent)
+                 << ", \"box_diff\": " << number(c.box_diff) << ", \"box_rel\": " << number(c.box_rel)
+                 << ", \"box_noise_rel\": " << number(c.box_noise_rel) << ", \"tv\": " << number(c.tv)
+                 << ", \"tv_noise\": " << number(c.tv_noise) << ", \"tv_noise_parity\": " << number(c.tv_noise_parity)
+                 << ", \"tv_noise_halves\": " << number(c.tv_noise_halves)
+                 << ", \"replicas\": " << c.replicas << ", \"replica_tv\": " << (c.replicas ? number(c.replica_tv) : "null")
+                 << ", \"replica_box_rel\": " << (c.replicas ? number(c.replica_box_rel) : "null")
+                 << ", \"rhs_evals\": " << r.loose->points.stats.rhs_evals
+                 << ", \"rhs_evals_tight\": " << r.tight->points.stats.rhs_evals
+                 << ", \"verdict\": " << json_string(std::string(verdict_name(c.verdict)))
+                 << ", \"reason\": " << json_string(c.reason) << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
+    }
+    f.stream() << "]\n";
+    f.commit();
+  }
+  if (disagree) throw Exit{1};
+  if (inconclusive) throw Exit{2};
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -358,7 +598,10 @@ void add_bench_command(CLI::App& app) {
       "Examples:\n"
       "  cardan bench --rhs --json out/rhs.json\n"
       "  cardan bench scenes/double.toml --methods dopri5,fehlberg78 --tolerances 1e-8,1e-10 --json out/wp.json\n"
-      "  cardan bench scenes/double.toml --plot out/double/workprecision.png");
+      "  cardan bench scenes/double.toml --plot out/double/workprecision.png\n"
+      "  cardan bench scenes/kseries.toml --maps --set poincare.periods=4000 --json out/kseries/maps.json\n"
+      "--maps exits with status 1 if any map disagrees with its tighter twin, 2 if none does but some are\n"
+      "inconclusive (a rerun at the tight tolerance differs as much: run longer).");
   cmd->add_option("scene", o->scene, "Scene to run (work-precision mode)")->check(CLI::ExistingFile);
   cmd->add_flag("--rhs", o->rhs, "Time one right-hand-side evaluation for 1, 2 and 5 links");
   cmd->add_option("--methods", o->methods, "Methods to compare (default: all)")->delimiter(',');
@@ -369,9 +612,22 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--csv", o->csv, "Write the results as CSV");
   cmd->add_option("--plot", o->plot, "Draw the work-precision plot (error against time and evaluations) as PNG");
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE");
+  cmd->add_flag("--maps", o->maps, "Check the scene's Poincare map(s) against maps at a tighter tolerance");
+  cmd->add_option("--tighten", o->tighten, "--maps: divide rtol and atol by this (default 100)");
+  cmd->add_option("--replicas", o->replicas,
+                  "--maps: reruns at the tight tolerance (nudged by 0.1% each) that tell run-to-run scatter from "
+                  "tolerance error (default 1; 0 skips)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "--maps: worker threads for a sweep (default: all cores)");
+  cmd->add_option("--bins", o->bins, "--maps: histogram bins per axis (default 16)")->check(CLI::PositiveNumber);
+  cmd->add_option("--plane", o->plane, "--maps: the two angle columns X,Y of the density histogram (default: the sheet's)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or warnings");
   cmd->callback([o] {
     if (o->rhs) return run_rhs(*o);
+    if (o->maps) {
+      if (o->scene.empty()) throw std::runtime_error("bench --maps: give a SCENE with a [poincare] table");
+      return run_maps(*o);
+    }
     if (o->scene.empty()) throw std::runtime_error("bench: give a SCENE for work-precision, or --rhs");
     run_workprecision(*o);
   });

@@ -2,6 +2,7 @@ add_library(cardan_integrate
   integrate.cpp
   errors.cpp
   poincare.cpp
+  map_compare.cpp
   rosenbrock.cpp
 )
 # Boost 1.74's uBLAS (under rosenbrock4) calls std::allocator::construct, gone in C++20.
