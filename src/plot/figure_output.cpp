@@ -88,12 +88,28 @@ struct ColumnChoices {
   }
 };
 
-// Reads the style keys present in `r` over `s`.
-void read_style(TableReader& r, Style& s, const ColumnChoices& cols) {
+// A title's scene fields: {periods}, {transient}, {last} (periods - 1, the last map point) from
+// [poincare], {omega} from [model], so that a title follows --set overrides instead of going stale.
+std::string fill_scene_fields(std::string text, const SceneSpec& scene) {
+  auto put = [&](std::string_view field, const std::string& value) {
+    for (std::size_t at; (at = text.find(field)) != std::string::npos;) text.replace(at, field.size(), value);
+  };
+  if (scene.poincare) {
+    put("{periods}", std::to_string(scene.poincare->periods));
+    put("{transient}", std::to_string(scene.poincare->transient));
+    put("{last}", std::to_string(scene.poincare->periods - 1));
+  }
+  put("{omega}", format_number(scene.model.omega));
+  return text;
+}
+
+// Reads the style keys present in `r` over `s`; a title gets the scene's fields.
+void read_style(TableReader& r, Style& s, const ColumnChoices& cols, const SceneSpec& scene) {
   s.width = static_cast<int>(r.integer("width", s.width, Range::closed(64, 16384)));
   s.height = static_cast<int>(r.integer("height", s.height, Range::closed(64, 16384)));
   s.dpi = r.number("dpi", s.dpi, Range::closed(10, 2400));
   if (auto t = r.optional_string("title")) {
+    *t = fill_scene_fields(*t, scene);
     try {
       parse_markup(*t);
     } catch (const TextError& e) {
@@ -202,13 +218,13 @@ Plan parse_output(const SceneSpec& scene, const OutputSpec& output) {
   plan.kind = output.kind;
   if (const toml::table* defaults = scene.source["figure"].as_table()) {
     TableReader fr(*defaults, "figure", file);
-    read_style(fr, plan.style, cols);
+    read_style(fr, plan.style, cols, scene);
     fr.finish();
   }
   TableReader r(output.table, "output[" + std::to_string(output_index(scene, output)) + "]", file);
   r.allow({"name"});
   std::string kind = r.required_string("kind", figure_kinds);
-  read_style(r, plan.style, cols);
+  read_style(r, plan.style, cols, scene);
   if (kind == "timeseries" || kind == "phase" || kind == "poincare") {
     plan.panels.push_back(read_panel(r, kind, cols, links, links));
     if (kind == "poincare" && !scene.poincare)

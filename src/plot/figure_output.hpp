@@ -4,7 +4,8 @@
 //
 // Keys (all optional unless said; sizes in pt, colours "#rrggbb" or a name). Any key of the
 // first block may also be given once for all figures in a top-level [figure] table.
-//   width = 1800, height = 1200 (px), dpi = 300, title = "...", font = "sans"|"serif"|"mono",
+//   width = 1800, height = 1200 (px), dpi = 300, title = "..." ({periods}, {transient}, {last} =
+//   periods - 1 and {omega} take the scene's values), font = "sans"|"serif"|"mono",
 //   font_size = 8 (tick labels), label_size = 9, title_size = 10, line_width = 0.8,
 //   point_size = 1.0 (poincare), 0.6 (sheet, orbit), color = "black", grid = false,
 //   wrap = false | true | ["theta2", ...]   angles drawn wrapped to (-pi, pi] (true: every angle

@@ -167,6 +167,17 @@ height = 1200
   CHECK(f.title.find("Poincar") == 0);
 }
 
+TEST_CASE("a title takes the scene's map fields, so it follows --set", "[plot][output]") {
+  SceneSpec s = scene_with(R"(
+[[output]]
+name = "sheet"
+kind = "sheet"
+title = "maps at n = {transient} .. {last} of {periods}, \\omega = {omega}"
+)");
+  Figure f = build_figure(s, s.outputs[0], sweep_data(s));
+  CHECK(f.title == "maps at n = 10 .. 99 of 100, \\omega = 0.5");
+}
+
 TEST_CASE("angles wrap to (-pi, pi] only when asked, and lines break there", "[plot][output]") {
   const double pi = std::acos(-1.0);
   CHECK(wrap_angle(pi) == Approx(pi));
