@@ -81,6 +81,7 @@ void run_check(const CheckCommand& o) {
   const unsigned hw = std::thread::hardware_concurrency();
   ro.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
   ro.sweep_threads = o.threads;
+  ro.record_stack = true;
   const SceneRender r = render_scene_outputs(spec, out, ro);
   const std::vector<hash::RenderedHash> hashes = hash_rendered(r.files, out);
   // With --only, library entries of other outputs are not expected.

@@ -17,28 +17,40 @@ namespace cardan::app {
 
 SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::path& out_root,
                                  const SceneRenderOptions& options) {
+  const std::string& only = options.only;
   std::vector<const OutputSpec*> animations;
   bool figures = false;
   for (const OutputSpec& out : spec.outputs) {
-    if (!options.only.empty() && out.name != options.only) continue;
+    if (!only.empty() && out.name != only) continue;
     if (out.kind == "animation") animations.push_back(&out);
     else if (plot::is_figure_kind(out.kind)) figures = true;
+    else if (!only.empty())
+      throw std::runtime_error(spec.file.string() + ": output \"" + only + "\" is of kind \"" + out.kind +
+                               "\", neither \"animation\" nor a figure kind");
   }
-  if (animations.empty() && !figures)
-    throw std::runtime_error(spec.file.string() + (options.only.empty()
-                                                       ? ": no animation or figure [[output]] to render"
-                                                       : ": no animation or figure output named \"" + options.only + "\""));
+  if (animations.empty() && !figures) {
+    if (!only.empty()) {
+      std::string names;
+      for (const OutputSpec& out : spec.outputs) names += (names.empty() ? "" : ", ") + out.name;
+      throw std::runtime_error(spec.file.string() + ": no output named \"" + only + "\" (outputs: " +
+                               (names.empty() ? "none" : names) + ")");
+    }
+    throw std::runtime_error(spec.file.string() + ": no [[output]] of kind \"animation\" or a figure kind to render");
+  }
+  // Figure keys are checked before anything is rendered, too.
+  for (const OutputSpec& out : spec.outputs)
+    if ((only.empty() || out.name == only) && plot::is_figure_kind(out.kind)) plot::figure_needs(spec, out);
   SceneRender result;
-  {
+  if (options.record_stack) {
     // The stack is asked of a context of its own, so figure-only scenes record it too.
     gl::Context context;
     result.stack = hash::parse_render_stack(context.info().renderer, context.info().version, "");
     result.stack.cpu = hash::cpu_class_of_this_machine();
   }
-  // Plan (validate, size-check) every animation before rendering any.
+  // Plan (validate, size-check, frame) every animation before rendering any.
   std::vector<render::AnimationPlan> plans;
   for (const OutputSpec* out : animations) plans.push_back(render::plan_animation(spec, *out, out_root));
-  // Overlay panels as cmd_render.cpp draws them (read and integrated before the first frame).
+  // Overlay panels: their keys read and their data integrated before the first frame.
   std::vector<std::unique_ptr<plot::AnimationOverlay>> overlays;
   for (std::size_t i = 0; i < plans.size(); ++i)
     overlays.push_back(plot::AnimationOverlay::wanted(*animations[i])
@@ -47,6 +59,8 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
                            : nullptr);
   render::RenderOptions ro;
   ro.threads = options.threads;
+  ro.progress = options.progress;
+  ro.resume = options.resume;
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const render::AnimationPlan& plan = plans[k];
     ro.overlay = {};
@@ -54,12 +68,21 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
       ro.overlay = [ov](std::int64_t frame, double, image::Rgba8& pixels) { ov->draw(frame, pixels); };
     const render::AnimationStats s = render::render_animation(plan, ro);
     for (std::size_t i = 0; i < plan.times.size(); ++i) result.files.push_back(plan.dir / render::frame_name(std::int64_t(i)));
-    if (!options.quiet)
-      std::fprintf(stderr, "cardan: %s/%s: %lld frames -> %s\n", spec.name.c_str(), plan.spec.name.c_str(),
-                   static_cast<long long>(s.frames), plan.dir.string().c_str());
+    if (!options.quiet) {
+      if (options.resume)
+        std::fprintf(stderr, "cardan: %s/%s: resumed, %lld complete frame(s) kept\n", spec.name.c_str(),
+                     plan.spec.name.c_str(), static_cast<long long>(s.kept));
+      const double fps = s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0;
+      std::fprintf(stderr, "cardan: %s/%s: %lld frames %dx%d -> %s (%.2f s, %.1f fps)\n", spec.name.c_str(),
+                   plan.spec.name.c_str(), static_cast<long long>(s.frames), plan.spec.width, plan.spec.height,
+                   plan.dir.string().c_str(), s.seconds, fps);
+    }
+    if (options.on_animation) options.on_animation(plan, s);
   }
   if (figures) {
-    const auto files = plot::render_figure_outputs(spec, out_root, options.sweep_threads, options.only);
+    const auto files = plot::render_figure_outputs(spec, out_root, options.sweep_threads, only);
+    if (!options.quiet)
+      for (const auto& f : files) std::fprintf(stderr, "cardan: %s\n", f.string().c_str());
     result.files.insert(result.files.end(), files.begin(), files.end());
   }
   return result;

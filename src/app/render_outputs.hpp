@@ -4,10 +4,12 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hash/library.hpp"
+#include "render/animation.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan::app {
@@ -17,15 +19,21 @@ struct SceneRenderOptions {
   int threads = 2;        // PNG encoding threads
   int sweep_threads = 0;  // sweep workers (0: balanced over all cores, run_sweep)
   bool quiet = false;     // no per-output lines on stderr
+  bool progress = false;  // frame progress on stderr (render/animation.hpp)
+  bool resume = false;    // keep complete frames of an interrupted render (render/animation.hpp)
+  bool record_stack = false;  // fill SceneRender::stack (opens a GL context to ask)
+  // Called after each animation, e.g. for `render --bench`.
+  std::function<void(const render::AnimationPlan&, const render::AnimationStats&)> on_animation;
 };
 
 struct SceneRender {
   std::vector<std::filesystem::path> files;  // every PNG written, in output order, frames in order
-  hash::RenderStack stack;                   // GL and CPU of this run
+  hash::RenderStack stack;                   // GL and CPU of this run, with record_stack
 };
 
-// Renders the animation and figure outputs of `spec` under `out_root` (<out>/<scene>/...).
-// Throws when the scene has no such output (or none named `only`).
+// Renders the animation and figure outputs of `spec` under `out_root` (<out>/<scene>/...): every
+// output is planned and its keys checked before any is drawn. Throws when the scene has no such
+// output (or none named `only`, or `only` names an output of another kind).
 SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::path& out_root,
                                  const SceneRenderOptions& options);
 
