@@ -74,9 +74,7 @@ inline Sym3 rotated_inertia(const Eigen::Matrix3d& R, const Eigen::Vector3d& I) 
 
 struct Axis {
   Eigen::Vector3d a;       // world direction
-  Eigen::Vector3d frame_w; // angular velocity of the frame holding a: da/dt = frame_w x a
-  int dof;                 // index into q, or -1 for the drive angle psi_1
-  int link;                // 0-based link the axis belongs to (its joint point is P_link)
+  Eigen::Vector3d frame_w; // drive axis only: angular velocity of the frame holding a (da/dt = frame_w x a)
 };
 
 struct LinkKinematics {
@@ -94,7 +92,7 @@ inline constexpr int kMaxLinks = 8;  // Model::compile refuses more
 
 struct Chain {
   std::array<LinkKinematics, kMaxLinks> link;
-  std::array<Axis, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N); the drive axis apart
+  std::array<Axis, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N), on link j / 2; the drive axis apart, on link 1
   Axis drive;
 
   // Fills link[] and axes at (q, q', t). Rates = true (dynamics, energies) gives the rates and

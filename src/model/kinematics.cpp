@@ -21,9 +21,7 @@ void Chain::forward(const Model& model, const double* q, const double* qd, doubl
     auto push = [&](int col, double angle, double rate, int dof) {
       Axis& ax = dof >= 0 ? axis[dof] : drive;
       ax.a = R.col(col);
-      ax.frame_w = w;
-      ax.dof = dof;
-      ax.link = i;
+      if (dof < 0) ax.frame_w = w;
       if constexpr (Rates) {
         alpha += w.cross(ax.a) * rate;
         w += ax.a * rate;
