@@ -5,13 +5,11 @@
 //   cardan bench SCENE --maps          the scene's Poincare maps at its tolerance against maps at a
 //                                      --tighten times tighter one: point by point, region, density
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <thread>
 #include <tuple>
 
 #include <time.h>
@@ -408,15 +406,6 @@ std::pair<int, int> density_plane(const SceneSpec& spec, const Model& model, con
   return {model.dofs() - 1, model.dofs() - 2};
 }
 
-std::string json_string(const std::string& s) {
-  std::string r = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\';
-    r += c;
-  }
-  return r + '"';
-}
-
 // The scene's Poincare map(s) at its tolerance against rtol/F, atol/F with the same method.
 void run_maps(const BenchOptions& o) {
   if (!(o.tighten > 1)) throw std::runtime_error("--tighten must be greater than 1");
@@ -436,7 +425,7 @@ void run_maps(const BenchOptions& o) {
   std::vector<SceneSpec> scenes{spec, with_tolerance(tight_rtol, tight_atol)};
   for (int j = 1; j <= o.replicas; ++j) scenes.push_back(with_tolerance(tight_rtol * (1 - 1e-3 * j), tight_atol * (1 - 1e-3 * j)));
   const std::string method = resolve_method(model, spec.integrator.method);
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.threads;  // 0: balanced over all cores (run_parallel)
   MapCompareOptions opt;
   std::tie(opt.plane_x, opt.plane_y) = density_plane(spec, model, o.plane);
   opt.bins = o.bins;
@@ -454,20 +443,13 @@ void run_maps(const BenchOptions& o) {
     }
   } else {
     for (auto& r : runs) r.resize(1);
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t k; (k = next.fetch_add(1)) < scenes.size();) {
-        try {
-          runs[k][0].points = poincare_points(scenes[k]);
-        } catch (const std::exception& e) {
-          runs[k][0].error = e.what();
-        }
+    run_parallel(scenes.size(), threads, [&](std::size_t k) {
+      try {
+        runs[k][0].points = poincare_points(scenes[k]);
+      } catch (const std::exception& e) {
+        runs[k][0].error = e.what();
       }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(threads, static_cast<int>(scenes.size())); ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    });
   }
   std::vector<SweepResult>& loose_runs = runs[0];
   std::vector<SweepResult>& tight_runs = runs[1];

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
+#include "app/common.hpp"
 #include "hash/hash_file.hpp"
 
 namespace cardan::app {
@@ -19,24 +20,6 @@ struct HashArgs {
   bool json = false;
   std::vector<std::string> files;
 };
-
-// A JSON string literal for `s` (UTF-8 passed through, control characters escaped).
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += char(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += char(c);
-    }
-  }
-  return out + "\"";
-}
 
 // Hashes every file, prints the results, and throws Exit{1} if any file failed.
 void run_hash(const HashArgs& args) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdio>
+#include <string>
 
 #include <unistd.h>
 
@@ -17,5 +18,23 @@ inline void print_warnings(const SceneSpec& spec, bool quiet) {
 
 // Progress goes to stderr only when it is a terminal.
 inline bool isatty_stderr() { return ::isatty(2) != 0; }
+
+// A JSON string literal for `s` (UTF-8 passed through, control characters escaped).
+inline std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += char(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += char(c);
+    }
+  }
+  return out + "\"";
+}
 
 }  // namespace cardan::app

@@ -64,6 +64,28 @@ int balanced_workers(int cores, std::size_t jobs) {
   return cores;
 }
 
+void run_parallel(std::size_t jobs, int threads, const std::function<void(std::size_t)>& job,
+                  const std::function<void(std::size_t, std::size_t)>& done) {
+  if (threads <= 0) threads = balanced_workers(static_cast<int>(std::thread::hardware_concurrency()), jobs);
+  std::atomic<std::size_t> next{0};
+  std::mutex done_mutex;
+  std::size_t finished = 0;
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < jobs;) {
+      job(k);
+      if (done) {
+        std::lock_guard lock(done_mutex);
+        done(++finished, jobs);
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(threads, static_cast<int>(jobs)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
 std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard shard,
                                    const std::function<void(std::size_t, std::size_t)>& progress) {
   if (!scene.sweep) throw std::invalid_argument(scene.file.string() + ": the scene has no [sweep] table");
@@ -81,28 +103,16 @@ std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard sh
   // Scenes are made on this thread: the loader is not meant to run concurrently.
   std::vector<SceneSpec> scenes;
   for (const auto& r : results) scenes.push_back(sweep_point(scene, r.index));
-  std::atomic<std::size_t> next{0};
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < results.size();) {
-      try {
-        results[k].points = poincare_points(scenes[k]);
-      } catch (const std::exception& e) {
-        results[k].error = e.what();
-      }
-      if (progress) {
-        std::lock_guard lock(progress_mutex);
-        progress(++done, results.size());
-      }
-    }
-  };
-  if (threads <= 0) threads = balanced_workers(static_cast<int>(std::thread::hardware_concurrency()), results.size());
-  const int n = std::max(1, std::min<int>(threads, static_cast<int>(results.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  run_parallel(
+      results.size(), threads,
+      [&](std::size_t k) {
+        try {
+          results[k].points = poincare_points(scenes[k]);
+        } catch (const std::exception& e) {
+          results[k].error = e.what();
+        }
+      },
+      progress);
   return results;
 }
 

@@ -63,6 +63,12 @@ struct Shard {
 // (9 on 2 cores: 3 workers); `cores` when there is none.
 int balanced_workers(int cores, std::size_t jobs);
 
+// Runs job(0) .. job(jobs - 1) on `threads` threads (0: balanced_workers over all cores), each
+// job once, on this thread and up to threads - 1 others; `done(finished, jobs)` after each job
+// (serialised). Jobs must not throw.
+void run_parallel(std::size_t jobs, int threads, const std::function<void(std::size_t)>& job,
+                  const std::function<void(std::size_t, std::size_t)>& done = {});
+
 std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard shard = {},
                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
