@@ -11,7 +11,7 @@
 #include "plot/figure_output.hpp"
 #include "plot/overlay.hpp"
 #include "render/animation.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 
 namespace cardan::app {
 

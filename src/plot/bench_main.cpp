@@ -10,7 +10,7 @@
 
 #include "image/png.hpp"
 #include "plot/gl_plot.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 
 using namespace cardan;
 

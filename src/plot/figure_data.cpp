@@ -10,7 +10,7 @@
 #include "integrate/poincare.hpp"
 #include "model/model.hpp"
 #include "plot/gl_plot.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 #include "scene/scene.hpp"
 #include "scene/table_reader.hpp"
 

@@ -15,9 +15,9 @@
 #include <optional>
 #include <vector>
 
-#include "render/gl.hpp"
-#include "render/gl_context.hpp"
-#include "render/gl_util.hpp"
+#include "gl/gl.hpp"
+#include "gl/context.hpp"
+#include "gl/objects.hpp"
 #include <span>
 #include <string>
 

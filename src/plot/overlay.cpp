@@ -23,7 +23,7 @@
 #include "plot/gl_plot.hpp"
 #include "plot/layout.hpp"
 #include "plot/text.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 #include "scene/scene.hpp"
 #include "scene/table_reader.hpp"
 

@@ -26,7 +26,7 @@
 
 #include "image/png.hpp"
 #include "integrate/integrate.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 #include "render/renderer.hpp"
 #include "scene/table_reader.hpp"
 

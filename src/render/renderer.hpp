@@ -15,7 +15,7 @@
 
 #include "render/camera.hpp"
 #include "render/draw_list.hpp"
-#include "render/gl_util.hpp"
+#include "gl/objects.hpp"
 
 namespace cardan::render {
 

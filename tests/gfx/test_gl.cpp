@@ -8,10 +8,10 @@
 #include "model/model.hpp"
 #include "render/camera.hpp"
 #include "render/draw_list.hpp"
-#include "render/gl_context.hpp"
-#include "render/gl_util.hpp"
+#include "gl/context.hpp"
+#include "gl/objects.hpp"
 #include "render/renderer.hpp"
-#include "render/shaders.hpp"
+#include "gl/shaders.hpp"
 
 using namespace cardan;
 using namespace cardan::render;

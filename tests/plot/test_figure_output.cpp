@@ -10,7 +10,7 @@
 
 #include "plot/figure_output.hpp"
 #include "plot/gl_plot.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
 #include "paper_chain.hpp"

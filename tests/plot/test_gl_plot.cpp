@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "plot/gl_plot.hpp"
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 
 using namespace cardan;
 using namespace cardan::plot;

@@ -1,7 +1,7 @@
 // One off-screen OpenGL 4.5 core context, behind a small RAII type. This is the only code that
 // knows which platform API creates it (OSMesa today; OSMesa is gone from Mesa 25.1, so an EGL
 // surfaceless backend can slot in behind the same interface). Nothing draws to the context's
-// own buffer: callers render into framebuffer objects (render/gl_util.hpp RenderTarget).
+// own buffer: callers render into framebuffer objects (gl/objects.hpp RenderTarget).
 //
 // Usage:
 //   cardan::gl::Context ctx;                 // current on this thread, functions loaded
@@ -30,7 +30,7 @@ struct ContextInfo {
 class Context {
  public:
   // Creates a 4.5 core context, makes it current on the calling thread and loads the GL
-  // functions of render/gl.hpp; throws gl::GlError when any of that fails.
+  // functions of gl/gl.hpp; throws gl::GlError when any of that fails.
   Context();
   ~Context();
   Context(const Context&) = delete;

@@ -3,13 +3,13 @@
 // An GL_RGBA8 target would also average the multisample resolve in linear light, but on
 // llvmpipe it costs about a third more CPU per 720p frame (measured: 21 vs 15 ms for the bare
 // clear + resolve + read-back), and the difference shows only along edges.
-#include "render/gl_util.hpp"
+#include "gl/objects.hpp"
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "render/shaders.hpp"
+#include "gl/shaders.hpp"
 
 namespace cardan::gl {
 

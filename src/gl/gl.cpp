@@ -1,5 +1,5 @@
 // Run-time loading of the GL functions listed in gl.hpp.
-#include "render/gl.hpp"
+#include "gl/gl.hpp"
 
 #include <string>
 

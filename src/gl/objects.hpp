@@ -1,4 +1,4 @@
-// Small RAII helpers over the GL functions of render/gl.hpp, shared by the 3D renderer and the
+// Small RAII helpers over the GL functions of gl/gl.hpp, shared by the 3D renderer and the
 // 2D plots: a linked shader program built from embedded shader files, and a render target
 // (a multisampled framebuffer resolved into a single-sample one that is read back).
 #pragma once
@@ -8,14 +8,14 @@
 #include <string>
 #include <string_view>
 
-#include "render/gl.hpp"
+#include "gl/gl.hpp"
 
 namespace cardan::gl {
 
 class Program {
  public:
   // Compiles and links the embedded shaders `vertex_name` and `fragment_name` (names as in
-  // render/shaders.hpp); throws GlError with the shader's name and info log on failure.
+  // gl/shaders.hpp); throws GlError with the shader's name and info log on failure.
   Program(std::string_view vertex_name, std::string_view fragment_name);
   ~Program();
   Program(const Program&) = delete;

@@ -1,13 +1,13 @@
 // The OSMesa backend of gl::Context: a core-profile 4.5 context made current on a 4x4 dummy
 // buffer (never drawn to; rendering goes to framebuffer objects).
-#include "render/gl_context.hpp"
+#include "gl/context.hpp"
 
 #include <array>
 #include <cstdint>
 #include <string>
 
 // gl.hpp (glcorearb.h) before osmesa.h (gl.h): the other order hides the GL 1.x typedefs.
-#include "render/gl.hpp"
+#include "gl/gl.hpp"
 
 #include <GL/osmesa.h>
 
