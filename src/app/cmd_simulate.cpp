@@ -9,7 +9,7 @@
 #include "integrate/integrate.hpp"
 #include "integrate/poincare.hpp"
 #include "io/atomic_file.hpp"
-#include "io/trajectory_csv.hpp"
+#include "output/trajectory_csv.hpp"
 #include "scene/scene.hpp"
 
 namespace cardan::app {

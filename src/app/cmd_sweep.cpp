@@ -16,7 +16,7 @@
 #include "app/common.hpp"
 #include "integrate/poincare.hpp"
 #include "io/atomic_file.hpp"
-#include "io/trajectory_csv.hpp"
+#include "output/trajectory_csv.hpp"
 #include "scene/scene.hpp"
 
 namespace cardan::app {

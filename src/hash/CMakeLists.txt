@@ -1,5 +1,4 @@
 add_library(cardan_hash
-  sha256.cpp
   pillow.cpp
   dct.cpp
   imagehash.cpp

@@ -7,7 +7,7 @@
 #include "hash/hash_file.hpp"
 
 #include "hash/imagehash.hpp"
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 #include "image/png.hpp"
 
 namespace cardan::hash {
@@ -32,7 +32,7 @@ FileHashes hashes_of(const image::Rgba8& rgba, const Gray8& luma, int hash_size)
   FileHashes h;
   h.width = rgba.width;
   h.height = rgba.height;
-  h.sha256 = sha256_hex(rgba.pixels.data(), rgba.pixels.size());
+  h.sha256 = io::sha256_hex(rgba.pixels.data(), rgba.pixels.size());
   h.ahash = to_hex(average_hash(luma, hash_size));
   h.dhash = to_hex(dhash(luma, hash_size));
   h.phash = to_hex(phash(luma, hash_size));

@@ -58,8 +58,11 @@ NumericalError singular_error(const Model& model, const SingularMassMatrix& e, c
 }
 
 // The ODE system odeint sees: counts nothing itself, turns rank loss into a NumericalError.
+// Dyn is Dynamics (x = (q, q')) or a system that extends the state (the variational equations of
+// model/variational.hpp): both name their model and count their evaluations.
+template <class Dyn>
 struct System {
-  const Dynamics* dyn;
+  const Dyn* dyn;
   template <class S>
   void operator()(const S& x, S& dxdt, double t) const {
     try {
@@ -70,11 +73,13 @@ struct System {
   }
 };
 
+template <class Dyn>
 class Loop {
  public:
-  Loop(const Model& model, const IntegratorSpec& spec, std::int64_t count, const std::function<double(std::int64_t)>& time,
-       const Observer& observe)
-      : model_(model), spec_(spec), dyn_(model), count_(count), time_(time), observe_(observe) {
+  using Sys = System<Dyn>;
+  Loop(const Model& model, const IntegratorSpec& spec, Dyn dyn, std::int64_t count,
+       const std::function<double(std::int64_t)>& time, const Observer& observe)
+      : model_(model), spec_(spec), dyn_(std::move(dyn)), count_(count), time_(time), observe_(observe) {
     // A link with no inertia about its own axis (I3 = 0) makes M singular where the joint's
     // other angle turns it about that axis: phi = +-90 deg (gimbal) or theta = +-90 deg (hooke).
     // Steps may jump over the exact point, so watch cos of that angle change sign.
@@ -165,7 +170,7 @@ class Loop {
   // Dense-output stepping: samples from the continuous extension.
   template <class Stepper>
   void dense(Stepper& stepper, State& x, double t) {
-    const System sys{&dyn_};
+    const Sys sys{&dyn_};
     stepper.initialize(x, t, spec_.dt);
     State sample(x.size());
     for (std::int64_t i = 0; i < count_; ++i) {
@@ -195,7 +200,7 @@ class Loop {
   template <class Stepper>
   void crossings(Stepper& stepper, State& x, double t, double t_end, int column, double value, int direction,
                  std::int64_t max_points, const PointObserver& observe) {
-    const System sys{&dyn_};
+    const Sys sys{&dyn_};
     stepper.initialize(x, t, spec_.dt);
     State probe(x.size());
     double g_prev = x[column] - value;
@@ -250,7 +255,7 @@ class Loop {
   // Fixed grid t0 + k dt; `advance` moves (x, t) on by whole grid steps and returns how many.
   template <class Advance>
   void fixed(State& x, double t0, Advance advance, std::int64_t steps_per_advance_first) {
-    const System sys{&dyn_};
+    const Sys sys{&dyn_};
     const double dt = spec_.dt;
     odeint::runge_kutta4<State> partial;
     std::int64_t k = 0;
@@ -281,7 +286,7 @@ class Loop {
 
   const Model& model_;
   const IntegratorSpec& spec_;
-  Dynamics dyn_;
+  Dyn dyn_;
   std::int64_t count_;
   const std::function<double(std::int64_t)>& time_;
   const Observer& observe_;
@@ -291,11 +296,12 @@ class Loop {
 };
 
 // The hooks rosenbrock4's loop (rosenbrock.cpp, C++17) calls back into this loop's checks.
+template <class Dyn>
 class StiffLoop final : public detail::StiffHooks {
  public:
-  explicit StiffLoop(Loop& loop) : loop_(loop), sys_{&loop.dyn_} {}
+  StiffLoop(Loop<Dyn>& loop, std::size_t n) : loop_(loop), sys_{&loop.dyn_}, n_(n) {}
   void rhs(const double* x, double* dxdt, double t) override {
-    const std::size_t n = static_cast<std::size_t>(loop_.model_.state_size());
+    const std::size_t n = n_;
     x_.assign(x, x + n);
     dx_.resize(n);
     sys_(x_, dx_, t);
@@ -316,42 +322,100 @@ class StiffLoop final : public detail::StiffHooks {
   double target(std::int64_t i) override { return loop_.time_(i); }
 
  private:
-  Loop& loop_;
-  System sys_;
+  Loop<Dyn>& loop_;
+  typename Loop<Dyn>::Sys sys_;
+  std::size_t n_;
   State x_, dx_;
 };
 
+using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+
 template <class Stepper>
 auto controlled_stepper(const IntegratorSpec& s) {
-  using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
   // a_x = 1, a_dxdt = 0: the usual mixed test |err_i| <= atol + rtol |x_i|.
   return odeint::controlled_runge_kutta<Stepper>(Checker(s.atol, s.rtol, 1.0, 0.0));
 }
 
+// dopri5 with its dense output (4th-order continuous extension), the same for samples and sections.
+auto dense_dopri5(const IntegratorSpec& s) {
+  using Controlled = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>;
+  return odeint::dense_output_runge_kutta<Controlled>(Controlled(Checker(s.atol, s.rtol, 1.0, 0.0)));
+}
+
+// Runs `method` (resolved, not auto) from (t0, x0) through the loop: the one dispatch over the
+// method table (a missing case is a compiler warning, -Wswitch).
+template <class Dyn>
+void run_method(Method method, Loop<Dyn>& loop, State& x0, double t0, std::int64_t count) {
+  const IntegratorSpec& spec = loop.spec_;
+  const typename Loop<Dyn>::Sys sys{&loop.dyn_};
+  // Every controlled stepper goes through the same loop, which cuts steps to land on samples.
+  auto adaptive = [&](auto stepper) { loop.controlled(stepper, sys, x0, t0); };
+  using Sys = typename Loop<Dyn>::Sys;
+  switch (method) {
+    case Method::automatic: throw std::logic_error("run_method: resolve \"auto\" first");
+    case Method::rk4: {
+      odeint::runge_kutta4<State> rk4;
+      loop.fixed(x0, t0, [&](const Sys& s, State& x, double t, double dt) { rk4.do_step(s, x, t, dt); return std::int64_t{1}; }, 1);
+      return;
+    }
+    case Method::adams_bashforth_moulton: {
+      odeint::adams_bashforth_moulton<5, State> abm;
+      bool started = false;
+      loop.fixed(x0, t0, [&](const Sys& s, State& x, double t, double dt) {
+        if (!started) {
+          started = true;
+          abm.initialize(s, x, t, dt);  // runge_kutta4 start-up, 4 steps
+          return std::int64_t{4};
+        }
+        abm.do_step(s, x, t, dt);
+        return std::int64_t{1};
+      }, 4);
+      return;
+    }
+    case Method::dopri5: {
+      auto stepper = dense_dopri5(spec);
+      loop.dense(stepper, x0, t0);
+      return;
+    }
+    case Method::cash_karp54: return adaptive(controlled_stepper<odeint::runge_kutta_cash_karp54<State>>(spec));
+    case Method::fehlberg78: return adaptive(controlled_stepper<odeint::runge_kutta_fehlberg78<State>>(spec));
+    case Method::bulirsch_stoer: return adaptive(odeint::bulirsch_stoer<State>(spec.atol, spec.rtol, 1.0, 0.0));
+    case Method::verner65: return adaptive(rk::Verner65(spec.atol, spec.rtol));
+    case Method::verner87: return adaptive(rk::Verner87(spec.atol, spec.rtol));
+    case Method::verner98: return adaptive(rk::Verner98(spec.atol, spec.rtol));
+    case Method::dop853: return adaptive(rk::Dop853(spec.atol, spec.rtol));
+    case Method::rosenbrock4: {
+      StiffLoop<Dyn> hooks(loop, x0.size());
+      detail::run_rosenbrock4(hooks, x0, t0, count, spec.atol, spec.rtol, spec.dt);
+      return;
+    }
+  }
+}
+
+// Checks the arguments, runs, fills the stats.
+template <class Dyn>
+RunStats run(const Model& model, const IntegratorSpec& spec, Dyn dyn, std::vector<double> x0, double t0, std::int64_t count,
+             const std::function<double(std::int64_t)>& time, const Observer& observe) {
+  if (!(spec.rtol > 0) || !(spec.atol > 0)) throw std::invalid_argument("integrator: rtol and atol must be > 0");
+  if (!(spec.dt > 0)) throw std::invalid_argument("integrator.dt: must be > 0");
+  const auto start = std::chrono::steady_clock::now();
+  Loop<Dyn> loop(model, spec, std::move(dyn), count, time, observe);
+  loop.check_state(x0, t0);
+  run_method(resolve_method(model, spec.method), loop, x0, t0, count);
+  loop.stats.rhs_evals = loop.dyn_.evaluations;
+  loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return loop.stats;
+}
+
 }  // namespace
 
-std::vector<std::string> method_names() {
-  std::vector<std::string> names = {"rk4",         "dopri5",   "cash_karp54", "fehlberg78",
-                                    "bulirsch_stoer", "rosenbrock4", "adams_bashforth_moulton",
-                                    "verner65",    "verner87", "verner98",    "dop853"};
-  return names;
-}
-
-std::string resolve_method(const Model& model, const std::string& method) {
-  if (method != "auto") return method;
+Method resolve_method(const Model& model, Method method) {
+  if (method != Method::automatic) return method;
   for (const Link& l : model.link) {
     const double J = l.inertia.x() + l.mass * l.com * l.com;
-    if (J > 0 && std::sqrt(l.stiffness / J) > 300.0) return "rosenbrock4";
+    if (J > 0 && std::sqrt(l.stiffness / J) > 300.0) return Method::rosenbrock4;
   }
-  return "verner87";
-}
-
-std::vector<double> sample_times(double t_end, double dt) {
-  if (!(dt > 0) || !(t_end >= 0)) throw std::invalid_argument("sample times need sample_dt > 0 and t_end >= 0");
-  const auto n = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-9));
-  std::vector<double> times(static_cast<std::size_t>(n + 1));
-  for (std::int64_t i = 0; i <= n; ++i) times[static_cast<std::size_t>(i)] = static_cast<double>(i) * dt;
-  return times;
+  return Method::verner87;
 }
 
 std::vector<double> initial_state(const Model& model, const InitialSpec& initial) {
@@ -376,82 +440,26 @@ std::vector<double> initial_state(const Model& model, const InitialSpec& initial
 
 RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
                       std::int64_t count, const std::function<double(std::int64_t)>& time, const Observer& observe) {
-  if (x0.size() != static_cast<std::size_t>(model.state_size())) {
+  if (x0.size() != static_cast<std::size_t>(model.state_size()))
     throw std::invalid_argument("integrate_at: the state has the wrong size");
-  }
-  if (!(spec.rtol > 0) || !(spec.atol > 0)) throw std::invalid_argument("integrator: rtol and atol must be > 0");
-  if (!(spec.dt > 0)) throw std::invalid_argument("integrator.dt: must be > 0");
-  const auto start = std::chrono::steady_clock::now();
-  Loop loop(model, spec, count, time, observe);
-  loop.check_state(x0, t0);
-  const System sys{&loop.dyn_};
-  const std::string m = resolve_method(model, spec.method);
-  // Every controlled stepper goes through the same loop, which cuts steps to land on samples.
-  auto adaptive = [&](auto stepper) { loop.controlled(stepper, sys, x0, t0); };
-
-  if (m == "rk4") {
-    odeint::runge_kutta4<State> rk4;
-    loop.fixed(x0, t0, [&](const System& s, State& x, double t, double dt) { rk4.do_step(s, x, t, dt); return std::int64_t{1}; }, 1);
-  } else if (m == "adams_bashforth_moulton") {
-    odeint::adams_bashforth_moulton<5, State> abm;
-    bool started = false;
-    loop.fixed(x0, t0, [&](const System& s, State& x, double t, double dt) {
-      if (!started) {
-        started = true;
-        abm.initialize(s, x, t, dt);  // runge_kutta4 start-up, 4 steps
-        return std::int64_t{4};
-      }
-      abm.do_step(s, x, t, dt);
-      return std::int64_t{1};
-    }, 4);
-  } else if (m == "dopri5") {
-    using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
-    using Controlled = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>;
-    odeint::dense_output_runge_kutta<Controlled> stepper(Controlled(Checker(spec.atol, spec.rtol, 1.0, 0.0)));
-    loop.dense(stepper, x0, t0);
-  } else if (m == "cash_karp54") {
-    adaptive(controlled_stepper<odeint::runge_kutta_cash_karp54<State>>(spec));
-  } else if (m == "fehlberg78") {
-    adaptive(controlled_stepper<odeint::runge_kutta_fehlberg78<State>>(spec));
-  } else if (m == "bulirsch_stoer") {
-    adaptive(odeint::bulirsch_stoer<State>(spec.atol, spec.rtol, 1.0, 0.0));
-  } else if (m == "verner65") {
-    adaptive(rk::Verner65(spec.atol, spec.rtol));
-  } else if (m == "verner87") {
-    adaptive(rk::Verner87(spec.atol, spec.rtol));
-  } else if (m == "verner98") {
-    adaptive(rk::Verner98(spec.atol, spec.rtol));
-  } else if (m == "dop853") {
-    adaptive(rk::Dop853(spec.atol, spec.rtol));
-  } else if (m == "rosenbrock4") {
-    StiffLoop hooks(loop);
-    detail::run_rosenbrock4(hooks, x0, t0, count, spec.atol, spec.rtol, spec.dt);
-  } else {
-    std::string known;
-    for (const auto& n : method_names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("integrator.method: unknown method \"" + m + "\" (known: " + known + ")");
-  }
-  loop.stats.rhs_evals = loop.dyn_.evaluations;
-  loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return loop.stats;
+  return run(model, spec, Dynamics(model), std::move(x0), t0, count, time, observe);
 }
 
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
                            double t_end, int column, double value, int direction, std::int64_t max_points,
                            const PointObserver& observe) {
-  if (spec.method != "dopri5" && spec.method != "auto") {
+  if (spec.method != Method::dopri5 && spec.method != Method::automatic) {
     throw std::invalid_argument("poincare: section maps are located on a dense-output interpolant; use "
-                                "integrator.method = \"dopri5\" (got \"" + spec.method + "\")");
+                                "integrator.method = \"dopri5\" (got \"" +
+                                std::string(name_of(spec.method, method_names)) + "\")");
   }
   if (column < 0 || column >= model.state_size()) throw std::invalid_argument("poincare.section: no such state column");
   const auto start = std::chrono::steady_clock::now();
   const std::function<double(std::int64_t)> none = [](std::int64_t) { return 0.0; };
   const Observer ignore = [](double, std::span<const double>) {};
-  Loop loop(model, spec, 0, none, ignore);
+  Loop<Dynamics> loop(model, spec, Dynamics(model), 0, none, ignore);
   loop.check_state(x0, t0);
-  using Checker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
-  using Controlled = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>;
-  odeint::dense_output_runge_kutta<Controlled> stepper(Controlled(Checker(spec.atol, spec.rtol, 1.0, 0.0)));
+  auto stepper = dense_dopri5(spec);
   loop.crossings(stepper, x0, t0, t_end, column, value, direction, max_points, observe);
   loop.stats.rhs_evals = loop.dyn_.evaluations;
   loop.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

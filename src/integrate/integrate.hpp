@@ -47,15 +47,10 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& integrator, std:
                       double t0, std::int64_t count, const std::function<double(std::int64_t)>& time,
                       const Observer& observe);
 
-// Sample times 0, dt, 2 dt, ..., t_end (t_end included when it is a multiple of dt to 1e-9).
-std::vector<double> sample_times(double t_end, double dt);
 
 // The method "auto" stands for on this model: rosenbrock4 when a joint is stiff (its spring
 // frequency sqrt(k / J) above 300 rad/s, J = I1 + m e^2 of the link below), else verner87, which
 // needs the fewest evaluations for errors of 1e-6 .. 1e-10 rad in `cardan bench` (README).
-std::string resolve_method(const Model& model, const std::string& method);
-
-// The names of the methods integrate_at accepts.
-std::vector<std::string> method_names();
+Method resolve_method(const Model& model, Method method);
 
 }  // namespace cardan

@@ -1,6 +1,6 @@
-// Poincare maps of a run, and parameter sweeps of them.
+// Poincare maps of a run, and the worker pool that runs many of them.
 //
-// Strobe: the state at t_n = (phase + n) T, T = 2 pi / omega, exactly (the stepping loop lands
+// Strobe: the state at t_n = (phase + n) T, T = 2 pi / |omega|, exactly (the stepping loop lands
 // on those times), for n = transient .. periods - 1.
 // Section: the states where column c crosses `value` in the given direction, located on the
 // dense-output interpolant of dopri5 by Illinois-regula-falsi to 1e-12 s.
@@ -19,8 +19,11 @@ namespace cardan {
 
 using PointObserver = std::function<void(std::int64_t n, double t, std::span<const double> x)>;
 
-// The drive period 2 pi / omega; throws if omega = 0.
+// The drive period 2 pi / |omega| of the model; throws if omega = 0.
 double drive_period(const Model& model);
+
+// The strobe times of a map: n = 0 .. periods - 1 (the transient is integrated, then dropped).
+std::vector<double> map_strobe_times(const Model& model, const PoincareSpec& poincare);
 
 // Runs the scene's Poincare map from (0, x0) and hands each kept point to `observe`.
 RunStats poincare_map(const Model& model, const IntegratorSpec& integrator, const PoincareSpec& poincare,
@@ -31,32 +34,16 @@ RunStats section_crossings(const Model& model, const IntegratorSpec& integrator,
                            double t_end, int column, double value, int direction, std::int64_t max_points,
                            const PointObserver& observe);
 
-// The Poincare points of one scene: rows of (n, t, x...), flattened.
+// The Poincare points of one run: rows of (n, t, x...), flattened.
 struct MapPoints {
   int width = 0;                   // 2 + state size
   std::vector<double> rows;
   RunStats stats;
   std::int64_t count() const { return width ? static_cast<std::int64_t>(rows.size()) / width : 0; }
   std::span<const double> row(std::int64_t i) const { return {rows.data() + i * width, static_cast<std::size_t>(width)}; }
-};
-MapPoints poincare_points(const SceneSpec& scene);
-
-// One value of a sweep: its scene's points, or the error that stopped it.
-struct SweepResult {
-  std::size_t index = 0;
-  double value = 0;
-  MapPoints points;
-  RunStats stats;
-  std::string error;               // empty when the run completed
+  void add(std::int64_t n, double t, std::span<const double> x);
 };
 
-struct Shard {
-  int index = 1, count = 1;        // this is part `index` of `count` (1-based): values index-1, index-1+count, ...
-};
-
-// Runs the sweep's values that belong to `shard` on `threads` threads (0: all cores, see
-// balanced_workers). Each value's result is the same as a run of that value alone, whatever the
-// thread count. `progress(done, total)` is called from the workers (serialised).
 // Workers for `jobs` runs of about equal length on `cores` cores. With jobs % cores != 0 the last
 // round would leave cores idle (9 values on 2 cores: 5 rounds for 4.5 rounds of work), so take
 // the smallest count t in (cores, 4 cores] that divides jobs, and let the system share the cores
@@ -68,8 +55,5 @@ int balanced_workers(int cores, std::size_t jobs);
 // (serialised). Jobs must not throw.
 void run_parallel(std::size_t jobs, int threads, const std::function<void(std::size_t)>& job,
                   const std::function<void(std::size_t, std::size_t)>& done = {});
-
-std::vector<SweepResult> run_sweep(const SceneSpec& scene, int threads, Shard shard = {},
-                                   const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace cardan

@@ -1,6 +1,10 @@
+// Temporaries are registered in a fixed table of paths that a signal handler can walk without
+// allocating or locking (only unlink(2) is called there, which is async-signal-safe).
 #include "io/atomic_file.hpp"
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
@@ -8,6 +12,42 @@
 #include <unistd.h>
 
 namespace cardan::io {
+
+namespace {
+
+constexpr int kSlots = 256;
+constexpr std::size_t kPathMax = 4096;
+char g_paths[kSlots][kPathMax];
+std::atomic<bool> g_used[kSlots];
+std::atomic<unsigned> g_counter{0};
+
+int register_temporary(const std::filesystem::path& p) {
+  const std::string s = p.string();
+  if (s.size() + 1 > kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (g_used[i].compare_exchange_strong(expected, true)) {
+      std::memcpy(g_paths[i], s.c_str(), s.size() + 1);
+      return i;
+    }
+  }
+  return -1;  // more than kSlots files at once: this one is only removed by the destructor
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0) g_used[slot].store(false);
+}
+
+extern "C" void remove_temporaries_and_die(int sig) {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_used[i].load()) ::unlink(g_paths[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+}  // namespace
 
 void make_parent_dirs(const std::filesystem::path& path) {
   const std::filesystem::path dir = path.parent_path();
@@ -17,12 +57,28 @@ void make_parent_dirs(const std::filesystem::path& path) {
   if (ec) throw std::runtime_error("cannot create folder " + dir.string() + ": " + ec.message());
 }
 
+bool is_temporary_name(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
+
 AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::move(path)) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path_, ec);
+  if (std::filesystem::is_directory(status))
+    throw std::runtime_error("cannot write " + path_.string() + ": it is a folder");
+  if (std::filesystem::exists(status) && ::access(path_.c_str(), W_OK) != 0)
+    throw std::runtime_error("cannot write " + path_.string() + ": the file exists and is read-only (" +
+                             errno_text(errno) + "); it is left as it is: remove it, make it writable or "
+                             "choose another output");
   make_parent_dirs(path_);
   temp_ = path_;
-  temp_ += ".tmp-" + std::to_string(::getpid());
+  temp_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_counter.fetch_add(1));
+  slot_ = register_temporary(temp_);
   out_.open(temp_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + temp_.string() + ": " + std::strerror(errno));
+  if (!out_) {
+    const int e = errno;
+    unregister_temporary(slot_);
+    slot_ = -1;
+    throw std::runtime_error("cannot write " + temp_.string() + ": " + errno_text(e));
+  }
 }
 
 AtomicFile::~AtomicFile() {
@@ -31,27 +87,54 @@ AtomicFile::~AtomicFile() {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
+  unregister_temporary(slot_);
+}
+
+void AtomicFile::write(std::span<const std::uint8_t> bytes) {
+  out_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 void AtomicFile::commit() { commit(path_); }
 
 void AtomicFile::commit(const std::filesystem::path& as) {
+  errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
+  const int write_errno = errno;
   out_.close();
+  done_ = true;
   if (!ok || out_.fail()) {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
-    done_ = true;
-    throw std::runtime_error("writing " + as.string() + " failed (disk full or folder not writable)");
+    unregister_temporary(slot_);
+    slot_ = -1;
+    throw std::runtime_error("writing " + as.string() + " failed: " +
+                             (write_errno ? errno_text(write_errno) : std::string("disk full or folder not writable")));
   }
-  std::error_code ec;
-  std::filesystem::rename(temp_, as, ec);
-  done_ = true;
-  if (ec) {
+  if (::rename(temp_.c_str(), as.c_str()) != 0) {
+    const int e = errno;
+    std::error_code ec;
     std::filesystem::remove(temp_, ec);
-    throw std::runtime_error("cannot rename into " + as.string() + ": " + ec.message());
+    unregister_temporary(slot_);
+    slot_ = -1;
+    throw std::runtime_error("cannot rename " + temp_.filename().string() + " to " + as.string() + ": " + errno_text(e));
   }
+  unregister_temporary(slot_);
+  slot_ = -1;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+  AtomicFile file(path);
+  file.write(bytes);
+  file.commit();
+}
+
+void install_interrupt_cleanup() {
+  struct sigaction sa{};
+  sa.sa_handler = remove_temporaries_and_die;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
 }
 
 }  // namespace cardan::io

@@ -1,34 +1,54 @@
-// A file that appears under its final name only when complete: written to "<name>.tmp-<pid>",
-// flushed and checked, then renamed. Dropped without commit(), the temporary is removed, so an
-// interrupted or failed run never leaves a half-written output behind.
+// A file that appears under its final name only when complete: written to "<name>.tmp-<pid>-<n>",
+// flushed and checked, then renamed. Dropped without commit(), the temporary is removed, and so it
+// is when the process is interrupted (SIGINT, SIGTERM, SIGHUP: install_interrupt_cleanup), so a
+// failed or interrupted run never leaves a half-written output or a stray temporary behind.
+// Every file cardan writes goes through here.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <span>
+#include <string>
 
 namespace cardan::io {
 
 class AtomicFile {
  public:
-  explicit AtomicFile(std::filesystem::path path, bool binary = false);
+  // Refuses (std::runtime_error naming the file) when `path` is a folder or an existing file that
+  // is not writable: a read-only output is the user's way of keeping it.
+  explicit AtomicFile(std::filesystem::path path, bool binary = true);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();
 
   std::ostream& stream() { return out_; }
+  void write(std::span<const std::uint8_t> bytes);
   // Flushes, checks every write succeeded (a full disk shows here), renames; throws on failure.
   void commit();
   // The same, under another name (e.g. "<name>.partial" for the rows before a failure).
   void commit(const std::filesystem::path& as);
   const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& temporary() const { return temp_; }
 
  private:
   std::filesystem::path path_, temp_;
   std::ofstream out_;
+  int slot_ = -1;
   bool done_ = false;
 };
 
+// Writes `bytes` to `path` through an AtomicFile.
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+
 // Creates the parent folders of `path`; throws a std::runtime_error naming the folder.
 void make_parent_dirs(const std::filesystem::path& path);
+
+// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporaries of every open
+// AtomicFile, then end the process as the signal would (exit status 128 + signal).
+void install_interrupt_cleanup();
+
+// Whether `name` looks like a temporary of AtomicFile (contains ".tmp-").
+bool is_temporary_name(const std::string& name);
 
 }  // namespace cardan::io

@@ -18,7 +18,7 @@ void require(bool ok, int link, const char* field, const std::string& why) {
 
 Model Model::compile(const ModelSpec& spec) {
   if (spec.links.empty()) throw std::invalid_argument("model.link: the chain needs at least one link");
-  if (spec.links.size() > 8) {
+  if (spec.links.size() > max_links) {
     // The dynamics keep their matrices on the stack (16 x 16 at most) for speed.
     throw std::invalid_argument("model.link: at most 8 links (16 degrees of freedom) are supported, got " +
                                 std::to_string(spec.links.size()));
@@ -40,28 +40,21 @@ Model Model::compile(const ModelSpec& spec) {
     require(s.radius > 0 && std::isfinite(s.radius), n, "radius", "must be > 0");
     require(s.stiffness >= 0 && std::isfinite(s.stiffness), n, "stiffness", "must be >= 0");
     require(s.damping >= 0 && std::isfinite(s.damping), n, "damping", "must be >= 0");
-    Eigen::Vector3d inertia(s.inertia[0], s.inertia[1], s.inertia[2]);
-    if (s.inertia_from_cylinder) {
-      const double transverse = s.mass * (3 * s.radius * s.radius + s.length * s.length) / 12;
-      inertia = Eigen::Vector3d(transverse, transverse, s.mass * s.radius * s.radius / 2);
-    }
+    // A "cylinder" inertia is computed by the loader (and again by sweeps that change its shape).
+    const Eigen::Vector3d inertia(s.inertia[0], s.inertia[1], s.inertia[2]);
     require(inertia.allFinite() && inertia.minCoeff() >= 0, n, "inertia", "components must be >= 0");
     m.link.push_back(Link{s.mass, s.length, s.com, inertia, s.stiffness, s.damping, s.radius});
   }
   const bool one_axisymmetric_gimbal = m.links() == 1 && m.kinematics == Kinematics::gimbal &&
                                        m.link[0].inertia.x() == m.link[0].inertia.y();
-  if (spec.dynamics == "closed_form") {
+  if (spec.dynamics == DynamicsForm::closed_form) {
     if (!one_axisymmetric_gimbal) {
       throw std::invalid_argument(
           "model.dynamics: \"closed_form\" (the corrected Eq. 5) needs one gimbal link with I1 = I2");
     }
     m.use_closed_form = true;
-  } else if (spec.dynamics == "general") {
-    m.use_closed_form = false;
-  } else if (spec.dynamics == "auto") {
-    m.use_closed_form = one_axisymmetric_gimbal;
   } else {
-    throw std::invalid_argument("model.dynamics: expected \"auto\", \"general\" or \"closed_form\"");
+    m.use_closed_form = spec.dynamics == DynamicsForm::automatic && one_axisymmetric_gimbal;
   }
   return m;
 }
@@ -73,17 +66,6 @@ bool Model::autonomous() const {
   return links() == 1 && link[0].inertia.x() == link[0].inertia.y();
 }
 
-std::vector<std::string> Model::state_names() const {
-  std::vector<std::string> names;
-  for (int i = 1; i <= links(); ++i) {
-    names.push_back("phi" + std::to_string(i));
-    names.push_back("theta" + std::to_string(i));
-  }
-  for (int i = 1; i <= links(); ++i) {
-    names.push_back("dphi" + std::to_string(i));
-    names.push_back("dtheta" + std::to_string(i));
-  }
-  return names;
-}
+std::vector<std::string> Model::state_names() const { return state_columns(static_cast<std::size_t>(links())); }
 
 }  // namespace cardan

@@ -1,17 +1,15 @@
 # cardan_plot: 2D figures. Text, ticks and layout are plain data (no GL); gl_plot.cpp is the
 # only file that draws, on the shared context of cardan_gl (shaders/plot_*.glsl).
 add_library(cardan_plot
-  text.cpp
   ticks.cpp
   figure.cpp
   layout.cpp
   gl_plot.cpp
   figure_output.cpp
-  figure_data.cpp
   overlay.cpp
 )
 target_include_directories(cardan_plot PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_plot PUBLIC Freetype::Freetype cardan_gl cardan_image cardan_scene PRIVATE cardan_integrate cardan_model cardan_options)
+target_link_libraries(cardan_plot PUBLIC cardan_text cardan_gl cardan_image cardan_scene cardan_runs PRIVATE cardan_integrate cardan_model cardan_io cardan_options)
 
 # The figure-drawing benchmark of issue 5 (nine panels, 35000 points each, 3000x2000 px).
 add_executable(cardan_plot_bench bench_main.cpp)

@@ -9,17 +9,29 @@
 #include <string>
 #include <vector>
 
-#include "plot/text.hpp"
+#include "scene/color.hpp"
+#include "scene/spec.hpp"
+#include "text/text.hpp"
 #include "plot/ticks.hpp"
 
 namespace cardan::plot {
 
-struct Color {
-  float r = 0, g = 0, b = 0, a = 1;   // 0..1, straight (not premultiplied) alpha
-};
+// The text layer's names the figures use (src/text).
+using text::column_label;
+using text::column_unit;
+using text::FontCache;
+using text::FontFace;
+using text::GlyphAtlas;
+using text::PlacedGlyph;
+using text::Glyph;
+using text::parse_markup;
+using text::TextError;
+using text::TextLayout;
 
-// Named colours and the default series cycle (colour-blind safe, Okabe-Ito).
-Color parse_color(const std::string& text);     // "#rrggbb", "#rrggbbaa" or a name; throws std::invalid_argument
+using cardan::Color;
+using cardan::parse_color;
+
+// The default series cycle (colour-blind safe, Okabe-Ito).
 Color cycle_color(std::size_t index);
 
 struct Axis {
@@ -45,7 +57,7 @@ struct Series {
   double point_size = 1.5;           // scatter point diameter, pt
 };
 
-enum class Corner { upper_left, upper_right, lower_left, lower_right };
+using cardan::Corner;   // scene/spec.hpp
 
 struct Legend {
   bool show = true;                  // shown when some series has a name

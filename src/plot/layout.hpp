@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "plot/figure.hpp"
-#include "plot/text.hpp"
+#include "text/text.hpp"
 
 namespace cardan::plot {
 

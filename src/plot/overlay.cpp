@@ -1,5 +1,5 @@
-// Overlay panels (overlay.hpp): one integration -> samples (t, x) in time order, each flagged as a
-// strobe point or not -> per frame, the samples with t <= t_frame (binary search) -> a small
+// Overlay panels (overlay.hpp): the animation's record -> samples (t, x) in time order, and the
+// strobe points -> per frame, the samples with t <= t_frame (binary search) -> a small
 // Figure (or a text DrawList) -> GlPlotter on the overlay's context -> RGBA8 panel -> blended
 // over the frame: out = (p a + f (255 - a) + 127) / 255 per channel, a the panel's alpha.
 #include "plot/overlay.hpp"
@@ -15,37 +15,25 @@
 #include <variant>
 #include <vector>
 
-#include "integrate/integrate.hpp"
+#include "integrate/time_grid.hpp"
+#include "io/format.hpp"
 #include "model/energy.hpp"
 #include "model/model.hpp"
 #include "plot/figure.hpp"
 #include "plot/figure_output.hpp"
 #include "plot/gl_plot.hpp"
 #include "plot/layout.hpp"
-#include "plot/text.hpp"
+#include "text/text.hpp"
 #include "gl/context.hpp"
-#include "scene/scene.hpp"
-#include "scene/table_reader.hpp"
 
 namespace cardan::plot {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<std::string_view, 4> kKinds{"phase", "poincare", "timeseries", "text"};
-constexpr std::array<std::string_view, 4> kCorners{"upper_left", "upper_right", "lower_left", "lower_right"};
-
-struct PanelSpec {
-  std::string kind;
-  std::string x, y;                       // phase, poincare
-  std::vector<std::string> components;    // timeseries
+// A panel of the scene and where it lands in the frame.
+struct PanelSpec : OverlaySpec {
   int x0 = 0, y0 = 0, width = 0, height = 0;   // px in the frame
-  double window = 0;                      // s; 0: all
-  std::optional<double> x_min, x_max, y_min, y_max;
-  bool wrap = false;
-  double opacity = 0.85;
-  double font_size = 7;
-  std::string title;                      // markup, above the plot
 };
 
 // Column index of a state column name in x (state_columns order), or -1 for "t".
@@ -55,7 +43,44 @@ int column_index(const std::vector<std::string>& names, const std::string& c) {
   return -1;
 }
 
-bool is_angle_column(const std::string& c) { return c.starts_with("phi") || c.starts_with("theta"); }
+// The trace spacing: simulation.sample_dt, or the smallest dt of the panels.
+double trace_dt(const SceneSpec& scene, const AnimationSpec& a) {
+  double dt = scene.simulation.sample_dt;
+  for (const OverlaySpec& p : a.overlays)
+    if (p.dt) dt = std::min(dt, *p.dt);
+  return dt;
+}
+
+bool has_kind(const AnimationSpec& a, OverlayKind k) {
+  return std::any_of(a.overlays.begin(), a.overlays.end(), [&](const OverlaySpec& p) { return p.kind == k; });
+}
+
+// Trace samples i dt before the first frame (the frames are trace samples too).
+runs::Grid trace_grid(const SceneSpec& scene, const AnimationSpec& a) {
+  runs::Grid g;
+  if (!has_kind(a, OverlayKind::phase) && !has_kind(a, OverlayKind::timeseries)) return g;
+  const double dt = trace_dt(scene, a), t_first = a.t_start;
+  for (std::int64_t i = 0;; ++i) {
+    const double ti = static_cast<double>(i) * dt;
+    if (ti >= t_first) break;
+    g.push_back(ti);
+  }
+  return g;
+}
+
+// Strobe times t_n = (phase + n) T <= the last frame, n >= the [poincare] transient.
+runs::Grid strobe_grid(const SceneSpec& scene, const AnimationSpec& a, double t_last) {
+  runs::Grid g;
+  if (!has_kind(a, OverlayKind::poincare)) return g;
+  const double T = drive_period(scene.model.omega);
+  const double phase = scene.poincare ? scene.poincare->phase : 0.0;
+  for (std::int64_t n = scene.poincare ? scene.poincare->transient : 0;; ++n) {
+    const double tn = (phase + static_cast<double>(n)) * T;
+    if (tn > t_last + 1e-9) break;
+    if (tn >= 0) g.push_back(tn);
+  }
+  return g;
+}
 
 // [lo, hi] of the finite values, widened by 4 % per side (and to a nonzero span).
 std::pair<double, double> padded_range(const std::vector<double>& v) {
@@ -212,13 +237,13 @@ struct AnimationOverlay::Impl {
     const auto& lim = limits[k];
     panel.x.min = lim[0], panel.x.max = lim[1], panel.y.min = lim[2], panel.y.max = lim[3];
     const Color red{0.85f, 0.1f, 0.1f, 1};
-    if (p.kind == "phase" || p.kind == "poincare") {
+    if (p.kind == OverlayKind::phase || p.kind == OverlayKind::poincare) {
       panel.x.label = column_label(p.x);
       panel.x.unit = column_unit(p.x);
       panel.y.label = column_label(p.y);
       panel.y.unit = column_unit(p.y);
     }
-    if (p.kind == "phase") {
+    if (p.kind == OverlayKind::phase) {
       const std::size_t i0 = window_start(p, s);
       auto xs = slice(p.x, i0, s + 1, p.wrap), ys = slice(p.y, i0, s + 1, p.wrap);
       const double cx = xs.back(), cy = ys.back();
@@ -227,7 +252,7 @@ struct AnimationOverlay::Impl {
       panel.series.back().auto_color = false;
       panel.series.back().color = {0.0f, 0.45f, 0.70f, 1};
       panel.series.push_back(marker(cx, cy, red, std::max(4.0, 5.0 * 72.0 / dpi)));
-    } else if (p.kind == "poincare") {
+    } else if (p.kind == OverlayKind::poincare) {
       const double tf = frame_times[i];
       const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
       Series pts;
@@ -289,132 +314,66 @@ struct AnimationOverlay::Impl {
   }
 };
 
-bool AnimationOverlay::wanted(const OutputSpec& output) { return output.table.contains("overlay"); }
+std::vector<runs::Grid> AnimationOverlay::grids(const SceneSpec& scene, const OutputSpec& output) {
+  const AnimationSpec& a = output.animation;
+  if (a.overlays.empty()) return {};
+  return {trace_grid(scene, a), strobe_grid(scene, a, a.frame_time(a.frames() - 1))};
+}
 
-AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, std::span<const double> frame_times,
-                                   int width, int height)
+AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, const runs::Record& record)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  const std::string file = scene.file.string();
-  std::size_t index = 0;
-  for (std::size_t i = 0; i < scene.outputs.size(); ++i)
-    if (&scene.outputs[i] == &output) index = i;
-  TableReader out(output.table, "output[" + std::to_string(index) + "]", file);
+  const AnimationSpec& a = output.animation;
+  const int width = a.width, height = a.height;
   const std::size_t links = std::max<std::size_t>(1, scene.model.links.size());
   m.names = state_columns(links);
-  std::vector<std::string_view> views(m.names.begin(), m.names.end());
-  const Choices cols{std::span<const std::string_view>(views)};
   m.frame_width = width;
   m.frame_height = height;
   m.dpi = 96.0 * height / 720.0;
-  m.frame_times.assign(frame_times.begin(), frame_times.end());
-  double dt = scene.simulation.sample_dt;   // lowered by any panel's dt (frame times are samples too)
-  const std::string L = std::to_string(links);
-  bool strobe = false;
+  m.frame_times = frame_times(a.t_start, a.fps, a.frames());
 
-  std::vector<TableReader> tables = out.tables("overlay");
-  if (tables.empty()) out.fail("overlay", "must be an array of tables: [[output.overlay]] with kind = \"phase\", ...");
-  for (TableReader& r : tables) {
+  for (const OverlaySpec& o : a.overlays) {
     PanelSpec p;
-    p.kind = r.required_string("kind", kKinds);
-    const std::string corner = r.string("corner", p.kind == "text" ? "lower_left" : "upper_right", kCorners);
-    const auto size = r.numbers("size", {0.3, 0.3}, 2, Range::closed(0.02, 1.0));
-    const double margin = r.number("margin", 0.015, Range::closed(0, 0.5));
-    p.opacity = r.number("opacity", p.opacity, Range::closed(0, 1));
-    p.font_size = r.number("font_size", p.font_size, Range::closed(2, 72));
-    p.wrap = r.boolean("wrap", false);
-    if (p.kind != "text") p.title = r.string("title", "");
-    if (p.kind == "phase" || p.kind == "poincare") {
-      p.x = r.string("x", "theta" + L, cols);
-      p.y = r.string("y", "phi" + L, cols);
-    } else if (p.kind == "timeseries") {
-      p.components = r.optional_strings("components", cols).value_or(std::vector<std::string>{"phi" + L, "theta" + L});
-      if (p.components.empty()) r.fail("components", "must name at least one column");
-    }
-    if (p.kind == "phase" || p.kind == "timeseries") p.window = r.number("window", p.kind == "phase" ? 0.0 : 20.0, Range::non_negative());
-    if (p.kind != "text") {
-      p.x_min = r.optional_number("x_min");
-      p.x_max = r.optional_number("x_max");
-      p.y_min = r.optional_number("y_min");
-      p.y_max = r.optional_number("y_max");
-      if (p.x_min && p.x_max && !(*p.x_min < *p.x_max)) r.fail("x_max", "must be above x_min");
-      if (p.y_min && p.y_max && !(*p.y_min < *p.y_max)) r.fail("y_max", "must be above y_min");
-    }
-    if (auto d = r.optional_number("dt", Range::positive())) dt = std::min(dt, *d);
-    if (p.kind == "poincare") {
-      strobe = true;
-      if (scene.model.omega == 0) r.fail("kind", "a Poincare overlay needs a driven model (model.omega is 0)");
-    }
-    p.width = std::max(16, static_cast<int>(std::lround(size[0] * width)));
-    p.height = std::max(16, static_cast<int>(std::lround(size[1] * height)));
-    if (p.kind == "text" && !r.has("size"))
-      p.height = static_cast<int>(std::lround(2.0 * p.font_size * m.dpi / 72.0));
-    const int mg = static_cast<int>(std::lround(margin * height));
-    const bool right = corner.ends_with("right"), lower = corner.starts_with("lower");
+    static_cast<OverlaySpec&>(p) = o;
+    p.width = std::max(16, static_cast<int>(std::lround(o.size[0] * width)));
+    p.height = std::max(16, static_cast<int>(std::lround(o.size[1] * height)));
+    if (o.kind == OverlayKind::text && !o.size_given) p.height = static_cast<int>(std::lround(2.0 * o.font_size * m.dpi / 72.0));
+    const int mg = static_cast<int>(std::lround(o.margin * height));
+    const bool right = o.corner == Corner::upper_right || o.corner == Corner::lower_right;
+    const bool lower = o.corner == Corner::lower_left || o.corner == Corner::lower_right;
     p.x0 = right ? width - mg - p.width : mg;
     p.y0 = lower ? height - mg - p.height : mg;
-    if (auto pos = r.optional_numbers("position", 2, Range::closed(0, 1))) {
-      p.x0 = static_cast<int>(std::lround((*pos)[0] * width));
-      p.y0 = static_cast<int>(std::lround((*pos)[1] * height));
+    if (o.position) {
+      p.x0 = static_cast<int>(std::lround((*o.position)[0] * width));
+      p.y0 = static_cast<int>(std::lround((*o.position)[1] * height));
     }
-    r.finish();
     m.specs.push_back(std::move(p));
   }
 
-  // Two runs from t = 0. The first stops on the trace grid before the first frame and on the
-  // strobe times. The second stops on the frame times only, exactly as the animation's own run
-  // does, so the marker and h are the state the 3D frame shows, bit for bit (a run with extra
-  // stops takes other steps, and a chaotic orbit drifts apart visibly over 1000 s).
-  const Model model = Model::compile(scene.model);
-  const double t_first = m.frame_times.empty() ? 0.0 : m.frame_times.front();
-  const double t_last = m.frame_times.empty() ? 0.0 : m.frame_times.back();
-  struct Stop {
-    double t;
-    bool strobe;
-  };
-  std::vector<Stop> stops;
-  for (std::int64_t i = 0;; ++i) {
-    const double ti = static_cast<double>(i) * dt;
-    if (ti >= t_first) break;
-    stops.push_back({ti, false});
-  }
-  if (strobe) {
-    const double T = 2 * kPi / model.omega;
-    const double phase = scene.poincare ? scene.poincare->phase : 0.0;
-    const std::int64_t first = scene.poincare ? scene.poincare->transient : 0;
-    for (std::int64_t n = first;; ++n) {
-      const double tn = (phase + static_cast<double>(n)) * T;
-      if (tn > t_last + 1e-9) break;
-      if (tn >= 0) stops.push_back({tn, true});
-    }
-  }
-  std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
-  std::vector<double> times;
-  for (const Stop& s : stops)
-    if (times.empty() || s.t != times.back()) times.push_back(s.t);
+  // The samples from the record: the trace before the first frame, then the frames; the strobe points.
+  const std::vector<runs::Grid> g = grids(scene, output);
+  const Model& model = *record.model;
+  const std::size_t dofs = static_cast<std::size_t>(model.dofs());
   m.x.assign(m.names.size(), {});
   m.strobe_x.assign(m.names.size(), {});
-  std::size_t stop = 0;
-  const std::size_t dofs = static_cast<std::size_t>(model.dofs());
-  const std::vector<double> x0 = initial_state(model, scene.initial);
   const auto push_sample = [&](double ti, std::span<const double> xs) {
     m.t.push_back(ti);
     for (std::size_t c = 0; c < m.names.size(); ++c) m.x[c].push_back(xs[c]);
   };
-  if (!times.empty())
-    integrate_at(model, scene.integrator, x0, 0.0, times, [&](double ti, std::span<const double> xs) {
-      if (ti < t_first) push_sample(ti, xs);
-      for (; stop < stops.size() && stops[stop].t == ti; ++stop)
-        if (stops[stop].strobe) {
-          m.strobe_t.push_back(ti);
-          for (std::size_t c = 0; c < m.names.size(); ++c) m.strobe_x[c].push_back(xs[c]);
-        }
-    });
-  integrate_at(model, scene.integrator, x0, 0.0, m.frame_times, [&](double ti, std::span<const double> xs) {
-    push_sample(ti, xs);
+  const std::vector<std::size_t> trace = record.rows(g[0]), frames = record.rows(m.frame_times), strobe = record.rows(g[1]);
+  for (std::size_t k = 0; k < trace.size(); ++k) push_sample(g[0][k], record.state(trace[k]));
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const auto xs = record.state(frames[k]);
+    push_sample(m.frame_times[k], xs);
     m.frame_sample.push_back(m.t.size() - 1);
-    m.h.push_back(energies(model, xs.first(dofs), xs.subspan(dofs, dofs), ti).h);
-  });
+    m.h.push_back(energies(model, xs.first(dofs), xs.subspan(dofs, dofs), m.frame_times[k]).h);
+  }
+  for (std::size_t k = 0; k < strobe.size(); ++k) {
+    const auto xs = record.state(strobe[k]);
+    m.strobe_t.push_back(g[1][k]);
+    for (std::size_t c = 0; c < m.names.size(); ++c) m.strobe_x[c].push_back(xs[c]);
+  }
+  const double t_last = m.frame_times.empty() ? 0.0 : m.frame_times.back();
 
   // The text's constants: k (one value if all joints share it) and omega.
   bool same = true;
@@ -432,9 +391,9 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
   const std::size_t first_sample = m.frame_sample.empty() ? 0 : m.frame_sample.front();
   for (const PanelSpec& p : m.specs) {
     std::array<double, 4> lim{0, 1, 0, 1};
-    if (p.kind == "phase" || p.kind == "poincare") {
+    if (p.kind == OverlayKind::phase || p.kind == OverlayKind::poincare) {
       std::vector<double> xs, ys;
-      if (p.kind == "poincare" && !m.strobe_t.empty()) {
+      if (p.kind == OverlayKind::poincare && !m.strobe_t.empty()) {
         xs = m.strobe_slice(p.x, m.strobe_t.size(), p.wrap);
         ys = m.strobe_slice(p.y, m.strobe_t.size(), p.wrap);
       } else {
@@ -447,7 +406,7 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
       if (p.wrap && is_angle_column(p.x)) x0 = -kPi, x1 = kPi;
       if (p.wrap && is_angle_column(p.y)) y0 = -kPi, y1 = kPi;
       lim = {p.x_min.value_or(x0), p.x_max.value_or(x1), p.y_min.value_or(y0), p.y_max.value_or(y1)};
-    } else if (p.kind == "timeseries") {
+    } else if (p.kind == OverlayKind::timeseries) {
       const std::size_t i0 = m.window_start(p, first_sample);
       std::vector<double> all;
       for (const std::string& c : p.components) {
@@ -490,7 +449,7 @@ void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
   // fill: with the plotter's blending the colours come back premultiplied by their alpha.
   for (std::size_t k = 0; k < m.specs.size(); ++k) {
     const PanelSpec& p = m.specs[k];
-    DrawList one = p.kind == "text" ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw;
+    DrawList one = p.kind == OverlayKind::text ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw;
     one.commands.insert(one.commands.begin(),
                         FillCmd{{0, 0, static_cast<float>(one.width), static_cast<float>(one.height)}, one.background});
     one.background = {0, 0, 0, 0};
@@ -499,7 +458,7 @@ void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
     const auto t2 = Clock::now();
     blend(drawn, p.x0, p.y0, pixels, true);
     if (prof)
-      std::fprintf(stderr, ", %s: layout %.2f draw %.2f blend %.2f", p.kind.c_str(),
+      std::fprintf(stderr, ", %s: layout %.2f draw %.2f blend %.2f", std::string(name_of(p.kind, overlay_kind_names)).c_str(),
                    1e3 * std::chrono::duration<double>(t1 - t0).count(), 1e3 * std::chrono::duration<double>(t2 - t1).count(),
                    1e3 * std::chrono::duration<double>(Clock::now() - t2).count());
     t0 = Clock::now();

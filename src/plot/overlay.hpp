@@ -24,12 +24,11 @@
 // the scene has one) with the latest marked; timeseries: the components over the window with the
 // current values marked; text: t, k, omega and the Jacobi integral h of the current state.
 //
-// The data come from two integrations from t = 0: one stopping exactly on the trace grid before
-// the first frame and on the strobe times (merged in time order), one stopping on the frame
-// times only, as the animation's own run does, so the marker and h are the state the 3D frame
-// shows, bit for bit. The panels are drawn by GlPlotter on a context of the overlay's own (no
-// renderer state is touched), read back and blended over the frame on the CPU (integer
-// arithmetic: the same bytes on every run). CARDAN_OVERLAY_PROFILE=1 prints each frame's times.
+// The data come from the animation's own run (src/runs): it stops on the frame times, on the
+// trace grid before the first frame and on the strobe times, so the marker and h are the state
+// the 3D frame shows, by construction. The panels are drawn by GlPlotter on a context of the
+// overlay's own (no renderer state is touched), read back and blended over the frame on the CPU
+// (integer arithmetic: the same bytes on every run). CARDAN_OVERLAY_PROFILE=1 prints each frame's times.
 #pragma once
 
 #include <array>
@@ -38,22 +37,23 @@
 #include <span>
 
 #include "image/png.hpp"
+#include "runs/runs.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan::plot {
 
 class AnimationOverlay {
  public:
-  // Reads the output's overlay tables (SceneError naming file, line, key), integrates the scene
-  // once and creates the GL context the panels are drawn on (it is current on return).
-  AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, std::span<const double> frame_times, int width,
-                   int height);
+  // The times the panels read besides the frames: the trace grid before the first frame (phase,
+  // timeseries) and the strobe times up to the last frame (poincare).
+  static std::vector<runs::Grid> grids(const SceneSpec& scene, const OutputSpec& output);
+
+  // Takes the panels' data from the animation's record (which stopped on the frame times and
+  // on grids()), and creates the GL context the panels are drawn on (it is current on return).
+  AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, const runs::Record& record);
   ~AnimationOverlay();
   AnimationOverlay(const AnimationOverlay&) = delete;
   AnimationOverlay& operator=(const AnimationOverlay&) = delete;
-
-  // Whether the output has any [[output.overlay]].
-  static bool wanted(const OutputSpec& output);
 
   // Draws every panel for frame i (at frame_times[i]) onto `frame` (width x height, top row first).
   void draw(std::int64_t frame, image::Rgba8& pixels);

@@ -11,40 +11,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "scene/table_reader.hpp"
 
 namespace cardan::render {
 
 namespace {
 constexpr double deg = std::numbers::pi / 180.0;
-}
-
-CameraSpec read_camera(TableReader& table) {
-  CameraSpec c;
-  static constexpr std::array<std::string_view, 3> framings{"run", "reach", "fixed"};
-  if (auto p = table.optional_numbers("position", 3)) c.position = Eigen::Vector3d((*p)[0], (*p)[1], (*p)[2]);
-  auto target = table.optional_numbers("target", 3);
-  if (target) c.target = Eigen::Vector3d((*target)[0], (*target)[1], (*target)[2]);
-  c.framing = table.string("framing", c.position ? "fixed" : "run", framings);
-  if (c.framing == "fixed" && !c.position) table.fail("framing", "\"fixed\" needs camera.position");
-  if (c.framing != "fixed" && target)
-    table.fail("target", "is used only with framing = \"fixed\" (\"" + c.framing + "\" aims at the fitted centre)");
-  c.azimuth_deg = table.number("azimuth_deg", c.azimuth_deg);
-  c.elevation_deg = table.number("elevation_deg", c.elevation_deg, Range::closed(-89, 89));
-  if (c.position && (table.has("azimuth_deg") || table.has("elevation_deg")))
-    table.fail("position", "give either position or azimuth_deg/elevation_deg, not both");
-  auto up = table.numbers("up", {0, 0, 1}, 3);
-  c.up = Eigen::Vector3d(up[0], up[1], up[2]);
-  if (c.up.norm() < 1e-12) table.fail("up", "must not be the zero vector");
-  c.fov_deg = table.number("fov_deg", c.fov_deg, Range::open(0, 170));
-  c.margin = table.number("margin", c.margin, Range::at_least(1));
-  if (c.position && (*c.position - c.target).norm() < 1e-12)
-    table.fail("position", "must differ from camera.target");
-  if (c.position && ((*c.position - c.target).normalized().cross(c.up.normalized())).norm() < 1e-6)
-    table.fail("up", "is parallel to the viewing direction");
-  table.finish();
-  return c;
-}
+Eigen::Vector3d vec(const std::array<double, 3>& v) { return {v[0], v[1], v[2]}; }
+}  // namespace
 
 void Bounds::add(const Eigen::Vector3d& p, double pad) {
   lo = lo.cwiseMin(p - Eigen::Vector3d::Constant(pad));
@@ -95,16 +68,16 @@ bool Camera::project(const Eigen::Vector3d& world, int width, int height, Eigen:
 
 Camera frame_camera(const CameraSpec& spec, const Bounds& box, double aspect) {
   Camera cam;
-  cam.up = spec.up.normalized();
+  cam.up = vec(spec.up).normalized();
   cam.fov_y = spec.fov_deg * deg;
   cam.aspect = aspect;
-  if (spec.framing == "fixed") {
-    cam.eye = *spec.position;
-    cam.target = spec.target;
+  if (spec.framing == Framing::fixed) {
+    cam.eye = vec(*spec.position);
+    cam.target = vec(spec.target);
   } else {
     Eigen::Vector3d back;   // from target towards the eye
     if (spec.position) {
-      back = (*spec.position - spec.target).normalized();
+      back = (vec(*spec.position) - vec(spec.target)).normalized();
     } else {
       const double az = spec.azimuth_deg * deg, el = spec.elevation_deg * deg;
       back = Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));

@@ -1,18 +1,6 @@
-// The camera of a scene's [camera] table, and the framing that keeps the chain in view.
-//
-//   [camera]
-//   framing  = "run"        # "run": fit the chain's extent over the frames (a pre-pass of the
-//                           #   simulation); "reach": fit the sphere of radius sum L about the
-//                           #   top joint, which holds the chain at any time; "fixed": use
-//                           #   position and target as given. Default: "fixed" when position
-//                           #   is given, else "run".
-//   position = [x, y, z]    # m; with "run"/"reach" only its direction from target counts
-//   target   = [x, y, z]    # m; "fixed" only (the framings aim at the fitted centre)
-//   azimuth_deg   = -60     # view direction when no position is given: from +X towards +Y
-//   elevation_deg = 18      #   and up from the horizontal
-//   up       = [0, 0, 1]
-//   fov_deg  = 35           # vertical field of view
-//   margin   = 1.04         # >= 1: room left around the fitted extent
+// The camera of an animation: the scene's [camera] (scene/spec.hpp CameraSpec: framing "run"
+// fits the chain's extent over the frames, "reach" the sphere of radius sum L about the top
+// joint, "fixed" uses position and target as given) turned into a view and a projection.
 #pragma once
 
 #include <optional>
@@ -22,26 +10,10 @@
 #include <Eigen/Geometry>
 
 #include "render/draw_list.hpp"
+#include "scene/spec.hpp"
 
-namespace cardan {
-class TableReader;
-}
 
 namespace cardan::render {
-
-struct CameraSpec {
-  std::string framing = "run";            // "run", "reach" or "fixed"
-  std::optional<Eigen::Vector3d> position;// m
-  Eigen::Vector3d target{0, 0, 0};        // m
-  double azimuth_deg = -60;
-  double elevation_deg = 18;
-  Eigen::Vector3d up{0, 0, 1};
-  double fov_deg = 35;                    // vertical
-  double margin = 1.04;
-};
-
-// Reads a [camera] table (every key optional); errors name file, line and key.
-CameraSpec read_camera(TableReader& table);
 
 // An axis-aligned box in the fixed frame, m.
 struct Bounds {

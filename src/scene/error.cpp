@@ -1,5 +1,6 @@
 // Scene error formatting.
 #include "scene/error.hpp"
+#include "scene/toml_internal.hpp"
 
 namespace cardan {
 

@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <toml++/toml.h>
-
 namespace cardan {
 
 // A bad scene value. what() reads `scenes/x.toml:12:3: model.link[1].mass: must be > 0 (got -1)`;
@@ -26,15 +24,6 @@ class SceneError : public std::runtime_error {
 // `file:line:col: key: message`, leaving out the parts that are unknown.
 std::string format_location(const std::string& file, std::uint32_t line, std::uint32_t column,
                             const std::string& key, const std::string& message);
-
-// Where a node or key came from: its own source (a --set argument has no line or column),
-// else `fallback_file` with no position.
-struct SourceLocation {
-  std::string file;
-  std::uint32_t line = 0;
-  std::uint32_t column = 0;
-};
-SourceLocation locate(const toml::source_region& region, const std::string& fallback_file);
 
 // The prefix that marks nodes created by a --set override (their source path is `--set KEY=VALUE`).
 inline constexpr std::string_view override_source_prefix = "--set ";

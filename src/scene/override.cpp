@@ -10,6 +10,7 @@
 
 #include "scene/scene.hpp"
 #include "scene/table_reader.hpp"
+#include "scene/toml_internal.hpp"
 
 namespace cardan {
 

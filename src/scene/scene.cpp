@@ -1,18 +1,22 @@
-// Scene text -> SceneSpec.
+// Scene text -> SceneSpec: the model, the initial state, the integrator, the run, the map and the
+// sweep here; the camera and the outputs in read_outputs.cpp.
 //
-// Solid cylinder of mass m, radius r and length L, about its centre, axis 3 along the link:
-//   I1 = I2 = m (3 r^2 + L^2) / 12,   I3 = m r^2 / 2.
-// Any rigid body's principal inertias obey the triangle inequality I1 + I2 >= I3 (and its
-// permutations); the paper's (0.005, 0.005, 33) does not, so it is a warning, not an error.
+// Besides each key's own range, the loader refuses up front what could not finish: more links
+// than the dynamics hold, an inertia that overflows, more samples than memory holds, a run that
+// needs more steps than the budget allows (at least one step per swing of the stiffest joint).
 #include "scene/scene.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
+#include "io/system.hpp"
+#include "scene/readers.hpp"
 #include "scene/table_reader.hpp"
+#include "scene/toml_internal.hpp"
 
 namespace cardan {
 
@@ -30,23 +34,37 @@ toml::table parse_document(std::string_view text, const std::string& file, const
   return doc;
 }
 
-// Names for scenes and outputs become file names: keep them to a portable set.
-bool is_portable_name(std::string_view s, bool allow_dot) {
-  if (s.empty() || s.front() == '.') return false;
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || (allow_dot && c == '.');
-    if (!ok) return false;
-  }
-  return true;
-}
-
 std::string triple(const std::array<double, 3>& v) {
   return "(" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + ")";
 }
 
+// A warning shared by several links becomes one line naming all of them, at the first one.
+struct LinkWarnings {
+  struct Entry {
+    std::string first_location, message;
+    std::vector<std::string> keys;
+  };
+  std::vector<Entry> entries;
+  void add(const TableReader& r, std::string_view key, const std::string& message) {
+    for (Entry& e : entries)
+      if (e.message == message) {
+        e.keys.push_back(r.path(key));
+        return;
+      }
+    const std::string at = r.message_at(key, "");
+    entries.push_back({at.substr(0, at.find(r.path(key))), message, {r.path(key)}});
+  }
+  void flush(std::vector<std::string>& out) const {
+    for (const Entry& e : entries) {
+      std::string keys;
+      for (const auto& k : e.keys) keys += (keys.empty() ? "" : ", ") + k;
+      out.push_back(e.first_location + keys + ": " + e.message);
+    }
+  }
+};
+
 // One [[model.link]] entry.
-LinkSpec read_link(TableReader& r, std::vector<std::string>& warnings) {
+LinkSpec read_link(TableReader& r, LinkWarnings& warnings) {
   LinkSpec l;
   l.mass = r.required_number("mass", Range::positive());
   l.length = r.required_number("length", Range::positive());
@@ -55,20 +73,26 @@ LinkSpec read_link(TableReader& r, std::vector<std::string>& warnings) {
   l.stiffness = r.number("stiffness", 0.0, Range::non_negative());
   l.damping = r.number("damping", 0.0, Range::non_negative());
 
-  const toml::node* inertia = r.node("inertia");
-  if (!inertia) {
-    r.fail("inertia", "missing: give [I1, I2, I3] (kg m^2, about the centre of mass, axis 3 along the link) "
-                      "or \"cylinder\"");
-  } else if (inertia->is_string()) {
-    r.optional_string("inertia", {"cylinder"});
-    l.inertia_from_cylinder = true;
-    const double transverse = l.mass * (3 * l.radius * l.radius + l.length * l.length) / 12;
-    l.inertia = {transverse, transverse, l.mass * l.radius * l.radius / 2};
-  } else if (inertia->is_array()) {
-    const auto v = *r.optional_numbers("inertia", 3, Range::non_negative());
-    l.inertia = {v[0], v[1], v[2]};
-  } else {
-    r.fail("inertia", "expected [I1, I2, I3] or \"cylinder\", got " + describe_type(*inertia));
+  switch (r.type("inertia")) {
+    case ValueType::none:
+      r.fail("inertia", "missing: give [I1, I2, I3] (kg m^2, about the centre of mass, axis 3 along the link) "
+                        "or \"cylinder\"");
+    case ValueType::string:
+      r.required_string("inertia", {"cylinder"});
+      l.inertia_from_cylinder = true;
+      l.inertia = cylinder_inertia(l.mass, l.radius, l.length);
+      if (!(std::isfinite(l.inertia[0]) && std::isfinite(l.inertia[2])))
+        r.fail("inertia", "\"cylinder\" of mass " + format_number(l.mass) + ", radius " + format_number(l.radius) +
+                              " and length " + format_number(l.length) + " has an inertia beyond floating point " +
+                              triple(l.inertia));
+      break;
+    case ValueType::array: {
+      const auto v = *r.optional_numbers("inertia", 3, Range::non_negative());
+      l.inertia = {v[0], v[1], v[2]};
+      break;
+    }
+    default:
+      r.fail("inertia", "expected [I1, I2, I3] or \"cylinder\", got " + r.describe("inertia"));
   }
 
   const auto& I = l.inertia;
@@ -77,31 +101,28 @@ LinkSpec read_link(TableReader& r, std::vector<std::string>& warnings) {
   for (int c = 0; c < 3; ++c) {
     const int a = (c + 1) % 3, b = (c + 2) % 3;
     if (I[a] + I[b] < I[c] - 1e-12 * scale) {
-      warnings.push_back(r.message_at(
-          "inertia", triple(I) + " breaks the triangle inequality " + names[std::min(a, b)] + " + " +
-                         names[std::max(a, b)] + " >= " + names[c] +
-                         " that every rigid body obeys. The paper's parameter set does this; against a solid "
-                         "cylinder (I1 = I2 = m (3 r^2 + L^2) / 12, I3 = m r^2 / 2) its I1 and I3 look swapped "
-                         "(MODEL.md, \"The paper's parameter set\"). The run uses these numbers as given; "
-                         "inertia = \"cylinder\" computes a physical one."));
+      warnings.add(r, "inertia",
+                   triple(I) + " breaks the triangle inequality " + names[std::min(a, b)] + " + " +
+                       names[std::max(a, b)] + " >= " + names[c] +
+                       " of every rigid body (the paper's parameter set does; against a solid cylinder its I1 and "
+                       "I3 look swapped: docs/model.md, \"The paper's parameter set\"); the run uses these numbers "
+                       "as given, inertia = \"cylinder\" computes a physical one");
       break;
     }
   }
   if (I[0] == 0 && I[1] == 0 && I[2] == 0) {
-    warnings.push_back(r.message_at("inertia", "zero inertia: a point mass. The mass matrix can become singular "
-                                               "(e.g. at phi = +-90 degrees, where theta no longer moves the link); "
-                                               "a run that gets there stops"));
+    warnings.add(r, "inertia", "zero inertia: a point mass; the mass matrix can become singular (at phi = +-90 "
+                               "degrees theta no longer moves the link), and a run that gets there stops");
   } else if (I[0] == 0 || I[1] == 0 || I[2] == 0) {
     std::string zeros;
     for (int c = 0; c < 3; ++c)
       if (I[c] == 0) zeros += std::string(zeros.empty() ? "" : ", ") + names[c];
-    warnings.push_back(r.message_at("inertia", "inertia " + zeros + " is zero: the mass matrix can become "
-                                               "singular (e.g. at phi = +-90 degrees); a run that gets there stops"));
+    warnings.add(r, "inertia", "inertia " + zeros + " is zero: the mass matrix can become singular (e.g. at phi = "
+                               "+-90 degrees), and a run that gets there stops");
   }
   if (l.com > l.length)
-    warnings.push_back(r.message_at("com", "com (" + format_number(l.com) + ") is larger than length (" +
-                                               format_number(l.length) + "): the centre of mass lies beyond the "
-                                               "next joint"));
+    warnings.add(r, "com", "com (" + format_number(l.com) + ") is larger than length (" + format_number(l.length) +
+                               "): the centre of mass lies beyond the next joint");
   r.finish();
   return l;
 }
@@ -111,16 +132,20 @@ ModelSpec read_model(TableReader& root, std::vector<std::string>& warnings) {
   ModelSpec m;
   auto r = root.table("model");
   if (!r) root.fail("model", "missing [model] table with at least one [[model.link]]");
-  const std::string kinematics = r->string("kinematics", "gimbal", {"gimbal", "hooke"});
-  m.kinematics = kinematics == "hooke" ? Kinematics::hooke : Kinematics::gimbal;
+  m.kinematics = r->choice("kinematics", Kinematics::gimbal, kinematics_names);
   m.gravity = r->number("gravity", m.gravity, Range::non_negative());
   m.omega = r->number("omega", m.omega);
   m.psi0 = r->number("psi0", m.psi0);
-  m.dynamics = r->string("dynamics", m.dynamics, {"auto", "general", "closed_form"});
+  m.dynamics = r->choice("dynamics", m.dynamics, dynamics_names);
   auto links = r->tables("link");
   if (links.empty()) r->fail("link", "missing: at least one [[model.link]] table is required");
-  for (auto& link : links) m.links.push_back(read_link(link, warnings));
-  if (m.dynamics == "closed_form") {
+  if (links.size() > max_links)
+    links[max_links].fail("at most " + std::to_string(max_links) + " links (" + std::to_string(2 * max_links) +
+                          " degrees of freedom) are supported, this is link " + std::to_string(max_links + 1));
+  LinkWarnings lw;
+  for (auto& link : links) m.links.push_back(read_link(link, lw));
+  lw.flush(warnings);
+  if (m.dynamics == DynamicsForm::closed_form) {
     const auto& I = m.links[0].inertia;
     if (m.links.size() != 1 || m.kinematics != Kinematics::gimbal || I[0] != I[1])
       r->fail("dynamics", "\"closed_form\" (the corrected Eq. 5) needs one gimbal link with I1 = I2; use \"auto\" "
@@ -143,8 +168,7 @@ InitialSpec read_initial(TableReader& root, std::size_t links) {
       return std::vector<double>(links, 0.0);
     }
     if (v->size() != links)
-      r->fail(key, "has " + std::to_string(v->size()) + (v->size() == 1 ? " entry" : " entries") +
-                       " but " + per_link);
+      r->fail(key, "has " + std::to_string(v->size()) + (v->size() == 1 ? " entry" : " entries") + " but " + per_link);
     return *v;
   };
   s.phi = read("phi", true);
@@ -159,7 +183,7 @@ IntegratorSpec read_integrator(TableReader& root) {
   IntegratorSpec s;
   auto r = root.table("integrator");
   if (!r) return s;
-  s.method = r->string("method", s.method, integrator_methods);
+  s.method = r->choice("method", s.method, method_names);
   s.rtol = r->number("rtol", s.rtol, Range::positive());
   s.atol = r->number("atol", s.atol, Range::positive());
   s.dt = r->number("dt", s.dt, Range::positive());
@@ -171,7 +195,7 @@ IntegratorSpec read_integrator(TableReader& root) {
   return s;
 }
 
-SimulationSpec read_simulation(TableReader& root) {
+SimulationSpec read_simulation(TableReader& root, std::size_t links) {
   SimulationSpec s;
   auto r = root.table("simulation");
   if (!r) return s;
@@ -180,6 +204,15 @@ SimulationSpec read_simulation(TableReader& root) {
   if (s.sample_dt > s.t_end)
     r->fail("sample_dt", "must be <= simulation.t_end (" + format_number(s.sample_dt) + " > " +
                              format_number(s.t_end) + ")");
+  // The samples are kept in memory (every output of a run reads the same record).
+  const double rows = std::floor(s.t_end / s.sample_dt) + 1;
+  const double bytes = rows * static_cast<double>(8 * (1 + 4 * links));
+  const std::uint64_t have = io::available_memory();
+  if (rows > 1e9 || (have > 0 && bytes > 0.5 * static_cast<double>(have)))
+    r->fail("sample_dt", "asks for " + format_number(rows) + " samples over t_end = " + format_number(s.t_end) +
+                             " s (" + io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) +
+                             "), more than this machine can hold (" + io::mib_text(have) +
+                             " available): raise sample_dt");
   r->finish();
   return s;
 }
@@ -188,27 +221,37 @@ std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& mo
   auto r = root.table("poincare");
   if (!r) return std::nullopt;
   PoincareSpec p;
-  p.kind = r->string("kind", p.kind, {"strobe", "section"});
-  p.periods = r->integer("periods", p.periods, Range::at_least(1));
+  p.kind = r->choice("kind", p.kind, map_kind_names);
+  p.periods = r->integer("periods", p.periods, Range::closed(1, 1e12));
   p.transient = r->integer("transient", p.transient, Range::non_negative());
   if (p.transient >= p.periods)
-    r->fail("transient", "must be < poincare.periods (" + std::to_string(p.transient) +
-                             " >= " + std::to_string(p.periods) + "): no points would be left");
+    r->fail("transient", "must be < poincare.periods (" + std::to_string(p.transient) + " >= " +
+                             std::to_string(p.periods) + "): no points would be left");
   p.phase = r->number("phase", p.phase);
   const auto columns = state_columns(model.links.size());
   std::vector<std::string_view> names(columns.begin(), columns.end());
   p.section = r->optional_string("section", Choices(std::span<const std::string_view>(names))).value_or("");
   p.value = r->number("value", p.value);
-  p.direction = r->string("direction", p.direction, {"up", "down", "both"});
-  if (p.kind == "section" && p.section.empty())
+  p.direction = r->choice("direction", p.direction, direction_names);
+  if (p.kind == MapKind::section && p.section.empty())
     r->fail("section", "missing: kind = \"section\" needs the state column that crosses, e.g. \"dtheta1\"");
+  if (p.kind == MapKind::strobe && (r->has("section") || r->has("value") || r->has("direction")))
+    r->fail(r->has("section") ? "section" : r->has("value") ? "value" : "direction",
+            "is a key of kind = \"section\" maps; this map is kind = \"strobe\"");
   if (model.omega == 0)
-    r->fail("a Poincare map needs a driven model: its period is T = 2 pi / model.omega, and model.omega is 0");
+    r->fail("a Poincare map needs a driven model: its period is T = 2 pi / |model.omega|, and model.omega is 0");
+  // More points than memory holds would stop the run half-way (std::bad_alloc).
+  const double bytes = static_cast<double>(p.periods - p.transient) * static_cast<double>(8 * (2 + 4 * model.links.size()));
+  const std::uint64_t have = io::available_memory();
+  if (have > 0 && bytes > 0.5 * static_cast<double>(have))
+    r->fail("periods", "keeps " + std::to_string(p.periods - p.transient) + " points (" +
+                           io::mib_text(static_cast<std::uint64_t>(bytes)) + "), more than this machine can hold (" +
+                           io::mib_text(have) + " available)");
   r->finish();
   return p;
 }
 
-// [sweep]: the key and its values; each value is checked by reading the scene with it.
+// [sweep]: the key and its values (each value is checked by reading the scene with it, below).
 std::optional<SweepSpec> read_sweep(TableReader& root) {
   auto r = root.table("sweep");
   if (!r) return std::nullopt;
@@ -223,11 +266,9 @@ std::optional<SweepSpec> read_sweep(TableReader& root) {
   } else if (has_range) {
     const double from = r->required_number("from");
     const double to = r->required_number("to");
-    const auto count_value = r->optional_integer("count", Range::at_least(2));
+    const auto count_value = r->optional_integer("count", Range::closed(2, 1e7));
     if (!count_value) r->fail("count", "missing: the number of values, >= 2 (from and to are both included)");
-    const auto count = static_cast<std::size_t>(*count_value);
-    for (std::size_t i = 0; i < count; ++i)
-      s.values.push_back(i + 1 == count ? to : from + (to - from) * (static_cast<double>(i) / static_cast<double>(count - 1)));
+    s.values = linear_values(from, to, static_cast<std::size_t>(*count_value));
   } else {
     r->fail("values", "missing: values = [...] or from/to/count");
   }
@@ -235,37 +276,40 @@ std::optional<SweepSpec> read_sweep(TableReader& root) {
   return s;
 }
 
-std::vector<OutputSpec> read_outputs(TableReader& root) {
-  std::vector<OutputSpec> outs;
-  for (auto& r : root.tables("output")) {
-    OutputSpec o;
-    o.name = r.required_string("name");
-    if (!is_portable_name(o.name, false))
-      r.fail("name", "\"" + o.name + "\" is not a valid output name (letters, digits, _ and - only)");
-    for (const auto& other : outs)
-      if (other.name == o.name) r.fail("name", "duplicate output name \"" + o.name + "\"");
-    o.kind = r.required_string("kind");
-    // The other keys belong to the stage of this kind, which reads o.table with its own TableReader.
-    outs.push_back(std::move(o));
+// The fastest small-oscillation frequency of any joint alone, rad/s: sqrt(K / J) with
+// K = k + m g e and J = I1 + m e^2 (0 when no joint swings).
+double fastest_swing(const ModelSpec& m) {
+  double w = 0;
+  for (const LinkSpec& l : m.links) {
+    const double J = l.inertia[0] + l.mass * l.com * l.com, K = l.stiffness + l.mass * m.gravity * l.com;
+    if (J > 0 && K > 0) w = std::max(w, std::sqrt(K / J));
   }
-  return outs;
+  return w;
 }
 
-// Reads the whole scene; `with_sweep` false reads one sweep point (the [sweep] table is dropped).
-SceneSpec build(std::string_view text, const std::filesystem::path& file, const std::vector<std::string>& overrides,
-                bool with_sweep) {
-  const std::string file_name = file.string();
-  toml::table doc = parse_document(text, file_name, overrides);
-  if (!with_sweep) doc.erase("sweep");
+// A run of `seconds` needs at least one step per swing; refuse one that the budget cannot cover.
+void check_step_budget(const TableReader& r, std::string_view key, double seconds, const SceneSpec& s,
+                       const std::string& what) {
+  const double w = fastest_swing(s.model);
+  const double steps = seconds * w / (2 * std::numbers::pi);
+  if (steps > static_cast<double>(s.integrator.max_steps))
+    r.fail(key, what + " lasts " + format_number(seconds) + " s, at least " + format_number(std::ceil(steps)) +
+                    " steps (one per swing of the stiffest joint, every " + format_number(2 * std::numbers::pi / w) +
+                    " s), more than integrator.max_steps = " + std::to_string(s.integrator.max_steps) +
+                    ": shorten it or raise max_steps");
+}
 
+// Reads the whole scene from its document (after overrides).
+SceneSpec read_document(const toml::table& doc, const std::filesystem::path& file,
+                        const std::vector<std::string>& overrides, bool with_sweep) {
+  const std::string file_name = file.string();
   SceneSpec spec;
   spec.file = file;
-  spec.text = std::string(text);
   spec.overrides = overrides;
   spec.name = file.stem().string();
   if (spec.name.empty()) spec.name = "scene";
 
-  TableReader root(doc, "", file_name);
+  TableReader root(&doc, "", file_name);
   if (auto s = root.table("scene")) {
     if (auto name = s->optional_string("name")) {
       if (!is_portable_name(*name, true))
@@ -279,40 +323,48 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
   spec.model = read_model(root, spec.warnings);
   spec.initial = read_initial(root, spec.model.links.size());
   spec.integrator = read_integrator(root);
-  spec.simulation = read_simulation(root);
+  spec.simulation = read_simulation(root, spec.model.links.size());
+  if (auto r = root.table("simulation")) check_step_budget(*r, "t_end", spec.simulation.t_end, spec, "simulation.t_end");
   spec.poincare = read_poincare(root, spec.model);
-  if (with_sweep) spec.sweep = read_sweep(root);
-  spec.outputs = read_outputs(root);
-  for (auto t : stage_tables) root.allow({t});
-  root.finish();
-
-  // Copies of toml nodes lose their source positions, so the output tables come from a second parse.
-  if (!spec.outputs.empty()) {
-    toml::table again = parse_document(text, file_name, overrides);
-    auto& entries = *again.get_as<toml::array>("output");
-    for (std::size_t i = 0; i < spec.outputs.size(); ++i) spec.outputs[i].table = std::move(*entries.get_as<toml::table>(i));
+  if (spec.poincare) {
+    auto r = *root.table("poincare");
+    check_step_budget(r, "periods", static_cast<double>(spec.poincare->periods) * drive_period(spec.model.omega), spec,
+                      "the map of " + std::to_string(spec.poincare->periods) + " drive periods");
   }
-  spec.source = std::move(doc);
+  if (with_sweep) spec.sweep = read_sweep(root);
+  else root.allow({"sweep"});
+  if (auto c = root.table("camera")) spec.camera = read_camera(*c);
+  spec.outputs = read_outputs(root, spec);
+  root.allow({"figure"});  // read by read_outputs as the figures' defaults
+  root.finish();
+  return spec;
+}
 
+// Reads the scene and checks each sweep value by reading the scene with it.
+SceneSpec build(std::string_view text, const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  const std::string file_name = file.string();
+  const toml::table doc = parse_document(text, file_name, overrides);
+  SceneSpec spec = read_document(doc, file, overrides, true);
   if (spec.sweep) {
-    const toml::table& sweep_table = *spec.source.get_as<toml::table>("sweep");
-    // The key must lead somewhere: try it once on a scratch copy, and place its error at sweep.key.
+    const toml::table& sweep_table = *doc.get_as<toml::table>("sweep");
+    const toml::node* key_node = sweep_table.get("key");
     try {
-      toml::table scratch = spec.source;
-      apply_override(scratch, sweep_override(*spec.sweep, 0));
-    } catch (const SceneError& e) {
-      const SourceLocation at = locate(sweep_table.get("key")->source(), file_name);
-      throw SceneError(at.file, at.line, at.column, "sweep.key", e.message);
+      check_parameter_key(spec, spec.sweep->key);
+    } catch (const std::invalid_argument& e) {
+      const SourceLocation at = locate(key_node->source(), file_name);
+      throw SceneError(at.file, at.line, at.column, "sweep.key", e.what());
     }
     for (std::size_t i = 0; i < spec.sweep->values.size(); ++i) {
       try {
-        sweep_point(spec, i);
+        toml::table point = doc;
+        apply_override(point, override_text(spec.sweep->key, spec.sweep->values[i]));
+        read_document(point, file, overrides, false);
       } catch (const SceneError& e) {
         const toml::node* values = sweep_table.get("values");
         const toml::node* at_node = values ? values->as_array()->get(i) : sweep_table.get("count");
         const SourceLocation at = locate(at_node->source(), file_name);
         throw SceneError(at.file, at.line, at.column, values ? "sweep.values[" + std::to_string(i) + "]" : "sweep",
-                         "with " + sweep_override(*spec.sweep, i) + ": " +
+                         "with " + override_text(spec.sweep->key, spec.sweep->values[i]) + ": " +
                              (e.key.empty() ? e.message : e.key + ": " + e.message));
       }
     }
@@ -322,9 +374,26 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
 
 }  // namespace
 
+bool is_portable_name(std::string_view s, bool allow_dot) {
+  if (s.empty() || s.front() == '.') return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || (allow_dot && c == '.');
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::vector<double> linear_values(double from, double to, std::size_t count) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < count; ++i)
+    v.push_back(i + 1 == count ? to : from + (to - from) * (static_cast<double>(i) / static_cast<double>(count - 1)));
+  return v;
+}
+
 SceneSpec parse_scene(std::string_view text, const std::filesystem::path& name_for_errors,
                       const std::vector<std::string>& overrides) {
-  return build(text, name_for_errors, overrides, true);
+  return build(text, name_for_errors, overrides);
 }
 
 SceneSpec load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
@@ -341,15 +410,11 @@ SceneSpec load_scene(const std::filesystem::path& file, const std::vector<std::s
   return parse_scene(text.str(), file, overrides);
 }
 
-std::string sweep_override(const SweepSpec& sweep, std::size_t i) {
-  return sweep.key + "=" + format_number(sweep.values.at(i));
-}
+std::string override_text(const std::string& key, double value) { return key + "=" + format_number(value); }
 
-SceneSpec sweep_point(const SceneSpec& scene, std::size_t i) {
-  if (!scene.sweep) throw std::logic_error("sweep_point: the scene has no [sweep]");
-  std::vector<std::string> overrides = scene.overrides;
-  overrides.push_back(sweep_override(*scene.sweep, i));
-  return build(scene.text, scene.file, overrides, false);
+std::array<double, 3> cylinder_inertia(double mass, double radius, double length) {
+  const double transverse = mass * (3 * radius * radius + length * length) / 12;
+  return {transverse, transverse, mass * radius * radius / 2};
 }
 
 std::vector<std::string> state_columns(std::size_t links) {
@@ -360,6 +425,30 @@ std::vector<std::string> state_columns(std::size_t links) {
       out.push_back(std::string(prefix) + "theta" + std::to_string(i));
     }
   return out;
+}
+
+int state_column_index(std::string_view name, std::size_t links) {
+  const auto cols = state_columns(links);
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool is_angle_column(std::string_view name) { return name.starts_with("phi") || name.starts_with("theta"); }
+
+double drive_period(double omega) {
+  if (omega == 0.0) throw std::invalid_argument("the drive period 2 pi / |omega| needs model.omega != 0");
+  return 2 * std::numbers::pi / std::abs(omega);
+}
+
+std::int64_t AnimationSpec::frames() const {
+  return static_cast<std::int64_t>(std::floor((t_end - t_start) * fps + 1e-9)) + 1;
+}
+
+const OutputSpec* SceneSpec::output(std::string_view wanted) const {
+  for (const OutputSpec& o : outputs)
+    if (o.name == wanted) return &o;
+  return nullptr;
 }
 
 }  // namespace cardan

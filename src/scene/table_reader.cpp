@@ -5,10 +5,16 @@
 // `stiffenss` all find `stiffness`.
 #include "scene/table_reader.hpp"
 
+#include "scene/toml_internal.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <fstream>
+#include <cerrno>
+#include <cstring>
 
 namespace cardan {
 
@@ -44,6 +50,41 @@ std::string join_quoted(std::span<const std::string_view> names) {
   std::string out;
   for (auto name : names) out += (out.empty() ? "`" : ", `") + std::string(name) + "`";
   return out;
+}
+
+[[noreturn]] void fail_node(const std::string& file, const toml::node& node, const std::string& key_path,
+                            const std::string& message) {
+  const SourceLocation at = locate(node.source(), file);
+  throw SceneError(at.file, at.line, at.column, key_path, message);
+}
+
+void check_range(const std::string& file, const toml::node& node, const std::string& key_path, double x,
+                 const Range& r) {
+  const bool low = r.min && (r.min_open ? !(x > *r.min) : !(x >= *r.min));
+  const bool high = r.max && (r.max_open ? !(x < *r.max) : !(x <= *r.max));
+  if (low || high) fail_node(file, node, key_path, "must be " + describe_range(r) + " (got " + format_number(x) + ")");
+}
+
+double to_number(const std::string& file, const toml::node& node, const std::string& key_path, const Range& range) {
+  double x = 0.0;
+  if (auto i = node.as_integer()) x = static_cast<double>(i->get());
+  else if (auto f = node.as_floating_point()) x = f->get();
+  else fail_node(file, node, key_path, "expected a number, got " + describe_type(node));
+  if (!std::isfinite(x)) fail_node(file, node, key_path, "must be finite (got " + format_number(x) + ")");
+  check_range(file, node, key_path, x, range);
+  return x;
+}
+
+std::string to_string(const std::string& file, const toml::node& node, const std::string& key_path, Choices choices) {
+  const auto* s = node.as_string();
+  if (!s) fail_node(file, node, key_path, "expected a string, got " + describe_type(node));
+  const std::string& value = s->get();
+  if (choices.names.empty() || std::find(choices.names.begin(), choices.names.end(), value) != choices.names.end())
+    return value;
+  std::vector<std::string> names(choices.names.begin(), choices.names.end());
+  std::string message = "unknown value \"" + value + "\"";
+  if (auto near = nearest_word(value, names)) message += ", did you mean \"" + *near + "\"?";
+  fail_node(file, node, key_path, message + " (one of " + join_quoted(choices.names) + ")");
 }
 
 }  // namespace
@@ -83,14 +124,9 @@ std::string describe_type(const toml::node& node) {
   }
 }
 
-std::string format_number(double x) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
 
-TableReader::TableReader(const toml::table& table, std::string prefix, std::string file)
-    : table_(&table), prefix_(std::move(prefix)), file_(std::move(file)) {}
+TableReader::TableReader(const void* table, std::string prefix, std::string file)
+    : table_(table), prefix_(std::move(prefix)), file_(std::move(file)) {}
 
 std::string TableReader::path(std::string_view key) const {
   return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
@@ -98,73 +134,76 @@ std::string TableReader::path(std::string_view key) const {
 
 bool TableReader::has(std::string_view key) { return node(key) != nullptr; }
 
-const toml::node* TableReader::node(std::string_view key) {
+const void* TableReader::node(std::string_view key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.emplace_back(key);
-  return table_->get(key);
+  return table_of(table_).get(key);
+}
+
+ValueType TableReader::type(std::string_view key) {
+  const auto* n = static_cast<const toml::node*>(node(key));
+  if (!n) return ValueType::none;
+  switch (n->type()) {
+    case toml::node_type::string: return ValueType::string;
+    case toml::node_type::integer: return ValueType::integer;
+    case toml::node_type::floating_point: return ValueType::floating;
+    case toml::node_type::boolean: return ValueType::boolean;
+    case toml::node_type::array: return ValueType::array;
+    case toml::node_type::table: return ValueType::table;
+    default: return ValueType::other;
+  }
+}
+
+std::string TableReader::describe(std::string_view key) const {
+  const toml::node* n = table_of(table_).get(key);
+  return n ? describe_type(*n) : "nothing";
+}
+
+std::string TableReader::where_text() const {
+  const SourceLocation at = locate(table_of(table_).source(), file_);
+  return at.line > 0 ? at.file + ":" + std::to_string(at.line) : at.file;
+}
+
+std::vector<std::string> TableReader::keys() const {
+  std::vector<std::pair<toml::source_position, std::string>> found;
+  for (auto&& [k, v] : table_of(table_)) found.push_back({k.source().begin, std::string(k.str())});
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return a.first.line < b.first.line || (a.first.line == b.first.line && a.first.column < b.first.column);
+  });
+  std::vector<std::string> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
 }
 
 void TableReader::allow(std::initializer_list<std::string_view> keys) {
   for (auto k : keys) node(k);
 }
 
-SourceLocation TableReader::where(std::string_view key) const {
-  if (const toml::node* n = table_->get(key)) return locate(n->source(), file_);
-  return locate(table_->source(), file_);
+namespace {
+SourceLocation where(const void* table, std::string_view key, const std::string& file) {
+  if (const toml::node* n = table_of(table).get(key)) return locate(n->source(), file);
+  return locate(table_of(table).source(), file);
 }
+}  // namespace
 
 void TableReader::fail(std::string_view key, const std::string& message) const {
-  const SourceLocation at = where(key);
+  const SourceLocation at = where(table_, key, file_);
   throw SceneError(at.file, at.line, at.column, path(key), message);
 }
 
 void TableReader::fail(const std::string& message) const {
-  const SourceLocation at = locate(table_->source(), file_);
+  const SourceLocation at = locate(table_of(table_).source(), file_);
   throw SceneError(at.file, at.line, at.column, prefix_, message);
 }
 
 std::string TableReader::message_at(std::string_view key, const std::string& message) const {
-  const SourceLocation at = where(key);
+  const SourceLocation at = where(table_, key, file_);
   return format_location(at.file, at.line, at.column, path(key), message);
 }
 
-void TableReader::fail_node(const toml::node& node, const std::string& key_path, const std::string& message) const {
-  const SourceLocation at = locate(node.source(), file_);
-  throw SceneError(at.file, at.line, at.column, key_path, message);
-}
-
-void TableReader::check_range(const toml::node& node, const std::string& key_path, double x,
-                              const Range& r) const {
-  const bool low = r.min && (r.min_open ? !(x > *r.min) : !(x >= *r.min));
-  const bool high = r.max && (r.max_open ? !(x < *r.max) : !(x <= *r.max));
-  if (low || high) fail_node(node, key_path, "must be " + describe_range(r) + " (got " + format_number(x) + ")");
-}
-
-double TableReader::to_number(const toml::node& node, const std::string& key_path, const Range& range) const {
-  double x = 0.0;
-  if (auto i = node.as_integer()) x = static_cast<double>(i->get());
-  else if (auto f = node.as_floating_point()) x = f->get();
-  else fail_node(node, key_path, "expected a number, got " + describe_type(node));
-  if (!std::isfinite(x)) fail_node(node, key_path, "must be finite (got " + format_number(x) + ")");
-  check_range(node, key_path, x, range);
-  return x;
-}
-
-std::string TableReader::to_string(const toml::node& node, const std::string& key_path, Choices choices) const {
-  const auto* s = node.as_string();
-  if (!s) fail_node(node, key_path, "expected a string, got " + describe_type(node));
-  const std::string& value = s->get();
-  if (choices.names.empty() || std::find(choices.names.begin(), choices.names.end(), value) != choices.names.end())
-    return value;
-  std::vector<std::string> names(choices.names.begin(), choices.names.end());
-  std::string message = "unknown value \"" + value + "\"";
-  if (auto near = nearest_word(value, names)) message += ", did you mean \"" + *near + "\"?";
-  fail_node(node, key_path, message + " (one of " + join_quoted(choices.names) + ")");
-}
-
 std::optional<double> TableReader::optional_number(std::string_view key, const Range& range) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
-  return to_number(*n, path(key), range);
+  return to_number(file_, *n, path(key), range);
 }
 
 double TableReader::number(std::string_view key, double fallback, const Range& range) {
@@ -177,7 +216,7 @@ double TableReader::required_number(std::string_view key, const Range& range) {
 }
 
 std::optional<std::int64_t> TableReader::optional_integer(std::string_view key, const Range& range) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
   std::int64_t v = 0;
   if (auto i = n->as_integer()) {
@@ -186,12 +225,12 @@ std::optional<std::int64_t> TableReader::optional_integer(std::string_view key, 
     // 1e8 is a natural way to write a large count; 2.5 is not a count.
     const double x = f->get();
     if (!(std::isfinite(x) && x == std::floor(x) && std::abs(x) < 9.2e18))
-      fail_node(*n, path(key), "expected an integer, got " + format_number(x));
+      fail_node(file_, *n, path(key), "expected an integer, got " + format_number(x));
     v = static_cast<std::int64_t>(x);
   } else {
-    fail_node(*n, path(key), "expected an integer, got " + describe_type(*n));
+    fail_node(file_, *n, path(key), "expected an integer, got " + describe_type(*n));
   }
-  check_range(*n, path(key), static_cast<double>(v), range);
+  check_range(file_, *n, path(key), static_cast<double>(v), range);
   return v;
 }
 
@@ -200,18 +239,18 @@ std::int64_t TableReader::integer(std::string_view key, std::int64_t fallback, c
 }
 
 std::optional<bool> TableReader::optional_boolean(std::string_view key) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
   if (auto b = n->as_boolean()) return b->get();
-  fail_node(*n, path(key), "expected true or false, got " + describe_type(*n));
+  fail_node(file_, *n, path(key), "expected true or false, got " + describe_type(*n));
 }
 
 bool TableReader::boolean(std::string_view key, bool fallback) { return optional_boolean(key).value_or(fallback); }
 
 std::optional<std::string> TableReader::optional_string(std::string_view key, Choices choices) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
-  return to_string(*n, path(key), choices);
+  return to_string(file_, *n, path(key), choices);
 }
 
 std::string TableReader::string(std::string_view key, std::string fallback, Choices choices) {
@@ -228,16 +267,16 @@ std::string TableReader::required_string(std::string_view key, Choices choices) 
 std::optional<std::vector<double>> TableReader::optional_numbers(std::string_view key,
                                                                  std::optional<std::size_t> length,
                                                                  const Range& range) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
   const auto* arr = n->as_array();
-  if (!arr) fail_node(*n, path(key), "expected an array of numbers, got " + describe_type(*n));
+  if (!arr) fail_node(file_, *n, path(key), "expected an array of numbers, got " + describe_type(*n));
   if (length && arr->size() != *length)
-    fail_node(*n, path(key), "expected " + std::to_string(*length) + " numbers, got " + std::to_string(arr->size()));
+    fail_node(file_, *n, path(key), "expected " + std::to_string(*length) + " numbers, got " + std::to_string(arr->size()));
   std::vector<double> out;
   out.reserve(arr->size());
   for (std::size_t i = 0; i < arr->size(); ++i)
-    out.push_back(to_number(*arr->get(i), path(key) + "[" + std::to_string(i) + "]", range));
+    out.push_back(to_number(file_, *arr->get(i), path(key) + "[" + std::to_string(i) + "]", range));
   return out;
 }
 
@@ -248,35 +287,35 @@ std::vector<double> TableReader::numbers(std::string_view key, std::vector<doubl
 }
 
 std::optional<std::vector<std::string>> TableReader::optional_strings(std::string_view key, Choices choices) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
   const auto* arr = n->as_array();
-  if (!arr) fail_node(*n, path(key), "expected an array of strings, got " + describe_type(*n));
+  if (!arr) fail_node(file_, *n, path(key), "expected an array of strings, got " + describe_type(*n));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < arr->size(); ++i)
-    out.push_back(to_string(*arr->get(i), path(key) + "[" + std::to_string(i) + "]", choices));
+    out.push_back(to_string(file_, *arr->get(i), path(key) + "[" + std::to_string(i) + "]", choices));
   return out;
 }
 
 std::optional<TableReader> TableReader::table(std::string_view key) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;
   const auto* t = n->as_table();
-  if (!t) fail_node(*n, path(key), "expected a table, got " + describe_type(*n));
-  return TableReader(*t, path(key), file_);
+  if (!t) fail_node(file_, *n, path(key), "expected a table, got " + describe_type(*n));
+  return TableReader(t, path(key), file_);
 }
 
 std::vector<TableReader> TableReader::tables(std::string_view key) {
-  const toml::node* n = node(key);
+  const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return {};
   const auto* arr = n->as_array();
-  if (!arr) fail_node(*n, path(key), "expected an array of tables ([[" + path(key) + "]]), got " + describe_type(*n));
+  if (!arr) fail_node(file_, *n, path(key), "expected an array of tables ([[" + path(key) + "]]), got " + describe_type(*n));
   std::vector<TableReader> out;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const std::string item = path(key) + "[" + std::to_string(i) + "]";
     const auto* t = arr->get(i)->as_table();
-    if (!t) fail_node(*arr->get(i), item, "expected a table, got " + describe_type(*arr->get(i)));
-    out.emplace_back(*t, item, file_);
+    if (!t) fail_node(file_, *arr->get(i), item, "expected a table, got " + describe_type(*arr->get(i)));
+    out.emplace_back(t, item, file_);
   }
   return out;
 }
@@ -286,7 +325,7 @@ void TableReader::finish() const {
   auto before = [](const toml::source_position& a, const toml::source_position& b) {
     return a.line < b.line || (a.line == b.line && a.column < b.column);
   };
-  for (auto&& [k, v] : *table_) {
+  for (auto&& [k, v] : table_of(table_)) {
     if (std::find(known_.begin(), known_.end(), k.str()) != known_.end()) continue;
     if (!first || before(k.source().begin, first->source().begin)) first = &k;
   }
@@ -301,5 +340,40 @@ void TableReader::finish() const {
   const SourceLocation at = locate(first->source(), file_);
   throw SceneError(at.file, at.line, at.column, path(first->str()), message);
 }
+
+}  // namespace cardan
+
+namespace cardan {
+
+struct TomlDocument::Impl {
+  toml::table table;
+  std::string file;
+};
+
+TomlDocument::TomlDocument() : impl_(std::make_unique<Impl>()) {}
+TomlDocument::TomlDocument(TomlDocument&&) noexcept = default;
+TomlDocument& TomlDocument::operator=(TomlDocument&&) noexcept = default;
+TomlDocument::~TomlDocument() = default;
+
+TomlDocument TomlDocument::parse_text(std::string_view text, const std::string& file) {
+  TomlDocument doc;
+  doc.impl_->file = file;
+  try {
+    doc.impl_->table = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(file, e.source().begin.line, e.source().begin.column, "", std::string(e.description()));
+  }
+  return doc;
+}
+
+TomlDocument TomlDocument::parse_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path.string(), 0, 0, "", std::string("cannot read: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_text(text.str(), path.string());
+}
+
+TableReader TomlDocument::root() const { return TableReader(&impl_->table, "", impl_->file); }
 
 }  // namespace cardan

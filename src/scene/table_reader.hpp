@@ -1,16 +1,20 @@
-// A typed, validating reader for one TOML table, shared by every stage that reads scene tables
-// (the scene loader here; render, plot and hash for [camera] and their [[output]] kinds).
+// A typed, validating reader for one TOML table: the scene loader's, and that of the other TOML
+// files cardan reads (hash libraries), through TomlDocument. toml++ stays behind this interface:
+// no header outside src/scene includes it.
 //
 // Each getter records its key; finish() then rejects any key nobody asked for, suggesting the
 // nearest known one. Every error is a SceneError naming file, line, column and full key path.
 //
-//   TableReader camera(spec.source["camera"].as_table() ..., "camera", spec.file.string());
-//   double fov = camera.number("fov", 45.0, Range::open(0, 180));
-//   camera.finish();
+//   TomlDocument doc = TomlDocument::parse_file("tests/my.hashes");
+//   TableReader root = doc.root();
+//   double fov = root.number("fov", 45.0, Range::open(0, 180));
+//   root.finish();
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <initializer_list>
 #include <optional>
 #include <span>
@@ -18,8 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
+#include "io/format.hpp"
 #include "scene/error.hpp"
 
 namespace cardan {
@@ -50,22 +53,22 @@ struct Choices {
 // Nearest candidate by edit distance, if it is close enough to be a plausible typo.
 std::optional<std::string> nearest_word(std::string_view word, std::span<const std::string> candidates);
 
-// A TOML value's type as a message names it: "a string", "an integer", "an array", ...
-std::string describe_type(const toml::node& node);
 
-// Shortest text that reads back as the same double (17 significant digits at most).
-std::string format_number(double x);
+// The type of a value, for keys that take more than one (inertia = [..] or "cylinder").
+enum class ValueType { none, string, integer, floating, boolean, array, table, other };
 
 class TableReader {
  public:
-  // `table` must outlive the reader; `prefix` is its key path (`""` for the root, `output[2]`);
-  // `file` names the scene for nodes that carry no source path.
-  TableReader(const toml::table& table, std::string prefix, std::string file);
+  // `table` (a toml::table) must outlive the reader; `prefix` is its key path (`""` for the
+  // root, `output[2]`); `file` names the scene for nodes that carry no source path.
+  TableReader(const void* table, std::string prefix, std::string file);
 
   // Whether the key is present (and marks it as known).
   bool has(std::string_view key);
-  // The raw node (marked as known), or nullptr.
-  const toml::node* node(std::string_view key);
+  // The type of the key's value (marks it as known); none when absent.
+  ValueType type(std::string_view key);
+  // "a string", "an integer", "an array", ... as messages name the key's value.
+  std::string describe(std::string_view key) const;
 
   // Numbers accept TOML integers and floats; they must be finite and inside `range`.
   std::optional<double> optional_number(std::string_view key, const Range& range = {});
@@ -83,6 +86,16 @@ class TableReader {
   std::optional<std::string> optional_string(std::string_view key, Choices choices = {});
   std::string string(std::string_view key, std::string fallback, Choices choices = {});
   std::string required_string(std::string_view key, Choices choices = {});
+
+  // An enumerated value by its name in `names` (indexed by the enum), with a did-you-mean.
+  template <class E, std::size_t N>
+  E choice(std::string_view key, E fallback, const std::array<std::string_view, N>& names) {
+    const auto s = optional_string(key, Choices(names));
+    if (!s) return fallback;
+    std::size_t i = 0;
+    while (names[i] != *s) ++i;
+    return static_cast<E>(i);
+  }
 
   // Arrays of numbers, of exactly `length` entries if given, each inside `range`.
   std::optional<std::vector<double>> optional_numbers(std::string_view key,
@@ -115,19 +128,36 @@ class TableReader {
   std::string path(std::string_view key) const;
   const std::string& prefix() const { return prefix_; }
   const std::string& file() const { return file_; }
-  const toml::table& raw() const { return *table_; }
+  // "file:line" of the table itself, for messages about it.
+  std::string where_text() const;
+  // The keys present, in source order.
+  std::vector<std::string> keys() const;
+  // The toml::table read (for src/scene only).
+  const void* raw() const { return table_; }
 
  private:
-  SourceLocation where(std::string_view key) const;
-  [[noreturn]] void fail_node(const toml::node& node, const std::string& key_path, const std::string& message) const;
-  double to_number(const toml::node& node, const std::string& key_path, const Range& range) const;
-  void check_range(const toml::node& node, const std::string& key_path, double x, const Range& range) const;
-  std::string to_string(const toml::node& node, const std::string& key_path, Choices choices) const;
-
-  const toml::table* table_;
+  const void* node(std::string_view key);
+  const void* table_;
   std::string prefix_;
   std::string file_;
   std::vector<std::string> known_;
+};
+
+// A parsed TOML file that owns its tables (for files other than scenes: hash libraries).
+class TomlDocument {
+ public:
+  // Parses text or a file; a syntax error is a SceneError with its line and column.
+  static TomlDocument parse_text(std::string_view text, const std::string& file);
+  static TomlDocument parse_file(const std::filesystem::path& path);
+  TomlDocument(TomlDocument&&) noexcept;
+  TomlDocument& operator=(TomlDocument&&) noexcept;
+  ~TomlDocument();
+  TableReader root() const;
+
+ private:
+  TomlDocument();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace cardan

@@ -17,7 +17,7 @@
 #include "hash/hash_file.hpp"
 #include "hash/imagehash.hpp"
 #include "hash/pillow.hpp"
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 #include "image/png.hpp"
 
 namespace fs = std::filesystem;

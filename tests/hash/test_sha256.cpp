@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 
-using cardan::hash::Sha256;
-using cardan::hash::sha256_hex;
+using cardan::io::Sha256;
+using cardan::io::sha256_hex;
 
 TEST_CASE("portable SHA-256 matches the FIPS vectors too", "[sha256]") {
   Sha256 s(false);
@@ -35,7 +35,7 @@ TEST_CASE("SHA-256 fed in pieces equals SHA-256 of the whole, with and without S
   std::string message;
   for (int i = 0; i < 100000; ++i) message += char('a' + i * 7 % 26 + i / 3000);
   const std::string whole = sha256_hex(message);
-  INFO("hardware SHA available: " << cardan::hash::sha256_hardware_available());
+  INFO("hardware SHA available: " << cardan::io::sha256_hardware_available());
   for (bool hardware : {false, true})
   for (std::size_t piece : {1u, 3u, 55u, 56u, 63u, 64u, 65u, 127u, 999u, 100000u}) {
     Sha256 s(hardware);

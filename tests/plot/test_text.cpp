@@ -1,7 +1,7 @@
 // UTF-8, label markup and FreeType layout (no GL).
 #include <catch2/catch.hpp>
 
-#include "plot/text.hpp"
+#include "text/text.hpp"
 
 using namespace cardan::plot;
 

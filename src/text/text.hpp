@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cardan::plot {
+namespace cardan::text {
 
 class TextError : public std::runtime_error {
  public:
@@ -120,4 +120,4 @@ class FontCache {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cardan::plot
+}  // namespace cardan::text

@@ -5,7 +5,7 @@
 // parent's size, each superscript up by 0.42 of it (roughly TeX's \scriptstyle placement).
 // Pen positions are kept in floating point; each bitmap is put at the rounded pen position,
 // which with hinted (integer) advances and grid-fitted kerning is exact.
-#include "plot/text.hpp"
+#include "text/text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -17,7 +17,7 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
-namespace cardan::plot {
+namespace cardan::text {
 
 namespace {
 
@@ -492,4 +492,4 @@ TextLayout FontCache::layout(std::string_view label, FontFace face, int pixel_si
   return out;
 }
 
-}  // namespace cardan::plot
+}  // namespace cardan::text

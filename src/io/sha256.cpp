@@ -4,7 +4,7 @@
 // On x86 CPUs with the SHA extensions the compression function runs on sha256rnds2 /
 // sha256msg1 / sha256msg2 (selected at run time, so the binary still runs everywhere); the
 // portable code below is the reference and both give the same digest.
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -15,7 +15,7 @@
 #define CARDAN_SHA_NI 1
 #endif
 
-namespace cardan::hash {
+namespace cardan::io {
 namespace {
 
 constexpr std::uint32_t K[64] = {
@@ -186,4 +186,4 @@ std::string sha256_hex(const void* data, std::size_t size) {
   return hex;
 }
 
-}  // namespace cardan::hash
+}  // namespace cardan::io

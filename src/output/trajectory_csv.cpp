@@ -1,22 +1,17 @@
-#include "io/trajectory_csv.hpp"
+#include "output/trajectory_csv.hpp"
 
-#include <cstdio>
-
+#include "io/format.hpp"
 #include "model/energy.hpp"
 
 namespace cardan::io {
 
-std::string format_double(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-TrajectoryCsv::TrajectoryCsv(std::ostream& out, const Model& model, const std::string& first_columns, bool derived)
+TrajectoryCsv::TrajectoryCsv(std::ostream& out, const Model& model, const Provenance& provenance,
+                             const std::string& first_columns, bool derived)
     : out_(out), model_(model), derived_(derived) {
   out_ << first_columns;
   for (const auto& n : model.state_names()) out_ << ',' << n;
   out_ << (derived ? ",jacobi,energy,drive_torque,dLdt\n" : "\n");
+  out_ << csv_comment_lines(provenance);
 }
 
 void TrajectoryCsv::row(double t, std::span<const double> x, const std::string& prefix) {

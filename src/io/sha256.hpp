@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace cardan::hash {
+namespace cardan::io {
 
 // Incremental SHA-256: update() any number of times, then digest() once.
 class Sha256 {
@@ -35,4 +35,4 @@ bool sha256_hardware_available();
 std::string sha256_hex(const void* data, std::size_t size);
 inline std::string sha256_hex(std::string_view s) { return sha256_hex(s.data(), s.size()); }
 
-}  // namespace cardan::hash
+}  // namespace cardan::io

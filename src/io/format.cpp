@@ -1,0 +1,20 @@
+#include "io/format.hpp"
+
+#include <charconv>
+#include <cstdio>
+
+namespace cardan {
+
+std::string format_double(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string format_number(double x) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+}  // namespace cardan

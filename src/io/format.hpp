@@ -1,0 +1,14 @@
+// Numbers as text, the two ways cardan writes them.
+#pragma once
+
+#include <string>
+
+namespace cardan {
+
+// %.17g: every double reads back exactly (CSV columns).
+std::string format_double(double v);
+
+// The shortest text that reads back as the same double (messages, keys, labels, canonical form).
+std::string format_number(double x);
+
+}  // namespace cardan

@@ -1,0 +1,45 @@
+// Every output of a scene, end to end: what each needs is collected into one run plan (from all
+// of the scene's outputs, so an output's bytes do not depend on --only), each point is integrated
+// once (src/runs), then animations render into their frame sinks and figures into their files,
+// all on one GL context. `cardan render`, `render --write-hashes` and `check` all come here.
+//
+//   out/<scene>/<animation>/frame_000000.png ...     out/<scene>/<figure>.png
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gl/context.hpp"
+#include "render/animation.hpp"
+#include "scene/spec.hpp"
+
+namespace cardan::output {
+
+struct SceneRenderOptions {
+  std::string only;        // one output by name ("" = all)
+  bool figures_only = false;  // `cardan figure`: the figure outputs only
+  int threads = 2;         // PNG encoding threads
+  int sweep_threads = 0;   // sweep workers (0: balanced over all cores)
+  bool quiet = false;      // no per-output lines on stderr
+  bool verbose = false;    // a debug line with the number of integrations
+  bool progress = false;   // frame progress on stderr
+  bool resume = false;     // keep the complete frames of an interrupted render of the same scene
+  bool force = false;      // with resume: render frames of another scene or build again instead of refusing
+  // Called after each animation, e.g. for `render --bench`.
+  std::function<void(const render::AnimationPlan&, const render::AnimationStats&, double encode_seconds,
+                     std::uint64_t bytes)> on_animation;
+};
+
+struct SceneRender {
+  std::vector<std::filesystem::path> files;  // every file written, in output order, frames in order
+  gl::ContextInfo gl;                        // the context the pixels came from
+  int integrations = 0;                      // of the scene and its sweep
+};
+
+// Renders the selected outputs of `spec` under `out_root`. Throws when the scene has no such
+// output (or none named `only`); every output is checked before any is drawn.
+SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out_root, const SceneRenderOptions& options);
+
+}  // namespace cardan::output

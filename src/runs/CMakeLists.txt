@@ -1,0 +1,7 @@
+# cardan_runs: each point of a scene compiled once and integrated once on the merge of the grids
+# its outputs need (runs.hpp).
+add_library(cardan_runs
+  runs.cpp
+)
+target_include_directories(cardan_runs PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(cardan_runs PUBLIC cardan_integrate cardan_model cardan_scene PRIVATE cardan_options)
