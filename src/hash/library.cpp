@@ -14,6 +14,7 @@
 
 #include <toml++/toml.h>
 
+#include "hash/compare.hpp"
 #include "hash/imagehash.hpp"
 
 namespace cardan::hash {
@@ -320,27 +321,9 @@ image::Rgba8 side_by_side(const image::Rgba8& fresh, const image::Rgba8* baselin
     for (int x = 0; x < fresh.width; ++x) put(x, y, at(fresh, x, y));
   for (int y = 0; y < base.height; ++y)
     for (int x = 0; x < base.width; ++x) put(w + gap + x, y, at(base, x, y));
-  const int x0 = 2 * (w + gap);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const bool in_f = x < fresh.width && y < fresh.height, in_b = x < base.width && y < base.height;
-      std::uint8_t px[4] = {255, 0, 255, 255};
-      if (in_f && in_b) {
-        const std::uint8_t *a = at(fresh, x, y), *b = at(base, x, y);
-        int d = 0;
-        for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(a[c]) - int(b[c])));
-        if (d == 0) {
-          const int luma = (b[0] * 19595 + b[1] * 38470 + b[2] * 7471 + 0x8000) >> 16;
-          px[0] = px[1] = px[2] = std::uint8_t(luma / 4);
-        } else {
-          px[0] = std::uint8_t(std::min(255, 96 + 8 * d));
-          px[1] = px[2] = 0;
-        }
-      } else if (!in_f && !in_b) {
-        px[0] = px[1] = px[2] = 128;
-      }
-      put(x0 + x, y, px);
-    }
+  const image::Rgba8 diff = difference_image(fresh, base);
+  for (int y = 0; y < diff.height; ++y)
+    for (int x = 0; x < diff.width; ++x) put(2 * (w + gap) + x, y, at(diff, x, y));
   return out;
 }
 

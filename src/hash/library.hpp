@@ -111,9 +111,9 @@ std::vector<Comparison> compare_library(const Library& library, const std::vecto
                                         int tolerance);
 
 // New | baseline | difference side by side on one canvas (4-pixel grey gaps). The difference panel
-// shows the baseline dimmed to a quarter where the pixels are equal and red, brighter with the
-// largest channel difference, where they differ; parts covered by only one image are magenta.
-// Without a baseline (nullptr) the canvas is the new image alone.
+// is difference_image (compare.hpp): the baseline dimmed to a quarter where the pixels are equal
+// and red, brighter with the largest channel difference, where they differ; parts covered by only
+// one image are magenta. Without a baseline (nullptr) the canvas is the new image alone.
 image::Rgba8 side_by_side(const image::Rgba8& fresh, const image::Rgba8* baseline);
 
 }  // namespace cardan::hash
