@@ -6,6 +6,7 @@ add_library(cardan_hash
   hash_file.cpp
   library.cpp
   compare.cpp
+  report.cpp
 )
 target_include_directories(cardan_hash PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_hash PUBLIC cardan_image PRIVATE cardan_scene cardan_options)  # cardan_scene: its compiled toml++

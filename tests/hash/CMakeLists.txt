@@ -4,6 +4,7 @@ add_executable(cardan_tests_hash
   test_imagehash.cpp
   test_library.cpp
   test_compare.cpp
+  test_report.cpp
 )
 target_link_libraries(cardan_tests_hash PRIVATE cardan_test_main cardan_hash cardan_image cardan_options)
 target_compile_definitions(cardan_tests_hash PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
