@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -30,6 +31,7 @@ struct RenderCommand {
   bool resume = false;
   std::vector<std::string> overrides;
   std::string write_hashes, add_hashes;  // hash library to write / to add alternate baselines to
+  std::string baseline_dir;              // with either: where the rendered PNGs are copied as baseline images
 };
 
 // Peak resident memory of this process so far, in MiB.
@@ -77,6 +79,8 @@ void run_render(const RenderCommand& o) {
   ro.progress = !o.quiet && isatty(STDERR_FILENO);
   ro.resume = o.resume;
   const bool hashes = !o.write_hashes.empty() || !o.add_hashes.empty();
+  if (!o.baseline_dir.empty() && !hashes)
+    throw std::runtime_error("render: --baseline-dir needs --write-hashes or --add-hashes (the images go with a library)");
   ro.record_stack = hashes;
   if (o.bench)
     ro.on_animation = [&](const render::AnimationPlan& plan, const render::AnimationStats& s) {
@@ -91,6 +95,10 @@ void run_render(const RenderCommand& o) {
   for (const hash::RenderedHash& h : hash_rendered(r.files, o.out)) hash::add_baseline(lib, h, r.stack.label());
   hash::save_library(path, lib);
   if (!o.quiet) std::fprintf(stderr, "cardan: %zu file(s) hashed into %s\n", r.files.size(), path.c_str());
+  if (o.baseline_dir.empty()) return;
+  // --add-hashes keeps the images there: the first machine's renders stay the pixel baselines.
+  const std::size_t n = copy_baseline_images(r.files, o.out, o.baseline_dir, !o.add_hashes.empty());
+  if (!o.quiet) std::fprintf(stderr, "cardan: %zu baseline image(s) written to %s\n", n, o.baseline_dir.c_str());
 }
 
 }  // namespace
@@ -115,6 +123,9 @@ void add_render_command(CLI::App& app) {
                               "Also draw the figure outputs and write every PNG's SHA-256 and phash to this hash library (for `cardan check`)");
   cmd->add_option("--add-hashes", o->add_hashes, "As --write-hashes, adding alternate baselines to an existing library")
       ->excludes(wh);
+  cmd->add_option("--baseline-dir", o->baseline_dir,
+                  "With --write-hashes: also copy every PNG to this folder as the baseline images of `cardan check "
+                  "--baseline-dir` (with --add-hashes: only those it lacks)");
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted render: keep the frames already written (each decoded to check it), "
                 "remove stale temporaries, render only the missing ones (same bytes as one uninterrupted run)");

@@ -2,6 +2,8 @@
 // through plot::render_figure_outputs, then the hashes of every file written.
 #include "app/render_outputs.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -96,6 +98,28 @@ std::vector<hash::RenderedHash> hash_rendered(const std::vector<std::filesystem:
     out.push_back({std::filesystem::relative(f, out_root).generic_string(), h.sha256, h.phash});
   }
   return out;
+}
+
+std::size_t copy_baseline_images(const std::vector<std::filesystem::path>& files, const std::filesystem::path& out_root,
+                                 const std::filesystem::path& dir, bool keep_existing) {
+  std::size_t copied = 0;
+  for (const auto& f : files) {
+    const std::filesystem::path to = dir / std::filesystem::relative(f, out_root);
+    std::error_code ec;
+    if (std::filesystem::exists(to, ec) && (keep_existing || std::filesystem::equivalent(f, to, ec))) continue;
+    std::filesystem::create_directories(to.parent_path(), ec);
+    if (ec) throw std::runtime_error(to.parent_path().string() + ": cannot create the folder: " + ec.message());
+    const std::filesystem::path temp = to.string() + ".tmp-" + std::to_string(::getpid());
+    std::filesystem::copy_file(f, temp, std::filesystem::copy_options::overwrite_existing, ec);
+    if (!ec) std::filesystem::rename(temp, to, ec);
+    if (ec) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw std::runtime_error(to.string() + ": cannot write the baseline image: " + ec.message());
+    }
+    ++copied;
+  }
+  return copied;
 }
 
 }  // namespace cardan::app

@@ -41,4 +41,10 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
 std::vector<hash::RenderedHash> hash_rendered(const std::vector<std::filesystem::path>& files,
                                               const std::filesystem::path& out_root);
 
+// Copies each file to <dir>/<its path relative to out_root>, the layout of a library's `file`
+// entries (for `cardan check --baseline-dir`), each through a temporary name renamed when complete.
+// With keep_existing, files already in `dir` are left as they are. Returns how many were copied.
+std::size_t copy_baseline_images(const std::vector<std::filesystem::path>& files, const std::filesystem::path& out_root,
+                                 const std::filesystem::path& dir, bool keep_existing);
+
 }  // namespace cardan::app
