@@ -12,9 +12,10 @@ if(TARGET cardan)
   endforeach()
 endif()
 
-# The check and render commands end to end, --resume after an interruption, unwritable and full outputs.
+# The check and render commands end to end (check_pixels: --baseline-dir and --report across machines),
+# --resume after an interruption, unwritable and full outputs.
 if(TARGET cardan)
-  foreach(t check_cli resume full_disk)
+  foreach(t check_cli check_pixels resume full_disk)
     add_test(NAME cardan_${t}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh $<TARGET_FILE:cardan> ${CMAKE_CURRENT_BINARY_DIR}/${t})
     set_tests_properties(cardan_${t} PROPERTIES LABELS gl TIMEOUT 300)

@@ -28,10 +28,14 @@ echo "$out" | grep -q "^near .*frame_000000.png: phash 0 bit" || fail "near line
 
 # Another initial state moves the pixels: failures with the distance and the images.
 moved=(--set 'initial.phi=[0.35, -0.1]')
-out=$("$cardan" check "$scene" "${small[@]}" "${moved[@]}" --hashes "$work/lib.toml" --baseline "$work/base" \
-      --out "$work/new" --quiet); rc=$?
+out=$("$cardan" check "$scene" "${small[@]}" "${moved[@]}" --hashes "$work/lib.toml" --quiet); rc=$?
 [ $rc -eq 1 ] || fail "a moved scene must exit 1, got $rc: $out"
 echo "$out" | grep -q "^FAIL double/swing/frame_000000.png: phash [0-9]* bits from the closest baseline" || fail "FAIL line: $out"
+# With the baseline images (the first render's --out is laid out like the library) the pixels decide.
+out=$("$cardan" check "$scene" "${small[@]}" "${moved[@]}" --hashes "$work/lib.toml" --baseline-dir "$work/base" \
+      --out "$work/new" --quiet); rc=$?
+[ $rc -eq 1 ] || fail "a moved scene must exit 1 with --baseline-dir, got $rc: $out"
+echo "$out" | grep -q "^FAIL double/swing/frame_000000.png: [0-9]* of 6912 pixels differ" || fail "pixel FAIL line: $out"
 echo "$out" | tail -1 | grep -q "^check: [0-9] passed, [0-9] near, [1-9] failed$" || fail "summary: $out"
 for s in new baseline diff; do
   [ -s "$work/new/check-failures/double/swing/frame_000000.$s.png" ] || fail "no .$s.png: $(find "$work/new")"
