@@ -1,12 +1,19 @@
 add_executable(cardan
   main.cpp
+  cli.cpp
   cmd_simulate.cpp
-  cmd_hash.cpp
-  cmd_bench.cpp
   cmd_sweep.cpp
   cmd_render.cpp
   cmd_figure.cpp
-  cmd_check.cpp render_outputs.cpp
+  cmd_check.cpp
+  cmd_hash.cpp
+  cmd_info.cpp
+  cmd_bench.cpp
+  bench_rhs.cpp
+  bench_workprecision.cpp
+  bench_maps.cpp
+  render_hashes.cpp
 )
-target_link_libraries(cardan PRIVATE cardan_plot cardan_render cardan_gl cardan_hash cardan_image cardan_io cardan_integrate cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
+target_link_libraries(cardan PRIVATE cardan_output cardan_plot cardan_render cardan_gl cardan_hash cardan_image cardan_io
+                      cardan_runs cardan_integrate cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 set_target_properties(cardan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

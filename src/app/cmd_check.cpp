@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/common.hpp"
-#include "app/render_outputs.hpp"
+#include "app/render_hashes.hpp"
+#include "output/scene_outputs.hpp"
 #include "hash/compare.hpp"
 #include "hash/hash_file.hpp"
 #include "hash/library.hpp"
@@ -100,18 +100,21 @@ void run_check(const CheckCommand& o) {
     throw std::runtime_error("check: --baseline is now --baseline-dir (its images now also decide the verdict when "
                              "the SHA-256 differs: see --pixel-tolerance and --pixel-fraction)");
   const hash::Library library = hash::load_library(o.hashes);  // bad library: fail before rendering
-  const SceneSpec spec = load_scene(o.scene, o.overrides);
-  print_warnings(spec, o.quiet);
+  SceneArgs args;
+  args.scene = o.scene;
+  args.overrides = o.overrides;
+  args.quiet = o.quiet;
+  const SceneSpec spec = load(args);
   const bool temp_out = o.out.empty();
   const std::filesystem::path out = temp_out ? make_temp_dir() : std::filesystem::path(o.out);
-  SceneRenderOptions ro;
+  output::SceneRenderOptions ro;
   ro.only = o.only;
   ro.quiet = true;
   const unsigned hw = std::thread::hardware_concurrency();
   ro.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
   ro.sweep_threads = o.threads;
-  ro.record_stack = true;
-  const SceneRender r = render_scene_outputs(spec, out, ro);
+  const output::SceneRender r = output::render_scene(spec, out, ro);
+  const hash::RenderStack stack = render_stack(r.gl);
   const std::vector<hash::RenderedHash> hashes = hash_rendered(r.files, out);
   // With --only, library entries of other outputs are not expected.
   hash::Library expected = library;
@@ -220,7 +223,7 @@ void run_check(const CheckCommand& o) {
       }
       rows.push_back(std::move(row));
     }
-    hash::ReportHeader header{o.scene, o.hashes, o.baseline_dir, library.stack.label(), r.stack.label(),
+    hash::ReportHeader header{o.scene, o.hashes, o.baseline_dir, library.stack.label(), stack.label(),
                               o.tolerance, o.strict, o.pixels};
     io::make_parent_dirs(o.report);
     io::AtomicFile page(o.report, true);
@@ -229,9 +232,9 @@ void run_check(const CheckCommand& o) {
     if (!o.quiet) std::fprintf(stderr, "cardan: report in %s\n", o.report.c_str());
   }
   if (!o.quiet) {
-    if (library.stack.label() != r.stack.label())
+    if (library.stack.label() != stack.label())
       std::fprintf(stderr, "cardan: baselines from %s; this run: %s\n", library.stack.label().c_str(),
-                   r.stack.label().c_str());
+                   stack.label().c_str());
     if (!ok || !temp_out) std::fprintf(stderr, "cardan: renders in %s\n", out.string().c_str());
   }
   if (temp_out && ok) {

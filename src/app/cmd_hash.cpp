@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
-#include "app/common.hpp"
+#include "io/json.hpp"
 #include "hash/hash_file.hpp"
 
 namespace cardan::app {
@@ -36,24 +36,20 @@ void run_hash(const HashArgs& args) {
                     h.file.c_str());
       }
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "cardan hash: error: %s\n", e.what());
+      std::fprintf(stderr, "cardan: hash: error: %s\n", e.what());
       ++failed;
     }
   }
   if (args.json) {
-    std::printf("[");
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const auto& h = results[i];
-      std::printf("%s\n  {\"file\": %s, \"width\": %d, \"height\": %d, \"sha256\": \"%s\", "
-                  "\"ahash\": \"%s\", \"dhash\": \"%s\", \"phash\": \"%s\"}",
-                  i == 0 ? "" : ",", json_string(h.file).c_str(), h.width, h.height,
-                  h.sha256.c_str(), h.ahash.c_str(), h.dhash.c_str(), h.phash.c_str());
-    }
-    std::printf("%s]\n", results.empty() ? "" : "\n");
+    io::Json doc = io::Json::array();
+    for (const auto& h : results)
+      doc.push_back({{"file", h.file}, {"width", h.width}, {"height", h.height}, {"sha256", h.sha256},
+                     {"ahash", h.ahash}, {"dhash", h.dhash}, {"phash", h.phash}});
+    std::fputs(io::json_text(doc).c_str(), stdout);
   }
   std::fflush(stdout);
   if (failed > 0) {
-    std::fprintf(stderr, "cardan hash: %d of %zu files could not be hashed\n", failed,
+    std::fprintf(stderr, "cardan: hash: %d of %zu files could not be hashed\n", failed,
                  args.files.size());
     throw Exit{1};
   }

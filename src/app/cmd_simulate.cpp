@@ -1,74 +1,99 @@
-// `cardan simulate`: run a scene and write its trajectory as CSV.
+// `cardan simulate`: run a scene and write its trajectory (and with --poincare its map) as CSV.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "app/commands.hpp"
-#include "app/common.hpp"
-#include "integrate/integrate.hpp"
-#include "integrate/poincare.hpp"
+#include "integrate/time_grid.hpp"
 #include "io/atomic_file.hpp"
 #include "output/trajectory_csv.hpp"
-#include "scene/scene.hpp"
+#include "runs/runs.hpp"
+#include "scene/canonical.hpp"
 
 namespace cardan::app {
 
 namespace {
 
 struct SimulateOptions {
-  std::string scene;
+  SceneArgs scene;
   std::string csv;
   std::string poincare;
-  std::vector<std::string> overrides;
-  bool quiet = false;
 };
 
-// The scene's Poincare map as CSV: n, t, then the state columns.
-void write_poincare(const SceneSpec& spec, const Model& model, const std::string& path, bool quiet) {
-  if (!spec.poincare) throw std::runtime_error(spec.file.string() + ": --poincare needs a [poincare] table in the scene");
-  io::AtomicFile file(path);
-  io::TrajectoryCsv csv(file.stream(), model, "n,t", false);
-  std::int64_t points = 0;
-  const RunStats stats = poincare_map(model, spec.integrator, *spec.poincare, initial_state(model, spec.initial),
-                                      [&](std::int64_t n, double t, std::span<const double> x) {
-                                        csv.row(t, x, std::to_string(n) + ",");
-                                        ++points;
-                                      });
-  file.commit();
-  if (!quiet) {
-    std::fprintf(stderr, "cardan: %s: %lld Poincare points, %lld rhs evaluations, %.3f s -> %s\n", spec.name.c_str(),
-                 static_cast<long long>(points), static_cast<long long>(stats.rhs_evals), stats.seconds, path.c_str());
+// A CSV to `path`, or to standard output for "-".
+class CsvTarget {
+ public:
+  explicit CsvTarget(const std::string& path) {
+    if (path != "-") file_.emplace(path);
   }
-}
+  std::ostream& stream() { return file_ ? file_->stream() : std::cout; }
+  void commit() {
+    if (file_) file_->commit();
+    else std::cout.flush();
+  }
+  // The rows so far under "<path>.partial" (nothing for standard output, which has them already).
+  std::string commit_partial(const std::string& path) {
+    if (!file_) return "";
+    const std::string partial = path + ".partial";
+    file_->commit(partial);
+    return partial;
+  }
+
+ private:
+  std::optional<io::AtomicFile> file_;
+};
 
 void run_simulate(const SimulateOptions& o) {
-  const SceneSpec spec = load_scene(o.scene, o.overrides);
-  print_warnings(spec, o.quiet);
-  const Model model = Model::compile(spec.model);
-  const std::filesystem::path path =
-      o.csv.empty() ? std::filesystem::path("out") / spec.name / "trajectory.csv" : std::filesystem::path(o.csv);
-  const std::vector<double> times = sample_times(spec.simulation.t_end, spec.simulation.sample_dt);
-  io::AtomicFile file(path);
-  io::TrajectoryCsv csv(file.stream(), model);
-  RunStats stats;
-  try {
-    stats = integrate_at(model, spec.integrator, initial_state(model, spec.initial), 0.0, times,
-                         [&](double t, std::span<const double> x) { csv.row(t, x); });
-  } catch (const NumericalError& e) {
-    // Keep what was computed: the rows before the trouble, under a name that says so.
-    const auto partial = std::filesystem::path(path).concat(".partial");
-    file.commit(partial);
-    throw std::runtime_error(std::string(e.what()) + "\n  the samples before it are in " + partial.string());
+  const SceneSpec spec = load(o.scene);
+  const std::string path = o.csv.empty() ? (std::filesystem::path("out") / spec.name / "trajectory.csv").string() : o.csv;
+  if (!o.poincare.empty() && !spec.poincare)
+    throw std::runtime_error(spec.file.string() + ": --poincare needs a [poincare] table in the scene");
+  if (path == "-" && o.poincare == "-") throw UsageError("--csv - and --poincare - cannot both go to standard output");
+
+  CsvTarget csv(path);   // first: a folder that cannot be written stops the run before it starts
+  std::optional<CsvTarget> map;
+  if (!o.poincare.empty()) map.emplace(o.poincare);
+  runs::RunPlan plan;
+  const runs::Grid samples = sample_times(spec.simulation.t_end, spec.simulation.sample_dt);
+  plan.want_grid(plan.scene, samples);
+  plan.scene.map = !o.poincare.empty();
+  const runs::SceneRuns scene_runs(spec);
+  const runs::Results results = scene_runs.run(plan);
+  const runs::Record& r = results.scene_record();
+  if (o.scene.verbose) std::fprintf(stderr, "cardan: debug: %s: integrations: %d\n", spec.name.c_str(), results.integrations);
+  const io::Provenance provenance = scene_provenance(spec);
+
+  io::TrajectoryCsv rows(csv.stream(), *r.model, provenance);
+  const std::vector<std::size_t> at = r.reached_rows(samples);
+  if (r.failed()) {
+    // Keep what was computed: the samples before the trouble, under a name that says so.
+    for (std::size_t i = 0; i < at.size(); ++i) rows.row(samples[i], r.state(at[i]));
+    const std::string partial = csv.commit_partial(path);
+    try {
+      r.rethrow();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()) + (partial.empty() ? "" : "\n  the samples before it are in " + partial));
+    }
   }
-  file.commit();
-  if (!o.poincare.empty()) write_poincare(spec, model, o.poincare, o.quiet);
-  if (!o.quiet) {
+  for (std::size_t i = 0; i < samples.size(); ++i) rows.row(samples[i], r.state(at[i]));
+  csv.commit();
+  if (map) {
+    io::TrajectoryCsv points(map->stream(), *r.model, provenance, "n,t", false);
+    for (std::int64_t i = 0; i < r.map.count(); ++i) {
+      const auto row = r.map.row(i);
+      points.row(row[1], row.subspan(2), std::to_string(static_cast<std::int64_t>(row[0])) + ",");
+    }
+    map->commit();
+    if (!o.scene.quiet)
+      std::fprintf(stderr, "cardan: %s: %lld Poincare points -> %s\n", spec.name.c_str(),
+                   static_cast<long long>(r.map.count()), o.poincare.c_str());
+  }
+  if (!o.scene.quiet)
     std::fprintf(stderr, "cardan: %s: %zu samples, %lld steps (%lld rejected), %lld rhs evaluations, %.3f s -> %s\n",
-                 spec.name.c_str(), times.size(), static_cast<long long>(stats.steps),
-                 static_cast<long long>(stats.rejected), static_cast<long long>(stats.rhs_evals), stats.seconds,
-                 path.string().c_str());
-  }
+                 spec.name.c_str(), samples.size(), static_cast<long long>(r.stats.steps),
+                 static_cast<long long>(r.stats.rejected), static_cast<long long>(r.stats.rhs_evals), r.stats.seconds,
+                 path.c_str());
 }
 
 }  // namespace
@@ -77,16 +102,15 @@ void add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Integrate a scene and write its trajectory as CSV");
   cmd->footer(
+      "Columns: t, phi1, theta1, ..., dphi1, dtheta1, ..., jacobi, energy, drive_torque, dLdt, with\n"
+      "17 significant digits, one row per t = 0, sample_dt, ..., t_end; after the header, comment lines\n"
+      "(#) say which cardan and which resolved scene made the file (cardan info FILE prints them).\n"
       "Example:\n"
-      "  cardan simulate scenes/double.toml --set 'model.link[*].stiffness=36' \\\n"
-      "      --set integrator.method='\"fehlberg78\"' --csv out/double_k36.csv\n"
-      "Columns: t, phi1, theta1, ..., dphi1, dtheta1, ..., jacobi, energy, drive_torque, dLdt,\n"
-      "with 17 significant digits, one row per t = 0, sample_dt, ..., t_end.");
-  cmd->add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--csv", o->csv, "Trajectory CSV path (default out/<scene>/trajectory.csv)");
-  cmd->add_option("--poincare", o->poincare, "Also write the [poincare] map as CSV: n, t, state columns");
-  cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE, KEY a toml path, VALUE a TOML literal");
-  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+      "  cardan simulate scenes/double.toml --set 'model.link[*].stiffness=36' --csv out/double_k36.csv\n"
+      "  cardan simulate scenes/kseries.toml --csv - --poincare out/strobe.csv | head");
+  add_scene_args(cmd, o->scene);
+  cmd->add_option("--csv", o->csv, "Trajectory CSV path, - for standard output (default out/<scene>/trajectory.csv)");
+  cmd->add_option("--poincare", o->poincare, "Also write the [poincare] map as CSV (n, t, state columns); - for standard output");
   cmd->callback([o] { run_simulate(*o); });
 }
 

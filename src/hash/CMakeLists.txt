@@ -8,4 +8,4 @@ add_library(cardan_hash
   report.cpp
 )
 target_include_directories(cardan_hash PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_hash PUBLIC cardan_image PRIVATE cardan_scene cardan_options)  # cardan_scene: its compiled toml++
+target_link_libraries(cardan_hash PUBLIC cardan_image cardan_io PRIVATE cardan_scene cardan_options)  # cardan_scene: its TOML reader

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 
 namespace cardan::hash {
 
@@ -93,7 +93,7 @@ OutputCheck judge_output(const Comparison& by_hash, const LibraryEntry* entry, c
   out.diff = diff_pixels(*fresh, *baseline);
   out.verdict = Verdict::fail;
   // A baseline image the library does not accept (left from an older bless) must not decide.
-  const std::string sha = sha256_hex(baseline->pixels.data(), baseline->pixels.size());
+  const std::string sha = io::sha256_hex(baseline->pixels.data(), baseline->pixels.size());
   if (std::none_of(entry->accepted.begin(), entry->accepted.end(), [&](const Accepted& a) { return a.sha256 == sha; })) {
     out.basis = Basis::stale_baseline;
     return out;

@@ -12,7 +12,8 @@
 #include <stdexcept>
 #include <system_error>
 
-#include <toml++/toml.h>
+#include "io/atomic_file.hpp"
+#include "scene/table_reader.hpp"
 
 #include "hash/compare.hpp"
 #include "hash/imagehash.hpp"
@@ -20,29 +21,10 @@
 namespace cardan::hash {
 namespace {
 
-// "file:line: key: what".
-[[noreturn]] void fail_at(const std::filesystem::path& file, const toml::node* node, const std::string& key,
-                          const std::string& what) {
-  std::string where = file.string();
-  if (node && node->source().begin.line > 0) where += ":" + std::to_string(node->source().begin.line);
-  throw std::runtime_error(where + ": " + key + ": " + what);
-}
-
 bool is_hex(std::string_view s, std::size_t n) {
   return s.size() == n && std::all_of(s.begin(), s.end(), [](char c) {
            return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
          });
-}
-
-std::string string_key(const std::filesystem::path& file, const toml::table& t, const std::string& key,
-                       const std::string& where, bool required) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required) fail_at(file, &t, where + key, "missing");
-    return "";
-  }
-  if (!n->is_string()) fail_at(file, n, where + key, "must be a string");
-  return std::string(*n->value<std::string>());
 }
 
 // A TOML basic string literal.
@@ -129,61 +111,49 @@ const LibraryEntry* Library::find(std::string_view file) const {
 }
 
 Library load_library(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open the hash library");
-  std::stringstream text;
-  text << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(text.str(), path.string());
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path.string() + ":" + std::to_string(e.source().begin.line) + ": " +
-                             std::string(e.description()));
-  }
+  const TomlDocument doc = TomlDocument::parse_file(path);
+  TableReader root = doc.root();
   Library lib;
-  for (const auto& [k, v] : root) {
-    if (k != "stack" && k != "output") fail_at(path, &v, std::string(k.str()), "unknown key (expected stack, output)");
+  if (auto t = root.table("provenance")) {
+    lib.provenance.version = t->string("cardan", "");
+    lib.provenance.scene = t->string("scene", "");
+    lib.provenance.fingerprint = t->string("fingerprint", "");
+    t->finish();
   }
-  if (const toml::node* s = root.get("stack")) {
-    const toml::table* t = s->as_table();
-    if (!t) fail_at(path, s, "stack", "must be a table");
-    lib.stack.mesa = string_key(path, *t, "mesa", "stack.", false);
-    lib.stack.llvm = string_key(path, *t, "llvm", "stack.", false);
-    lib.stack.renderer = string_key(path, *t, "renderer", "stack.", false);
-    lib.stack.cpu = string_key(path, *t, "cpu", "stack.", false);
+  if (auto t = root.table("stack")) {
+    lib.stack.mesa = t->string("mesa", "");
+    lib.stack.llvm = t->string("llvm", "");
+    lib.stack.renderer = t->string("renderer", "");
+    lib.stack.cpu = t->string("cpu", "");
+    lib.stack.backend = t->string("backend", "");
+    t->finish();
   }
-  if (const toml::node* o = root.get("output")) {
-    const toml::array* outs = o->as_array();
-    if (!outs) fail_at(path, o, "output", "must be an array of tables ([[output]])");
-    for (std::size_t i = 0; i < outs->size(); ++i) {
-      const std::string where = "output[" + std::to_string(i) + "].";
-      const toml::table* t = (*outs)[i].as_table();
-      if (!t) fail_at(path, &(*outs)[i], "output[" + std::to_string(i) + "]", "must be a table");
-      LibraryEntry e;
-      e.file = string_key(path, *t, "file", where, true);
-      if (e.file.empty()) fail_at(path, t, where + "file", "must not be empty");
-      const toml::node* acc = t->get("accepted");
-      if (!acc || !acc->is_array()) fail_at(path, acc ? acc : t, where + "accepted", "missing or not an array");
-      const toml::array& list = *acc->as_array();
-      if (list.empty()) fail_at(path, acc, where + "accepted", "lists no baseline");
-      for (std::size_t j = 0; j < list.size(); ++j) {
-        const std::string w = where + "accepted[" + std::to_string(j) + "].";
-        const toml::table* a = list[j].as_table();
-        if (!a) fail_at(path, &list[j], w, "must be a table { sha256 = ..., phash = ... }");
-        Accepted b;
-        b.sha256 = string_key(path, *a, "sha256", w, true);
-        b.phash = string_key(path, *a, "phash", w, true);
-        b.stack = string_key(path, *a, "stack", w, false);
-        if (!is_hex(b.sha256, 64)) fail_at(path, a->get("sha256"), w + "sha256", "must be 64 lower-case hex digits");
-        if (!is_hex(b.phash, 64)) fail_at(path, a->get("phash"), w + "phash", "must be 64 lower-case hex digits (256 bits)");
-        e.accepted.push_back(std::move(b));
-      }
-      if (lib.find(e.file)) fail_at(path, t, where + "file", "\"" + e.file + "\" is listed twice");
-      auto pos = std::lower_bound(lib.entries.begin(), lib.entries.end(), e.file,
-                                  [](const LibraryEntry& x, const std::string& f) { return x.file < f; });
-      lib.entries.insert(pos, std::move(e));
+  if (root.type("output") != ValueType::none && root.type("output") != ValueType::array)
+    root.fail("output", "must be an array of tables ([[output]])");
+  for (auto& t : root.tables("output")) {
+    LibraryEntry e;
+    e.file = t.required_string("file");
+    if (e.file.empty()) t.fail("file", "must not be empty");
+    if (t.type("accepted") != ValueType::array) t.fail("accepted", "missing or not an array");
+    auto list = t.tables("accepted");
+    if (list.empty()) t.fail("accepted", "lists no baseline");
+    for (auto& a : list) {
+      Accepted b;
+      b.sha256 = a.required_string("sha256");
+      b.phash = a.required_string("phash");
+      b.stack = a.string("stack", "");
+      if (!is_hex(b.sha256, 64)) a.fail("sha256", "must be 64 lower-case hex digits");
+      if (!is_hex(b.phash, 64)) a.fail("phash", "must be 64 lower-case hex digits (256 bits)");
+      a.finish();
+      e.accepted.push_back(std::move(b));
     }
+    if (lib.find(e.file)) t.fail("file", "\"" + e.file + "\" is listed twice");
+    t.finish();
+    auto pos = std::lower_bound(lib.entries.begin(), lib.entries.end(), e.file,
+                                [](const LibraryEntry& x, const std::string& f) { return x.file < f; });
+    lib.entries.insert(pos, std::move(e));
   }
+  root.finish();
   return lib;
 }
 
@@ -192,11 +162,18 @@ std::string library_text(const Library& library) {
   s += "# cardan hash library: the accepted pixel hashes of a scene's outputs.\n";
   s += "# Written by `cardan render SCENE --write-hashes PATH` (--add-hashes adds an alternate baseline);\n";
   s += "# checked by `cardan check SCENE --hashes PATH`. sha256: of the RGBA8 pixels; phash: imagehash, 256 bits.\n\n";
+  if (!library.provenance.version.empty()) {
+    s += "[provenance]                              # what wrote these baselines\n";
+    s += "cardan = " + toml_string(library.provenance.version) + "\n";
+    s += "scene = " + toml_string(library.provenance.scene) + "\n";
+    s += "fingerprint = " + toml_string(library.provenance.fingerprint) + "\n\n";
+  }
   s += "[stack]\n";
   s += "mesa = " + toml_string(library.stack.mesa) + "\n";
   s += "llvm = " + toml_string(library.stack.llvm) + "\n";
   s += "renderer = " + toml_string(library.stack.renderer) + "\n";
   s += "cpu = " + toml_string(library.stack.cpu) + "\n";
+  if (!library.stack.backend.empty()) s += "backend = " + toml_string(library.stack.backend) + "\n";
   std::vector<const LibraryEntry*> sorted;
   for (const LibraryEntry& e : library.entries) sorted.push_back(&e);
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->file < b->file; });
@@ -211,32 +188,9 @@ std::string library_text(const Library& library) {
 }
 
 void save_library(const std::filesystem::path& path, const Library& library) {
-  const std::string text = library_text(library);
-  if (path.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(path.parent_path(), ec);
-    if (ec) throw std::runtime_error(path.parent_path().string() + ": cannot create the folder: " + ec.message());
-  }
-  const std::filesystem::path temp = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path.string() + ": cannot write the hash library (cannot create " +
-                                       temp.filename().string() + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(temp, ec);
-      throw std::runtime_error(path.string() + ": writing the hash library failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(path.string() + ": cannot rename the hash library into place");
-  }
+  io::AtomicFile file(path);
+  file.stream() << library_text(library);
+  file.commit();
 }
 
 void add_baseline(Library& library, const RenderedHash& h, const std::string& stack_label) {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "image/png.hpp"
+#include "io/provenance.hpp"
 
 namespace cardan::hash {
 
@@ -36,6 +37,7 @@ struct RenderStack {
   std::string llvm;       // LLVM version from GL_RENDERER ("" when not shown)
   std::string renderer;   // GL_RENDERER
   std::string cpu;        // "<arch> <widest SIMD> (<model name>)" from /proc/cpuinfo
+  std::string backend;    // the GL backend (osmesa, egl-...)
   // One line for an accepted baseline's `stack` field.
   std::string label() const;
 };
@@ -58,6 +60,7 @@ struct LibraryEntry {
 };
 
 struct Library {
+  io::Provenance provenance;        // the cardan version and scene of the newest baseline
   RenderStack stack;                // of the newest baseline
   std::vector<LibraryEntry> entries;  // sorted by file
   // The entry of `file`, or nullptr.

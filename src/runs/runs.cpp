@@ -17,6 +17,12 @@ std::size_t RunPlan::want_grid(PointNeeds& point, Grid grid) {
 
 std::vector<std::size_t> Record::rows(const Grid& grid) const { return locate_times(stops, grid); }
 
+std::vector<std::size_t> Record::reached_rows(const Grid& grid) const {
+  std::size_t n = 0;
+  while (n < grid.size() && !stops.empty() && (grid[n] <= stops.back() || same_time(grid[n], stops.back()))) ++n;
+  return locate_times(stops, Grid(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(n)));
+}
+
 void Record::rethrow() const {
   if (failure) std::rethrow_exception(failure);
 }

@@ -69,6 +69,8 @@ struct Record {
   }
   // The stop indices of `grid` (which must be one of the point's grids, or within them).
   std::vector<std::size_t> rows(const Grid& grid) const;
+  // The same for the times of `grid` the run reached before it stopped (all of them when it did not fail).
+  std::vector<std::size_t> reached_rows(const Grid& grid) const;
 };
 
 struct Shard {

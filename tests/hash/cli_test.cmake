@@ -21,7 +21,7 @@ expect("the 16-bit grey phash in: ${out}" out MATCHES "phash 8000ff0aff57ff00  6
 execute_process(COMMAND ${CARDAN} hash --json --bits 256 ${fix}/tiny_rgb_1x1.png
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 expect("exit 0 for --json" rc EQUAL 0)
-expect("JSON fields in: ${out}" out MATCHES "\"width\": 1, \"height\": 1, \"sha256\": \"[0-9a-f]+\", \"ahash\": \"0+\"")
+expect("JSON fields in: ${out}" out MATCHES "\"width\": 1,[ \n]*\"height\": 1,[ \n]*\"sha256\": \"[0-9a-f]+\",[ \n]*\"ahash\": \"0+\"")
 
 # Bad files: every file reported, the good one still printed, exit 1, each error names its file.
 execute_process(COMMAND ${CARDAN} hash ${WORK_DIR}/not_a_png.png ${fix}/tiny_gray_7x3.png

@@ -18,7 +18,7 @@
 #include "hash/compare.hpp"
 #include "hash/hash_file.hpp"
 #include "hash/imagehash.hpp"
-#include "hash/sha256.hpp"
+#include "io/sha256.hpp"
 #include "image/png.hpp"
 
 using namespace cardan;

@@ -1,0 +1,38 @@
+#include "app/cli.hpp"
+
+#include <cstdio>
+#include <thread>
+
+#include <unistd.h>
+
+#include "scene/scene.hpp"
+
+namespace cardan::app {
+
+void add_scene_args(CLI::App* cmd, SceneArgs& args) {
+  cmd->add_option("scene", args.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--set", args.overrides,
+                  "Override a scene value: KEY=VALUE, KEY a path such as model.link[*].stiffness, VALUE a TOML literal");
+  cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
+  cmd->add_flag("-v,--verbose", args.verbose, "Also print debug lines (how many integrations ran, ...)");
+}
+
+void add_threads(CLI::App* cmd, int& threads, const std::string& what) {
+  cmd->add_option("--threads", threads, what)->check(CLI::Range(1, 256));
+}
+
+SceneSpec load(const SceneArgs& args) {
+  SceneSpec spec = load_scene(args.scene, args.overrides);
+  if (!args.quiet)
+    for (const auto& w : spec.warnings) std::fprintf(stderr, "cardan: warning: %s\n", w.c_str());
+  return spec;
+}
+
+int cores() {
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+bool show_progress(bool quiet) { return !quiet && ::isatty(2) != 0; }
+
+}  // namespace cardan::app
