@@ -1,15 +1,12 @@
-// PNG reading and writing with libpng.
+// PNG reading with libpng, and the file side of writing (the encoder is png_encode.cpp).
 //
 // libpng reports errors by longjmp. Every function here that calls libpng after a setjmp keeps
 // only trivially destructible locals, so the jump skips no destructor; buffers are owned by the
 // caller and the jump is turned into a PngError that names the file. Separate calls share no
 // state, so threads may read and write different files at once.
 //
-// Writing is deterministic: no tIME, no text chunks, zlib level `compression`, one fixed row
-// filter, RGB when every alpha is 255, RGBA otherwise. Filter UP: on two 1920x1080 test frames
-// at level 1 it gave the smallest files (1-8% below SUB and adaptive) at SUB's speed and a third
-// of adaptive filtering's CPU time. The file goes to "<path>.tmp-<pid>-<n>", is flushed,
-// closed and checked, and only then renamed over `path`; on any failure the temporary is removed.
+// Writing: the encoded bytes go to "<path>.tmp-<pid>-<n>", which is flushed, closed and checked,
+// and only then renamed over `path`; on any failure the temporary is removed.
 //
 // Reading expands palette, low-depth grey, tRNS and grey to RGBA8; 16-bit samples keep their high
 // byte (as Pillow does). Before any pixel buffer exists, IHDR width * height is checked against
@@ -17,6 +14,7 @@
 // hold: deflate expands at most 1032:1, so a small file declaring a huge image is refused instead
 // of costing a huge allocation.
 #include "image/png.hpp"
+#include "image/png_encode.hpp"
 
 #include <cerrno>
 #include <atomic>
@@ -54,24 +52,6 @@ void read_bytes(png_structp png, png_bytep data, png_size_t size) {
   if (std::fread(data, 1, size, io->file) != size) {
     std::snprintf(io->message, sizeof io->message, "%s",
                   std::ferror(io->file) ? "read error" : "file is truncated");
-    png_error(png, io->message);
-  }
-}
-
-// Writes exactly `size` bytes or fails (disk full, I/O error).
-void write_bytes(png_structp png, png_bytep data, png_size_t size) {
-  Io* io = static_cast<Io*>(png_get_io_ptr(png));
-  if (std::fwrite(data, 1, size, io->file) != size) {
-    std::snprintf(io->message, sizeof io->message, "write failed: %s", std::strerror(errno));
-    png_error(png, io->message);
-  }
-}
-
-// Flushes the C stream or fails.
-void flush_bytes(png_structp png) {
-  Io* io = static_cast<Io*>(png_get_io_ptr(png));
-  if (std::fflush(io->file) != 0) {
-    std::snprintf(io->message, sizeof io->message, "write failed: %s", std::strerror(errno));
     png_error(png, io->message);
   }
 }
@@ -189,32 +169,6 @@ bool read_rows(Reader& r, png_bytep* rows) {
   throw PngError("cannot read PNG " + quoted(path) + ": " + r.io.message);
 }
 
-// Everything needed to write one file; plain data so that libpng's longjmp may cross it.
-struct Writer {
-  Io io;
-  png_structp png = nullptr;
-  png_infop info = nullptr;
-};
-
-// Writes the header, the rows and the end; returns false with writer.io.message set.
-bool write_all(Writer& w, png_uint_32 width, png_uint_32 height, bool alpha, int compression,
-               double dpi, png_bytep* rows) {
-  if (setjmp(w.io.jump)) return false;
-  png_set_write_fn(w.png, &w.io, write_bytes, flush_bytes);
-  png_set_compression_level(w.png, compression);
-  png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_IHDR(w.png, w.info, width, height, 8, alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  if (dpi > 0) {
-    auto ppm = png_uint_32(dpi / 0.0254 + 0.5);
-    png_set_pHYs(w.png, w.info, ppm, ppm, PNG_RESOLUTION_METER);
-  }
-  png_write_info(w.png, w.info);
-  png_write_image(w.png, rows);
-  png_write_end(w.png, nullptr);
-  return true;
-}
-
 }  // namespace
 
 Rgba8 read_png(const std::filesystem::path& path, std::uint64_t max_pixels, PngFormat& format) {
@@ -277,53 +231,26 @@ void write_png(const std::filesystem::path& path, const Rgba8& image, const PngO
   const auto fail = [&](const std::string& why) -> void {
     throw PngError("cannot write PNG " + quoted(path) + ": " + why);
   };
-  if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != std::size_t(image.width) * image.height * 4) {
-    fail("image size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-         " does not match its " + std::to_string(image.pixels.size()) + " bytes");
-  }
-  if (options.compression < 0 || options.compression > 9) fail("compression must be 0..9");
-
-  const std::size_t w = std::size_t(image.width), h = std::size_t(image.height);
-  bool alpha = false;
-  for (std::size_t i = 3; i < image.pixels.size(); i += 4) alpha = alpha || image.pixels[i] != 255;
-  const std::size_t channels = alpha ? 4 : 3;
-  std::vector<std::uint8_t> packed;
-  const std::uint8_t* source = image.pixels.data();
-  if (!alpha) {
-    packed.resize(w * h * 3);
-    for (std::size_t i = 0, j = 0; i < image.pixels.size(); i += 4, j += 3) {
-      packed[j] = image.pixels[i];
-      packed[j + 1] = image.pixels[i + 1];
-      packed[j + 2] = image.pixels[i + 2];
-    }
-    source = packed.data();
-  }
-  std::vector<png_bytep> rows(h);
-  for (std::size_t y = 0; y < h; ++y) {
-    std::size_t from = options.bottom_up ? h - 1 - y : y;
-    rows[y] = const_cast<png_bytep>(source + from * w * channels);
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = detail::encode_png(image, options, detail::kDefaultRowFilter);
+  } catch (const PngError& e) {
+    fail(e.what());
   }
 
   // pid and a counter: unique across processes and across threads writing the same path.
   static std::atomic<unsigned> serial{0};
   std::filesystem::path temporary = path;
   temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
-  Writer wr;
-  wr.io.file = std::fopen(temporary.c_str(), "wb");
-  if (wr.io.file == nullptr) fail(std::string("cannot create file: ") + std::strerror(errno));
-  wr.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &wr.io, on_error, on_warning);
-  if (wr.png != nullptr) wr.info = png_create_info_struct(wr.png);
-  bool ok = wr.png != nullptr && wr.info != nullptr &&
-            write_all(wr, png_uint_32(w), png_uint_32(h), alpha, options.compression, options.dpi,
-                      rows.data());
-  std::string why = ok ? "" : (wr.io.message[0] ? wr.io.message : "libpng could not start");
-  if (wr.png != nullptr) png_destroy_write_struct(&wr.png, wr.info != nullptr ? &wr.info : nullptr);
-  if (ok && std::fflush(wr.io.file) != 0) {
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (file == nullptr) fail(std::string("cannot create file: ") + std::strerror(errno));
+  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  std::string why = ok ? "" : std::string("write failed: ") + std::strerror(errno);
+  if (ok && std::fflush(file) != 0) {
     ok = false;
     why = std::string("write failed: ") + std::strerror(errno);
   }
-  if (std::fclose(wr.io.file) != 0 && ok) {
+  if (std::fclose(file) != 0 && ok) {
     ok = false;
     why = std::string("write failed on close: ") + std::strerror(errno);
   }
