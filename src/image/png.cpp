@@ -12,7 +12,8 @@
 // byte (as Pillow does). Before any pixel buffer exists, IHDR width * height is checked against
 // max_pixels, and the raw (filtered, uncompressed) size it implies against what the file could
 // hold: deflate expands at most 1032:1, so a small file declaring a huge image is refused instead
-// of costing a huge allocation.
+// of costing a huge allocation. Ancillary chunks other than tRNS are skipped unread (text is
+// read_png_text's, in png_text.cpp).
 #include "image/png.hpp"
 #include "image/png_encode.hpp"
 
@@ -103,6 +104,9 @@ bool open_and_read_header(Reader& r, const std::filesystem::path& path) {
   if (setjmp(r.io.jump)) return false;
   png_set_read_fn(r.png, &r.io, read_bytes);
   png_set_sig_bytes(r.png, sizeof signature);
+  // Skip every ancillary chunk but tRNS unread: none changes the pixels these transforms give,
+  // and libpng would allocate a text chunk's declared length (up to 2 GiB) before reading it.
+  png_set_keep_unknown_chunks(r.png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(r.png, r.info);
   png_get_IHDR(r.png, r.info, &r.width, &r.height, &r.bit_depth, &r.color_type, &r.interlace,
                nullptr, nullptr);
