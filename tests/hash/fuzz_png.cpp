@@ -1,5 +1,6 @@
-// libFuzzer target: any bytes given to read_png / hash_png_file either decode or throw PngError,
-// never crash, hang, leak or allocate beyond the limits. Seed corpus: tests/hash/fixtures/*.png.
+// libFuzzer target: any bytes given to read_png / hash_png_file / read_png_text either decode or
+// throw PngError, never crash, hang, leak or allocate beyond the limits. Seed corpus:
+// tests/hash/fixtures/*.png (text_chunks_rgb_16x8.png has each kind of text chunk).
 //   cardan_fuzz_png -max_total_time=60 -rss_limit_mb=1024 CORPUS_DIR tests/hash/fixtures
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* input, std::size_t siz
     // 2^22 pixels keeps each run small; the size checks are the same at any limit.
     cardan::hash::FileHashes h = cardan::hash::hash_png_file(path, 8, 1u << 22);
     if (h.width <= 0 || h.height <= 0 || h.sha256.size() != 64 || h.phash.size() != 16) __builtin_trap();
+  } catch (const cardan::image::PngError&) {
+  }
+  try {
+    // A small text limit, so that the limit checks are reached often.
+    constexpr std::size_t kLimit = 1u << 16;
+    std::size_t bytes = 0;
+    for (const auto& [key, value] : cardan::image::read_png_text(path, kLimit)) {
+      if (key.empty() || key.size() > 2 * 79) __builtin_trap();
+      bytes += key.size() + value.size();
+    }
+    // Latin-1 to UTF-8 at most doubles what the limit counts.
+    if (bytes > 2 * kLimit) __builtin_trap();
   } catch (const cardan::image::PngError&) {
   }
   return 0;

@@ -17,14 +17,14 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "alloc_probe.hpp"
 #include "image/png.hpp"
 
 namespace fs = std::filesystem;
 using cardan::image::PngError;
 using cardan::image::Rgba8;
 
-// The largest single operator new request since the last reset (to show nothing huge is allocated).
-static std::atomic<std::size_t> g_largest_new{0};
+std::atomic<std::size_t> g_largest_new{0};
 
 // Every plain new/delete form is replaced, so that all of them pair malloc with free.
 static void* counted_malloc(std::size_t size) noexcept {
