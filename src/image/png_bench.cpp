@@ -1,8 +1,9 @@
 // cardan_png_bench: the cost of encoding one animation frame, median ms and bytes per frame,
 // for libpng + zlib (the encoder cardan used before, kept here only for comparison: filter Up,
 // zlib level = compression) and for encode_png at each level; --filters compares the row
-// filter strategies of encode_png.
-//   cardan_png_bench [FRAME.png] [--repeat N] [--levels 0,1,6,9] [--filters]
+// filter strategies of encode_png; --opaque sets every alpha to 255 first (a frame composited
+// onto its background), so that both encoders write RGB.
+//   cardan_png_bench [FRAME.png] [--repeat N] [--levels 0,1,6,9] [--filters] [--opaque]
 // Without FRAME.png it encodes a synthetic 1280x720 render-like frame (see synthetic_frame).
 #include <algorithm>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -149,22 +151,36 @@ std::vector<std::uint8_t> old_encode(const Rgba8& im, int level) {
   return std::move(sink.bytes);
 }
 
+// Median wall and CPU time of one encoding; the CPU time of this thread is what a shared,
+// loaded machine disturbs least.
 struct Result {
-  double median_ms = 0;
+  double wall_ms = 0, cpu_ms = 0;
   std::size_t bytes = 0;
 };
 
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 template <class Encode>
 Result measure(int repeat, Encode encode) {
-  std::vector<double> ms;
+  std::vector<double> wall, cpu;
   std::size_t bytes = 0;
   for (int i = 0; i < repeat; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
     bytes = encode().size();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_ms() - c0);
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], bytes};
+  return {median(wall), median(cpu), bytes};
 }
 
 // Writes `bytes` to a scratch file and checks that libpng decodes them to `im`'s pixels.
@@ -202,7 +218,7 @@ int main(int argc, char** argv) {
   std::string frame;
   int repeat = 20;
   std::vector<int> levels = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
-  bool filters = false;
+  bool filters = false, make_opaque = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
@@ -221,10 +237,12 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--filters") {
       filters = true;
+    } else if (a == "--opaque") {
+      make_opaque = true;
     } else if (!a.empty() && a[0] != '-' && frame.empty()) {
       frame = a;
     } else {
-      std::fprintf(stderr, "usage: cardan_png_bench [FRAME.png] [--repeat N] [--levels 0,1,6,9] [--filters]\n");
+      std::fprintf(stderr, "usage: cardan_png_bench [FRAME.png] [--repeat N] [--levels 0,1,6,9] [--filters] [--opaque]\n");
       return 2;
     }
   }
@@ -235,14 +253,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cardan_png_bench: %s\n", e.what());
     return 1;
   }
+  if (make_opaque) {
+    for (std::size_t i = 3; i < im.pixels.size(); i += 4) im.pixels[i] = 255;
+  }
   bool opaque = true;
   for (std::size_t i = 3; i < im.pixels.size(); i += 4) opaque = opaque && im.pixels[i] == 255;
-  std::printf("frame: %s, %dx%d %s, %d encodes each, median ms per frame on one thread\n",
+  std::printf("frame: %s, %dx%d %s, %d encodes each; median ms per frame on one thread, CPU (wall)\n",
               frame.empty() ? "synthetic render-like" : frame.c_str(), im.width, im.height,
               opaque ? "opaque (RGB)" : "with alpha (RGBA)", repeat);
 
-  std::printf("%-5s | %-22s | %-34s | %s\n", "level", "libpng+zlib, Up", "encode_png (libdeflate level), none",
-              "speed-up, size ratio");
+  std::printf("%-5s | %-31s | %-44s | %s\n", "level", "libpng + zlib, filter Up", "encode_png, no filter (libdeflate level)",
+              "CPU speed-up, size ratio");
   for (int level : levels) {
     const Result old = measure(repeat, [&] { return old_encode(im, level); });
     cardan::image::PngOptions o;
@@ -250,13 +271,14 @@ int main(int argc, char** argv) {
     const auto bytes = cardan::image::encode_png(im, o);
     check_decodes(bytes, im, "encode_png level " + std::to_string(level));
     const Result now = measure(repeat, [&] { return cardan::image::encode_png(im, o); });
-    std::printf("%-5d | %7.2f ms %9zu B | %7.2f ms %9zu B (level %2d)    | %5.2fx, %.3f\n", level, old.median_ms,
-                old.bytes, now.median_ms, now.bytes, cardan::image::detail::deflate_level(level),
-                old.median_ms / now.median_ms, double(now.bytes) / double(old.bytes));
+    std::printf("%-5d | %7.2f (%7.2f) ms %9zu B | %7.2f (%7.2f) ms %9zu B (level %2d) | %6.2fx, %.3f\n", level,
+                old.cpu_ms, old.wall_ms, old.bytes, now.cpu_ms, now.wall_ms, now.bytes,
+                cardan::image::detail::deflate_level(level), old.cpu_ms / now.cpu_ms,
+                double(now.bytes) / double(old.bytes));
   }
 
   if (filters) {
-    std::printf("\nrow filters of encode_png (median ms, bytes)\n");
+    std::printf("\nrow filters of encode_png (median CPU (wall) ms, bytes)\n");
     for (int level : levels) {
       for (RowFilter f : {RowFilter::none, RowFilter::sub, RowFilter::up, RowFilter::average, RowFilter::paeth,
                           RowFilter::adaptive}) {
@@ -264,7 +286,7 @@ int main(int argc, char** argv) {
         o.compression = level;
         check_decodes(cardan::image::detail::encode_png(im, o, f), im, filter_name(f));
         const Result r = measure(repeat, [&] { return cardan::image::detail::encode_png(im, o, f); });
-        std::printf("level %d %-8s %7.2f ms %9zu B\n", level, filter_name(f), r.median_ms, r.bytes);
+        std::printf("level %d %-8s %7.2f (%7.2f) ms %9zu B\n", level, filter_name(f), r.cpu_ms, r.wall_ms, r.bytes);
       }
     }
   }

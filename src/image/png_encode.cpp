@@ -16,16 +16,17 @@
 // Why no filter (type 0 on every row): cardan's frames are antialiased shapes on smooth, mostly
 // flat backgrounds, where deflate's matches against the row above and long runs do better on
 // the raw bytes than on filtered ones, and unfiltered rows compress faster. Bytes per frame
-// (cardan_png_bench --filters, levels 1 / 6) on 1280x720 frames of scenes/swing.toml:
+// (cardan_png_bench FRAME --filters, levels 1 / 6) on a 1280x720 frame of scenes/swing.toml:
 //   none 275110 / 197677, sub 274446 / 212935, up 285293 / 239258, paeth 275310 / 228344,
-//   adaptive 276067 / 214900, with none 1.6 to 2.5 times faster than any filter;
-// on its top view and on a double_overlay frame none is the smallest at both levels too. Only
-// on a figure (white, thin lines) do Up and adaptive win, by 1 to 8 %.
+//   adaptive 276067 / 214900,
+// with none taking 1.5 to 2.8 times less CPU than any filter. On its top view and on a
+// double_overlay frame none is the smallest at both levels too; only on a figure (white, thin
+// lines) do Up and adaptive win, by 1 to 8 %.
 //
 // Levels: PngOptions::compression 0..8 maps to libdeflate's level of the same number (its 1..9
-// are documented as close to zlib's), 9 (zlib's "smallest") to 10. On the swing frame every
-// mapped level is faster than libpng + zlib at the same level and 16 to 24 % smaller; 10 costs
-// about what zlib's 9 did, while 11 and 12 take 1.8 and 3.1 times as long for 1.6 and 2.3 %
+// are on zlib's scale), 9 (zlib's "smallest") to 10. On the swing frame each of levels 1..9
+// takes 1.5 to 7 times less CPU than libpng + zlib at the same level and gives 16 to 24 %
+// smaller files; libdeflate's 11 and 12 take 1.8 and 3.1 times as long as 10 for 1.6 and 2.3 %
 // smaller files.
 #include "image/png_encode.hpp"
 
