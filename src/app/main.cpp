@@ -4,6 +4,7 @@
 // command line is wrong (printed as "cardan: <command>: ..." with a did-you-mean).
 #include <cstdio>
 #include <exception>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -39,9 +40,14 @@ int usage_error(CLI::App& app, const CLI::ParseError& e) {
   std::string message = e.what();
   if (const auto* extras = dynamic_cast<const CLI::ExtrasError*>(&e); extras) {
     // "The following argument was not expected: --thredas"
+    // "The following arguments were not expected: 2 --thredas": name the first option among them.
     const auto colon = message.rfind(": ");
-    const std::string word = colon == std::string::npos ? "" : message.substr(colon + 2);
-    if (!word.empty() && word.find(' ') == std::string::npos) message = "unknown argument " + word + suggestion(cmd, word);
+    std::istringstream words(colon == std::string::npos ? "" : message.substr(colon + 2));
+    for (std::string w; words >> w;)
+      if (w.starts_with("-")) {
+        message = "unknown option " + w + suggestion(cmd, w);
+        break;
+      }
   }
   const std::string where = cmd == &app ? "" : cmd->get_name() + ": ";
   std::fprintf(stderr, "cardan: %s%s\n  (cardan %shelp for the usage)\n", where.c_str(), message.c_str(),

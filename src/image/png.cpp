@@ -15,6 +15,8 @@
 // of costing a huge allocation. Ancillary chunks other than tRNS are skipped unread (text is
 // read_png_text's, in png_text.cpp).
 #include "image/png.hpp"
+
+#include "io/atomic_file.hpp"
 #include "image/png_encode.hpp"
 
 #include <cerrno>
@@ -242,34 +244,10 @@ void write_png(const std::filesystem::path& path, const Rgba8& image, const PngO
     fail(e.what());
   }
 
-  // pid and a counter: unique across processes and across threads writing the same path.
-  static std::atomic<unsigned> serial{0};
-  std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) fail(std::string("cannot create file: ") + std::strerror(errno));
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  std::string why = ok ? "" : std::string("write failed: ") + std::strerror(errno);
-  if (ok && std::fflush(file) != 0) {
-    ok = false;
-    why = std::string("write failed: ") + std::strerror(errno);
-  }
-  if (std::fclose(file) != 0 && ok) {
-    ok = false;
-    why = std::string("write failed on close: ") + std::strerror(errno);
-  }
-  if (ok) {
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-      ok = false;
-      why = "cannot rename the temporary file into place: " + ec.message();
-    }
-  }
-  if (!ok) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    fail(why);
+  try {
+    io::write_file_atomically(path, bytes);
+  } catch (const std::exception& e) {
+    fail(e.what());
   }
 }
 

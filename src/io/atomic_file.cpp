@@ -91,7 +91,9 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(std::span<const std::uint8_t> bytes) {
+  errno = 0;
   out_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out_ && errno_ == 0) errno_ = errno;
 }
 
 void AtomicFile::commit() { commit(path_); }
@@ -100,7 +102,7 @@ void AtomicFile::commit(const std::filesystem::path& as) {
   errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
-  const int write_errno = errno;
+  const int write_errno = errno_ ? errno_ : errno;
   out_.close();
   done_ = true;
   if (!ok || out_.fail()) {

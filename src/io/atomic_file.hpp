@@ -35,6 +35,7 @@ class AtomicFile {
   std::filesystem::path path_, temp_;
   std::ofstream out_;
   int slot_ = -1;
+  int errno_ = 0;   // of the first failed write
   bool done_ = false;
 };
 

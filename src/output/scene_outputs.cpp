@@ -33,6 +33,15 @@ void declare_animation(const SceneSpec& scene, const OutputSpec& o, runs::RunPla
 
 }  // namespace
 
+runs::RunPlan scene_run_plan(const SceneSpec& spec) {
+  runs::RunPlan plan;
+  for (const OutputSpec& o : spec.outputs) {
+    if (o.kind == OutputKind::animation) declare_animation(spec, o, plan);
+    else if (o.figure.kind != FigureKind::workprecision) plot::declare_figure(spec, o, plan);
+  }
+  return plan;
+}
+
 SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out_root, const SceneRenderOptions& options) {
   std::vector<const OutputSpec*> chosen;
   for (const OutputSpec& o : spec.outputs)
@@ -52,11 +61,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   }
 
   // One plan from every output of the scene (not only the chosen), so --only changes no bytes.
-  runs::RunPlan plan;
-  for (const OutputSpec& o : spec.outputs) {
-    if (o.kind == OutputKind::animation) declare_animation(spec, o, plan);
-    else if (o.figure.kind != FigureKind::workprecision) plot::declare_figure(spec, o, plan);
-  }
+  runs::RunPlan plan = scene_run_plan(spec);
   for (const OutputSpec* o : chosen)
     if (o->kind == OutputKind::figure && o->figure.kind == FigureKind::workprecision) plot::declare_figure(spec, *o, plan);
 

@@ -13,6 +13,7 @@
 
 #include "gl/context.hpp"
 #include "render/animation.hpp"
+#include "runs/runs.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan::output {
@@ -37,6 +38,9 @@ struct SceneRender {
   gl::ContextInfo gl;                        // the context the pixels came from
   int integrations = 0;                      // of the scene and its sweep
 };
+
+// What every output of the scene needs from the runs (all of them, whatever --only picks).
+runs::RunPlan scene_run_plan(const SceneSpec& spec);
 
 // Renders the selected outputs of `spec` under `out_root`. Throws when the scene has no such
 // output (or none named `only`); every output is checked before any is drawn.

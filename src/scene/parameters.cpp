@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "scene/readers.hpp"
+#include "scene/table_reader.hpp"
 
 namespace cardan {
 
@@ -144,6 +145,22 @@ SceneSpec with_parameters(const SceneSpec& scene, const std::vector<Parameter>& 
   return s;
 }
 
-void check_parameter_key(const SceneSpec& scene, const std::string& key) { Parameter::resolve(scene, key); }
+void check_parameter_key(const SceneSpec& scene, const std::string& key) {
+  try {
+    Parameter::resolve(scene, key);
+  } catch (const std::invalid_argument& e) {
+    // The keys of this scene that can be set, for a did-you-mean.
+    std::vector<std::string> keys{"model.gravity", "model.omega", "model.psi0"};
+    const std::size_t n = scene.model.links.size();
+    for (const std::string i : {std::string("*"), std::string("0"), std::to_string(n - 1)}) {
+      for (const char* f : {"mass", "length", "com", "stiffness", "damping", "radius"})
+        keys.push_back("model.link[" + i + "]." + f);
+      for (const char* f : {"phi", "theta", "dphi", "dtheta"}) keys.push_back(std::string("initial.") + f + "[" + i + "]");
+    }
+    const auto near = nearest_word(key, keys);
+    throw std::invalid_argument(near ? "`" + key + "` is not a key a sweep or scan can set, did you mean `" + *near + "`?"
+                                     : e.what());
+  }
+}
 
 }  // namespace cardan

@@ -244,8 +244,14 @@ FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, 
       f.share = r.choice("share", f.share, share_names);
       if (!scene.sweep) r.fail("kind", "a sheet output needs a [sweep] table (one panel per value)");
       if (what == PanelKind::poincare && !scene.poincare) r.fail("plot", "plot = \"poincare\" needs a [poincare] table");
-      f.label = read_markup(r, "label", sweep_symbol(scene.sweep->key).symbol + " = {}");
-      if (f.label.find("{}") == std::string::npos) r.fail("label", "must contain {} where the sweep value goes");
+      f.label = r.string("label", sweep_symbol(scene.sweep->key).symbol + " = {}");
+      const auto at = f.label.find("{}");
+      if (at == std::string::npos) r.fail("label", "must contain {} where the sweep value goes");
+      try {
+        text::parse_markup(std::string(f.label).replace(at, 2, "0"));
+      } catch (const text::TextError& e) {
+        r.fail("label", e.what());
+      }
       break;
     }
     case FigureKind::orbit: {

@@ -299,9 +299,9 @@ void check_step_budget(const TableReader& r, std::string_view key, double second
                     ": shorten it or raise max_steps");
 }
 
-// Reads the whole scene from its document (after overrides).
+// Reads the whole scene from its document (after overrides); build() checks the sweep values.
 SceneSpec read_document(const toml::table& doc, const std::filesystem::path& file,
-                        const std::vector<std::string>& overrides, bool with_sweep) {
+                        const std::vector<std::string>& overrides) {
   const std::string file_name = file.string();
   SceneSpec spec;
   spec.file = file;
@@ -331,8 +331,7 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
     check_step_budget(r, "periods", static_cast<double>(spec.poincare->periods) * drive_period(spec.model.omega), spec,
                       "the map of " + std::to_string(spec.poincare->periods) + " drive periods");
   }
-  if (with_sweep) spec.sweep = read_sweep(root);
-  else root.allow({"sweep"});
+  spec.sweep = read_sweep(root);
   if (auto c = root.table("camera")) spec.camera = read_camera(*c);
   spec.outputs = read_outputs(root, spec);
   root.allow({"figure"});  // read by read_outputs as the figures' defaults
@@ -344,7 +343,7 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
 SceneSpec build(std::string_view text, const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   const std::string file_name = file.string();
   const toml::table doc = parse_document(text, file_name, overrides);
-  SceneSpec spec = read_document(doc, file, overrides, true);
+  SceneSpec spec = read_document(doc, file, overrides);
   if (spec.sweep) {
     const toml::table& sweep_table = *doc.get_as<toml::table>("sweep");
     const toml::node* key_node = sweep_table.get("key");
@@ -358,7 +357,7 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
       try {
         toml::table point = doc;
         apply_override(point, override_text(spec.sweep->key, spec.sweep->values[i]));
-        read_document(point, file, overrides, false);
+        read_document(point, file, overrides);
       } catch (const SceneError& e) {
         const toml::node* values = sweep_table.get("values");
         const toml::node* at_node = values ? values->as_array()->get(i) : sweep_table.get("count");

@@ -6,7 +6,7 @@ add_executable(cardan_tests_gfx
   test_gl.cpp
   test_animation.cpp
 )
-target_link_libraries(cardan_tests_gfx PRIVATE cardan_test_main cardan_render cardan_gl cardan_scene cardan_model
+target_link_libraries(cardan_tests_gfx PRIVATE cardan_test_main cardan_output cardan_runs cardan_render cardan_gl cardan_scene cardan_model
                       cardan_integrate cardan_image Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_gfx PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            CARDAN_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")

@@ -12,6 +12,8 @@
 #include <tuple>
 
 #include "image/png.hpp"
+#include "output/png_sequence.hpp"
+#include "output/scene_outputs.hpp"
 #include "render/animation.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
@@ -67,6 +69,32 @@ std::string slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// Renders output `index` as `cardan render --only` does (`threads` encoding threads).
+void render_output(const SceneSpec& scene, std::size_t index, const fs::path& root, int threads) {
+  output::SceneRenderOptions o;
+  o.only = scene.outputs[index].name;
+  o.threads = threads;
+  o.quiet = true;
+  output::render_scene(scene, root, o);
+}
+
+// The plan (camera, frame times) of output `index`, from the same run the render makes.
+struct Planned {
+  runs::Results results;
+  AnimationPlan plan;
+  fs::path dir;
+};
+Planned planned(const SceneSpec& scene, std::size_t index, const fs::path& root) {
+  Planned p;
+  p.results = runs::SceneRuns(scene).run(output::scene_run_plan(scene));
+  const runs::Record& r = *p.results.scene;
+  const auto rows = r.rows(animation_frame_times(scene.outputs[index].animation));
+  p.plan = plan_animation(scene, scene.outputs[index], *r.model, [&](std::size_t i) { return r.state(rows[i]); });
+  p.dir = root / scene.name / scene.outputs[index].name;
+  return p;
+}
+using output::frame_name;
+
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -101,17 +129,18 @@ trail = 0
                                       "swing.toml");
   const fs::path root = fresh_dir("exact_times");
   for (const auto& [index, t_start, fps, frames] : {std::tuple{0, 0.0, 4.0, 5}, std::tuple{1, 0.5, 2.0, 3}}) {
-    const AnimationPlan plan = plan_animation(scene, scene.outputs[index], root);
+    const Planned pl = planned(scene, static_cast<std::size_t>(index), root);
+    const AnimationPlan& plan = pl.plan;
     REQUIRE(plan.times.size() == static_cast<std::size_t>(frames));
-    const AnimationStats stats = render_animation(plan, RenderOptions{2, false});
-    CHECK(stats.frames == frames);
+    render_output(scene, static_cast<std::size_t>(index), root, 2);
+    CHECK(listing(pl.dir).size() == static_cast<std::size_t>(frames));
     for (int i = 0; i < frames; ++i) {
       const double t = t_start + i / fps;
       const double theta = kA * std::cos(2 * std::numbers::pi * t);
       // P_2 = -L (cos phi sin theta, -sin phi, cos phi cos theta) with phi = 0 (MODEL.md).
       const Eigen::Vector3d tip(-std::sin(theta), 0, -std::cos(theta));
       const Eigen::Vector3d mirrored(std::sin(theta), 0, -std::cos(theta));
-      const image::Rgba8 img = image::read_png(plan.dir / frame_name(i));
+      const image::Rgba8 img = image::read_png(pl.dir / frame_name(i));
       Eigen::Vector2d p, q;
       REQUIRE(plan.camera.project(tip, img.width, img.height, p));
       REQUIRE(plan.camera.project(mirrored, img.width, img.height, q));
@@ -135,20 +164,21 @@ t_end = 1.0
 )";
   const fs::path root = fresh_dir("names");
   SceneSpec scene = parse_scene(swing_scene(outputs), "names.toml");
-  AnimationPlan plan = plan_animation(scene, scene.outputs[0], root);
-  CHECK(plan.dir == root / "names" / "clip");
-  REQUIRE(plan.times.size() == 3);   // 0.3, 0.55, 0.8
-  CHECK(plan.times[2] == Approx(0.8).epsilon(1e-15));
-  render_animation(plan, RenderOptions{1, false});
-  CHECK(listing(plan.dir) == std::vector<std::string>{"frame_000000.png", "frame_000001.png", "frame_000002.png"});
-  const image::Rgba8 img = image::read_png(plan.dir / "frame_000001.png");
+  const std::vector<double> times = animation_frame_times(scene.outputs[0].animation);
+  REQUIRE(times.size() == 3);   // 0.3, 0.55, 0.8
+  CHECK(times[2] == Approx(0.8).epsilon(1e-15));
+  render_output(scene, 0, root, 1);
+  const fs::path dir = root / "names" / "clip";
+  CHECK(listing(dir) == std::vector<std::string>{"frame_000000.png", "frame_000001.png", "frame_000002.png"});
+  const image::Rgba8 img = image::read_png(dir / "frame_000001.png");
   CHECK(img.width == 96);
   CHECK(img.height == 64);
+  // Opaque: every alpha 255 (the frame is what the renderer showed over its background).
+  for (std::size_t k = 3; k < img.pixels.size(); k += 4) REQUIRE(img.pixels[k] == 255);
 
   scene = parse_scene(swing_scene(outputs), "names.toml", {"output[0].t_end=0.4"});
-  plan = plan_animation(scene, scene.outputs[0], root);
-  render_animation(plan, RenderOptions{1, false});
-  CHECK(listing(plan.dir) == std::vector<std::string>{"frame_000000.png"});
+  render_output(scene, 0, root, 1);
+  CHECK(listing(dir) == std::vector<std::string>{"frame_000000.png"});
 }
 
 TEST_CASE("animation: byte-identical frames for any thread count and on rerun", "[gl]") {
@@ -182,22 +212,21 @@ trail = 0.3
 )";
   const SceneSpec scene = parse_scene(text, "det.toml");
   const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b");
-  const AnimationPlan pa = plan_animation(scene, scene.outputs[0], a);
-  const AnimationPlan pb = plan_animation(scene, scene.outputs[0], b);
-  render_animation(pa, RenderOptions{1, false});
-  render_animation(pb, RenderOptions{3, false});
-  REQUIRE(pa.times.size() == 7);
+  render_output(scene, 0, a, 1);
+  render_output(scene, 0, b, 3);
+  const fs::path da = a / "det" / "det", db = b / "det" / "det";
+  REQUIRE(listing(da).size() == 7);
   std::vector<std::string> first;
-  for (std::size_t i = 0; i < pa.times.size(); ++i) {
-    const std::string fa = slurp(pa.dir / frame_name(static_cast<std::int64_t>(i)));
+  for (std::int64_t i = 0; i < 7; ++i) {
+    const std::string fa = slurp(da / frame_name(i));
     CHECK(!fa.empty());
-    CHECK(fa == slurp(pb.dir / frame_name(static_cast<std::int64_t>(i))));
+    CHECK(fa == slurp(db / frame_name(i)));
     first.push_back(fa);
   }
   // The frames differ from each other (the chain moves), and a rerun gives the same bytes.
   CHECK(first[0] != first[6]);
-  render_animation(pa, RenderOptions{2, false});
-  for (std::size_t i = 0; i < pa.times.size(); ++i) CHECK(first[i] == slurp(pa.dir / frame_name(static_cast<std::int64_t>(i))));
+  render_output(scene, 0, a, 2);
+  for (std::int64_t i = 0; i < 7; ++i) CHECK(first[static_cast<std::size_t>(i)] == slurp(da / frame_name(i)));
 }
 
 TEST_CASE("animation: bad keys and impossible sizes are refused with their location") {
@@ -205,31 +234,20 @@ TEST_CASE("animation: bad keys and impossible sizes are refused with their locat
     return swing_scene("[[output]]\nname = \"x\"\nkind = \"animation\"\n" + keys);
   };
   const fs::path root = fresh_dir("refused");
+  CHECK_THROWS_WITH(parse_scene(scene_with("width = 20000\n"), "big.toml"),
+                    Catch::Contains("big.toml:") && Catch::Contains("output[0].width"));
+  CHECK_THROWS_WITH(parse_scene(scene_with("fps = 30\nt_start = 2.0\nt_end = 1.0\n"), "order.toml"),
+                    Catch::Contains("before t_start"));
+  CHECK_THROWS_WITH(parse_scene(scene_with("widht = 100\n"), "typo.toml"), Catch::Contains("widht"));
   {
-    const SceneSpec s = parse_scene(scene_with("width = 20000\n"), "big.toml");
-    CHECK_THROWS_WITH(plan_animation(s, s.outputs[0], root), Catch::Contains("big.toml:") && Catch::Contains("output[0].width"));
-  }
-  {
-    const SceneSpec s = parse_scene(scene_with("fps = 30\nt_start = 2.0\nt_end = 1.0\n"), "order.toml");
-    CHECK_THROWS_WITH(plan_animation(s, s.outputs[0], root), Catch::Contains("before t_start"));
-  }
-  {
-    const SceneSpec s = parse_scene(scene_with("widht = 100\n"), "typo.toml");
-    CHECK_THROWS_WITH(plan_animation(s, s.outputs[0], root), Catch::Contains("widht"));
-  }
-  {
-    // 16384 x 16384 with 16 samples needs about 40 GB: refused before any allocation, unless
-    // this machine really has that much to spare.
+    // 16384 x 16384 with 16 samples needs about 40 GB, and is beyond llvmpipe's 16 samples or its
+    // largest render target: refused before any allocation, naming the scene position.
     const SceneSpec s = parse_scene(scene_with("width = 16384\nheight = 16384\nsamples = 16\n"), "huge.toml");
     const std::uint64_t need = animation_memory_bytes(16384, 16384, 16, 4);
     CHECK(need > (36ull << 30));
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key, unit;
-    std::uint64_t kb = 0, available = 0;
-    while (meminfo >> key >> kb >> unit)
-      if (key == "MemAvailable:") available = kb * 1024;
-    if (available > 0 && need > available / 10 * 8)
-      CHECK_THROWS_WITH(plan_animation(s, s.outputs[0], root), Catch::Contains("needs about") && Catch::Contains("huge.toml"));
-    CHECK(!fs::exists(root / "huge.toml"));
+    output::SceneRenderOptions o;
+    o.quiet = true;
+    CHECK_THROWS_WITH(output::render_scene(s, root, o), Catch::Contains("huge.toml:") && Catch::Contains("output[0]"));
+    CHECK(!fs::exists(root / "huge"));
   }
 }

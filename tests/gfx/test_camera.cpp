@@ -66,15 +66,16 @@ TEST_CASE("framing: the reach box holds every pose of the chain") {
 
 TEST_CASE("camera: a fixed camera projects its target to the image centre") {
   CameraSpec spec;
-  spec.framing = "fixed";
-  spec.position = Eigen::Vector3d(3, -4, 1);
-  spec.target = Eigen::Vector3d(0.5, 0.2, -1);
+  spec.framing = Framing::fixed;
+  spec.position = std::array<double, 3>{3, -4, 1};
+  spec.target = {0.5, 0.2, -1};
+  const Eigen::Vector3d target(0.5, 0.2, -1);
   const Camera cam = frame_camera(spec, Bounds{}, 4.0 / 3.0);
   Eigen::Vector2d px;
-  REQUIRE(cam.project(spec.target, 640, 480, px));
+  REQUIRE(cam.project(target, 640, 480, px));
   CHECK(px.x() == Approx(320));
   CHECK(px.y() == Approx(240));
   // Up in the world is up in the image.
-  REQUIRE(cam.project(spec.target + Eigen::Vector3d(0, 0, 0.1), 640, 480, px));
+  REQUIRE(cam.project(target + Eigen::Vector3d(0, 0, 0.1), 640, 480, px));
   CHECK(px.y() < 240);
 }

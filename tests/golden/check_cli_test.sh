@@ -50,5 +50,5 @@ done
 # A bad library fails before rendering, naming file and line.
 printf '[[output]]\nfile = 3\n' > "$work/bad.toml"
 err=$("$cardan" check "$scene" --hashes "$work/bad.toml" 2>&1 >/dev/null); rc=$?
-[ $rc -ne 0 ] && echo "$err" | grep -q "bad.toml:2: output\[0\].file: must be a string" || fail "bad library: $rc $err"
+[ $rc -ne 0 ] && echo "$err" | grep -q "bad.toml:2:8: output\[0\].file: expected a string, got an integer" || fail "bad library: $rc $err"
 echo "check_cli_test: ok"

@@ -30,7 +30,7 @@ const std::filesystem::path kRenders = std::filesystem::path(CARDAN_SOURCE_DIR) 
 
 image::Rgba8 chain() { return image::read_png(kRenders / "double_160x120_t1.000.png"); }
 
-std::string sha(const image::Rgba8& im) { return sha256_hex(im.pixels.data(), im.pixels.size()); }
+std::string sha(const image::Rgba8& im) { return io::sha256_hex(im.pixels.data(), im.pixels.size()); }
 
 // A library entry accepting `im`, and compare_hash's result for a new image whose sha256 differs.
 struct Setup {

@@ -71,16 +71,16 @@ TEST_CASE("library: bad content is an error naming the file, line and key") {
     }
   };
   check_error("[[output]]\nfile = \"x.png\"\naccepted = [ { sha256 = \"12\", phash = \"" + kZero + "\" } ]\n",
-              "bad.toml:3: output[0].accepted[0].sha256: must be 64 lower-case hex digits");
-  check_error("[[output]]\naccepted = []\n", "bad.toml:1: output[0].file: missing");
+              "bad.toml:3:25: output[0].accepted[0].sha256: must be 64 lower-case hex digits");
+  check_error("[[output]]\naccepted = []\n", "bad.toml:1:1: output[0].file: missing");
   check_error("[[output]]\nfile = \"x.png\"\naccepted = []\n", "output[0].accepted: lists no baseline");
-  check_error("colour = 1\n", "bad.toml:1: colour: unknown key");
+  check_error("colour = 1\n", "bad.toml:1:1: colour: unknown key");
   check_error("[[output]]\nfile = \"x.png\"\naccepted = [ { sha256 = \"" + kShaA + "\", phash = \"" + kZero +
                   "\" } ]\n[[output]]\nfile = \"x.png\"\naccepted = [ { sha256 = \"" + kShaA + "\", phash = \"" +
                   kZero + "\" } ]\n",
-              "bad.toml:4: output[1].file: \"x.png\" is listed twice");
-  check_error("[[output]\n", "bad.toml:1: ");
-  CHECK_THROWS_WITH(load_library("/nonexistent/lib.toml"), Catch::Contains("cannot open"));
+              "bad.toml:5:8: output[1].file: \"x.png\" is listed twice");
+  check_error("[[output]\n", "bad.toml:1:10: ");
+  CHECK_THROWS_WITH(load_library("/nonexistent/lib.toml"), Catch::Contains("/nonexistent/lib.toml") && Catch::Contains("cannot read"));
 }
 
 TEST_CASE("library: sha256 passes, a close phash is near, a far one fails") {

@@ -200,7 +200,7 @@ TEST_CASE("write_png into a folder that cannot exist fails naming the file", "[p
   fs::path target = dir.path / "plainfile" / "frame.png";  // parent is a file: ENOTDIR, even as root
   std::string msg = error_of([&] { cardan::image::write_png(target, pattern(4, 4, true)); });
   CHECK_THAT(msg, Catch::Contains(target.string()));
-  CHECK_THAT(msg, Catch::Contains("cannot create file"));
+  CHECK_THAT(msg, Catch::Contains("cannot create folder") && Catch::Contains("Not a directory"));
   CHECK_FALSE(fs::exists(target));
   CHECK_FALSE(has_temporaries(dir.path));
 }
@@ -220,7 +220,7 @@ TEST_CASE("write_png on a full disk fails, removes the temporary and keeps the o
   REQUIRE(setrlimit(RLIMIT_FSIZE, &old) == 0);
   std::signal(SIGXFSZ, SIG_DFL);
   CHECK_THAT(msg, Catch::Contains(target.string()));
-  CHECK_THAT(msg, Catch::Contains("write failed"));
+  CHECK_THAT(msg, Catch::Contains("failed: File too large"));
   CHECK(read_file(target) == "previous complete file");
   CHECK_FALSE(has_temporaries(dir.path));
 }

@@ -7,7 +7,7 @@ add_executable(cardan_tests_plot
   test_figure_output.cpp
   test_overlay.cpp
 )
-target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_plot Catch2::Catch2 cardan_options)
+target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_output cardan_plot Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_plot PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # GL tests carry the ctest label gl (ctest -L gl), as in tests/gfx.
 catch_discover_tests(cardan_tests_plot TEST_SPEC "[gl]" PROPERTIES LABELS gl)

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "output/figure_file.hpp"
 #include "plot/figure_output.hpp"
+#include "scene/canonical.hpp"
 #include "plot/gl_plot.hpp"
 #include "gl/context.hpp"
 #include "scene/error.hpp"
@@ -92,27 +94,32 @@ name = "wp"
 kind = "workprecision"
 )");
   REQUIRE(s.outputs.size() == 5);
-  FigureNeeds ts = figure_needs(s, s.outputs[0]);
-  CHECK((ts.trajectory && !ts.strobe && !ts.sweep && !ts.methods));
-  FigureNeeds map = figure_needs(s, s.outputs[1]);
-  CHECK((map.strobe && !map.trajectory));
-  FigureNeeds sheet = figure_needs(s, s.outputs[2]);
-  CHECK((sheet.sweep && sheet.sweep_strobe));
-  CHECK(figure_needs(s, s.outputs[3]).sweep_strobe);
-  CHECK(figure_needs(s, s.outputs[4]).methods);
-  for (const char* k : {"timeseries", "phase", "poincare", "sheet", "orbit", "figure", "workprecision"}) CHECK(is_figure_kind(k));
-  CHECK_FALSE(is_figure_kind("animation"));
+  auto needs = [&](std::size_t i) {
+    runs::RunPlan plan;
+    declare_figure(s, s.outputs[i], plan);
+    return plan;
+  };
+  const runs::RunPlan ts = needs(0);
+  CHECK((ts.scene.grids.size() == 1 && !ts.scene.map && !ts.sweep.map && ts.sweep.grids.empty()));
+  CHECK(ts.scene.grids[0].size() == 101);   // the samples 0, 0.1, ..., 10 s
+  const runs::RunPlan map = needs(1);
+  CHECK((map.scene.map && map.scene.grids.empty()));
+  const runs::RunPlan sheet = needs(2);
+  CHECK((sheet.sweep.map && !sheet.scene.map));
+  CHECK(needs(3).sweep.map);
+  CHECK_THROWS_WITH(needs(4), Catch::Contains("cardan bench"));   // workprecision: measured by the bench
+  for (std::size_t i = 0; i < 5; ++i) CHECK(s.outputs[i].kind == OutputKind::figure);
 }
 
 TEST_CASE("bad figure keys fail with file, line and key", "[plot][output]") {
-  SceneSpec s = scene_with(R"(
+  const std::string outputs_x = R"(
 [[output]]
 name = "map"
 kind = "poincare"
 x = "thta2"
-)");
+)";
   try {
-    figure_needs(s, s.outputs[0]);
+    parse_scene(base + outputs_x, "inline.toml");
     FAIL("no error");
   } catch (const SceneError& e) {
     std::string what = e.what();
@@ -120,27 +127,29 @@ x = "thta2"
     CHECK_THAT(what, Catch::Contains("output[0].x"));
     CHECK_THAT(what, Catch::Contains("theta2"));   // the suggestion
   }
-  SceneSpec typo = scene_with(R"(
+  CHECK_THROWS_WITH(scene_with(R"(
 [[output]]
 name = "map"
 kind = "poincare"
 point_sise = 2
-)");
-  CHECK_THROWS_WITH(figure_needs(typo, typo.outputs[0]), Catch::Contains("point_sise"));
-  SceneSpec bad_label = scene_with(R"(
+)"), Catch::Contains("point_sise"));
+  CHECK_THROWS_WITH(scene_with(R"(
 [[output]]
 name = "s"
 kind = "sheet"
 label = "k ="
-)");
-  CHECK_THROWS_WITH(figure_needs(bad_label, bad_label.outputs[0]), Catch::Contains("{}"));
-  SceneSpec bad_title = scene_with(R"(
+)"), Catch::Contains("{}"));
+  CHECK_THROWS_WITH(scene_with(R"(
 [[output]]
 name = "s"
 kind = "phase"
 title = "\\unknownname"
-)");
-  CHECK_THROWS_WITH(figure_needs(bad_title, bad_title.outputs[0]), Catch::Contains("unknown name"));
+)"), Catch::Contains("unknown name"));
+  CHECK_THROWS_WITH(scene_with(R"(
+[[output]]
+name = "s"
+kind = "timeserie"
+)"), Catch::Contains("output[0].kind: unknown value \"timeserie\", did you mean \"timeseries\"?"));
 }
 
 TEST_CASE("a sheet has one panel per sweep value, labelled with it, shared limits", "[plot][output]") {
@@ -350,8 +359,13 @@ dpi = 254
   std::filesystem::remove(png);
   FigureData d;
   d.run = run_data(0.3);
-  render_figure_output(s, s.outputs[0], d, png, &context());
+  context().make_current();
+  GlPlotter plotter;
+  io::Provenance prov = scene_provenance(s);
+  output::write_figure_png(build_figure(s, s.outputs[0], d), png, plotter, prov);
   image::Rgba8 back = image::read_png(png);
+  // The file records where it came from.
+  CHECK(io::from_png_text_chunks(image::read_png_text(png)).fingerprint == prov.fingerprint);
   CHECK(back.width == 600);
   CHECK(back.height == 450);
   std::ifstream in(png, std::ios::binary);

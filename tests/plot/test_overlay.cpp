@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "output/scene_outputs.hpp"
 #include "plot/overlay.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
@@ -48,11 +50,15 @@ const std::uint8_t* at(const image::Rgba8& f, int x, int y) {
 
 bool is_grey(const std::uint8_t* p) { return p[0] == grey[0] && p[1] == grey[1] && p[2] == grey[2]; }
 
-std::vector<double> frame_times() {
-  std::vector<double> t;
-  for (int i = 0; i <= 80; ++i) t.push_back(i * 0.5);
-  return t;
-}
+// The overlay of the scene's first output, on the run `cardan render` makes of the scene.
+struct Overlay {
+  runs::Results results;
+  std::unique_ptr<AnimationOverlay> o;
+  explicit Overlay(const SceneSpec& spec) : results(runs::SceneRuns(spec).run(output::scene_run_plan(spec))) {
+    o = std::make_unique<AnimationOverlay>(spec, spec.outputs[0], *results.scene);
+  }
+  AnimationOverlay* operator->() { return o.get(); }
+};
 
 // The centroid (from the top) of the marker's red pixels, or (-1, -1).
 std::pair<double, double> red_centroid(const image::Rgba8& f) {
@@ -68,20 +74,20 @@ std::pair<double, double> red_centroid(const image::Rgba8& f) {
 }  // namespace
 
 TEST_CASE("overlay keys are checked with file, line and key", "[overlay]") {
-  const SceneSpec bad = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\ncorner = \"top\"\n", "inline.toml");
-  const std::vector<double> t = frame_times();
   try {
-    AnimationOverlay o(bad, bad.outputs[0], t, W, H);
+    parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\ncorner = \"top\"\n", "inline.toml");
     FAIL("no error");
   } catch (const SceneError& e) {
     const std::string what = e.what();
     CHECK(what.find("inline.toml") != std::string::npos);
     CHECK(what.find("output[0].overlay[0].corner") != std::string::npos);
   }
-  const SceneSpec unknown = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\nsizes = [0.2, 0.2]\n", "inline.toml");
-  CHECK_THROWS_AS(AnimationOverlay(unknown, unknown.outputs[0], t, W, H), SceneError);
-  const SceneSpec poincare = parse_scene(scene_text + "[[output.overlay]]\nkind = \"poincare\"\nx = \"theta3\"\n", "inline.toml");
-  CHECK_THROWS_AS(AnimationOverlay(poincare, poincare.outputs[0], t, W, H), SceneError);
+  CHECK_THROWS_WITH(parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\nsizes = [0.2, 0.2]\n", "inline.toml"),
+                    Catch::Contains("sizes") && Catch::Contains("did you mean `size`?"));
+  CHECK_THROWS_AS(parse_scene(scene_text + "[[output.overlay]]\nkind = \"poincare\"\nx = \"theta3\"\n", "inline.toml"),
+                  SceneError);
+  CHECK_THROWS_WITH(parse_scene(scene_text + "[[output.overlay]]\nkind = \"phsae\"\n", "inline.toml"),
+                    Catch::Contains("did you mean \"phase\"?"));
 }
 
 TEST_CASE("an overlay panel lands where it is placed and leaves the rest of the frame alone", "[gl][overlay]") {
@@ -89,15 +95,15 @@ TEST_CASE("an overlay panel lands where it is placed and leaves the rest of the 
                                          "[[output.overlay]]\nkind = \"phase\"\ncorner = \"upper_right\"\nsize = [0.4, 0.5]\n"
                                          "opacity = 1.0\nmargin = 0.0\n",
                                      "inline.toml");
-  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
-  REQUIRE(o.panels() == 1);
-  const auto r = o.panel_rect(0);
+  Overlay o(spec);
+  REQUIRE(o->panels() == 1);
+  const auto r = o->panel_rect(0);
   CHECK(r[0] == W - 128);
   CHECK(r[1] == 0);
   CHECK(r[2] == 128);
   CHECK(r[3] == 120);
   image::Rgba8 f = grey_frame();
-  o.draw(10, f);
+  o->draw(10, f);
   // Outside the panel: untouched, exactly.
   int changed_outside = 0, changed_inside = 0;
   for (int y = 0; y < H; ++y)
@@ -119,12 +125,12 @@ TEST_CASE("an overlay panel lands where it is placed and leaves the rest of the 
 TEST_CASE("the current-point marker moves with the frame's time, the same bytes on a rerun", "[gl][overlay]") {
   const SceneSpec spec = parse_scene(scene_text + "[[output.overlay]]\nkind = \"phase\"\nx = \"theta2\"\ny = \"phi2\"\ncorner = \"lower_left\"\nsize = [0.5, 0.6]\n",
                                      "inline.toml");
-  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
-  const auto r = o.panel_rect(0);
+  Overlay o(spec);
+  const auto r = o->panel_rect(0);
   image::Rgba8 a = grey_frame(), b = grey_frame(), a2 = grey_frame();
-  o.draw(3, a);
-  o.draw(40, b);
-  o.draw(3, a2);
+  o->draw(3, a);
+  o->draw(40, b);
+  o->draw(3, a2);
   CHECK(a.pixels == a2.pixels);
   const auto ca = red_centroid(a), cb = red_centroid(b);
   REQUIRE(ca.first >= 0);
@@ -141,14 +147,14 @@ TEST_CASE("the current-point marker moves with the frame's time, the same bytes 
 TEST_CASE("the Poincare overlay gathers the strobe points up to the frame's time", "[gl][overlay]") {
   // T = 4 pi = 12.57 s: no strobe point but t = 0 before frame 24 (t = 12 s), three by t = 40 s.
   const SceneSpec spec = parse_scene(scene_text + "[[output.overlay]]\nkind = \"poincare\"\nopacity = 1.0\nsize = [1.0, 1.0]\nmargin = 0.0\n", "inline.toml");
-  AnimationOverlay o(spec, spec.outputs[0], frame_times(), W, H);
+  Overlay o(spec);
   const auto dark = [](const image::Rgba8& f) {
     int n = 0;
     for (std::size_t i = 0; i < f.pixels.size(); i += 4) n += f.pixels[i] < 100 && f.pixels[i + 1] < 100 && f.pixels[i + 2] < 100;
     return n;
   };
   image::Rgba8 early = grey_frame(), late = grey_frame();
-  o.draw(20, early);
-  o.draw(80, late);
+  o->draw(20, early);
+  o->draw(80, late);
   CHECK(dark(late) > dark(early) + 6);   // three more points of at least 2.5 px
 }

@@ -3,7 +3,8 @@
 
 #include "text/text.hpp"
 
-using namespace cardan::plot;
+
+using namespace cardan::text;
 
 namespace {
 

@@ -82,7 +82,9 @@ Result run(const cardan::Model& model, Stepper stepper, const State& x0, const s
 Result run_odeint(const cardan::Model& model, const std::string& method, double tol, const State& x0,
                   const std::vector<double>& times) {
   cardan::IntegratorSpec spec;
-  spec.method = method;
+  const auto it = std::find(cardan::method_names.begin(), cardan::method_names.end(), method);
+  if (it == cardan::method_names.end()) throw std::invalid_argument("unknown method " + method);
+  spec.method = static_cast<cardan::Method>(it - cardan::method_names.begin());
   spec.rtol = spec.atol = tol;
   Result r;
   const auto stats = cardan::integrate_at(model, spec, x0, 0.0, times, [&](double, std::span<const double> x) {

@@ -78,7 +78,7 @@ TEST_CASE("double link: the Verner pairs, DOP853 and odeint's fehlberg78 agree",
   CHECK(angle_error(samples(model, Dop853(tol, tol)), ref) < 1e-8);
 
   cardan::IntegratorSpec spec;
-  spec.method = "fehlberg78";
+  spec.method = cardan::Method::fehlberg78;
   spec.rtol = spec.atol = 1e-13;
   std::vector<State> odeint_samples;
   cardan::integrate_at(model, spec, start(model), 0.0, kTimes, [&](double, std::span<const double> x) {

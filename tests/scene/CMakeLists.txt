@@ -3,5 +3,6 @@ add_executable(cardan_tests_scene
   test_scene.cpp
   test_override.cpp
 )
-target_link_libraries(cardan_tests_scene PRIVATE cardan_test_main cardan_scene cardan_options)
+target_link_libraries(cardan_tests_scene PRIVATE cardan_test_main cardan_scene tomlplusplus::tomlplusplus cardan_options)
+target_compile_definitions(cardan_tests_scene PRIVATE TOML_HEADER_ONLY=0)
 catch_discover_tests(cardan_tests_scene)

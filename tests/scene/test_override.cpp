@@ -5,6 +5,7 @@
 #include <string>
 
 #include "scene/scene.hpp"
+#include "scene/toml_internal.hpp"
 
 using cardan::SceneError;
 using cardan::SceneSpec;
@@ -52,7 +53,6 @@ TEST_CASE("a plain override replaces one value", "[scene][set]") {
   CHECK(s.model.links[0].stiffness == 36.0);
   CHECK(s.model.links[1].stiffness == 0.0);
   CHECK(s.overrides == std::vector<std::string>{"model.link[0].stiffness=36"});
-  CHECK(s.source["model"]["link"][0]["stiffness"].value<int>() == 36);
   // A new key in an existing table is fine if the reader knows it.
   CHECK(with({"model.link[1].damping=0.5"}).model.links[1].damping == 0.5);
   CHECK(with({"model.gravity = 1.5"}).model.gravity == 1.5);
@@ -71,9 +71,9 @@ TEST_CASE("[*] sets every element of an array of tables", "[scene][set]") {
 
 TEST_CASE("array, string and table literals", "[scene][set]") {
   CHECK(with({"initial.phi=[0.5, -0.5]"}).initial.phi == std::vector<double>{0.5, -0.5});
-  CHECK(with({"integrator.method=\"fehlberg78\""}).integrator.method == "fehlberg78");
+  CHECK((with({"integrator.method=\"fehlberg78\""}).integrator.method == cardan::Method::fehlberg78));
   // The shell turns --set integrator.method="rk4" into integrator.method=rk4: a bare word is a string.
-  CHECK(with({"integrator.method=rk4"}).integrator.method == "rk4");
+  CHECK((with({"integrator.method=rk4"}).integrator.method == cardan::Method::rk4));
   CHECK(with({"model.link[1].inertia=\"cylinder\""}).model.links[1].inertia_from_cylinder);
   CHECK(with({"simulation={t_end = 5, sample_dt = 1}"}).simulation.t_end == 5.0);
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "scene/parameters.hpp"
 #include "scene/scene.hpp"
 #include "scene/table_reader.hpp"
 
@@ -111,7 +112,7 @@ kind = "animation"
 fps = 30
 
 [camera]
-distance = 40
+fov_deg = 40
 )";
 
 }  // namespace
@@ -125,7 +126,7 @@ TEST_CASE("a full scene fills every field of the spec", "[scene]") {
   CHECK(s.model.gravity == 9.5);
   CHECK(s.model.omega == 0.5);
   CHECK(s.model.psi0 == 0.25);
-  CHECK(s.model.dynamics == "general");
+  CHECK((s.model.dynamics == cardan::DynamicsForm::general));
   REQUIRE(s.model.links.size() == 2);
   const auto& a = s.model.links[0];
   CHECK(a.mass == 1.5);
@@ -144,7 +145,7 @@ TEST_CASE("a full scene fills every field of the spec", "[scene]") {
   CHECK(s.initial.theta == std::vector<double>{0.2, 0.4});
   CHECK(s.initial.dphi == std::vector<double>{0.0, 0.0});
   CHECK(s.initial.dtheta == std::vector<double>{0.0, 1.0});
-  CHECK(s.integrator.method == "fehlberg78");
+  CHECK((s.integrator.method == cardan::Method::fehlberg78));
   CHECK(s.integrator.rtol == 1e-9);
   CHECK(s.integrator.atol == 1e-8);
   CHECK(s.integrator.dt == 0.01);
@@ -153,35 +154,33 @@ TEST_CASE("a full scene fills every field of the spec", "[scene]") {
   CHECK(s.simulation.t_end == 60.0);
   CHECK(s.simulation.sample_dt == 0.5);
   REQUIRE(s.poincare);
-  CHECK(s.poincare->kind == "section");
+  CHECK((s.poincare->kind == cardan::MapKind::section));
   CHECK(s.poincare->periods == 100);
   CHECK(s.poincare->transient == 10);
   CHECK(s.poincare->phase == 0.25);
   CHECK(s.poincare->section == "dtheta2");
   CHECK(s.poincare->value == 0.1);
-  CHECK(s.poincare->direction == "both");
+  CHECK((s.poincare->direction == cardan::Direction::both));
   CHECK_FALSE(s.sweep);
   REQUIRE(s.outputs.size() == 1);
   CHECK(s.outputs[0].name == "anim");
-  CHECK(s.outputs[0].kind == "animation");
-  CHECK(s.outputs[0].table["fps"].value<int>() == 30);
-  CHECK(s.source["camera"]["distance"].value<int>() == 40);
+  CHECK((s.outputs[0].kind == cardan::OutputKind::animation));
+  CHECK(s.outputs[0].animation.fps == 30);
+  CHECK(s.camera.fov_deg == 40);
+  CHECK(s.outputs[0].animation.camera.fov_deg == 40);  // the scene's camera, as the output has none
   CHECK(s.warnings.empty());
 }
 
-TEST_CASE("output tables keep their source positions for the stage that reads them", "[scene]") {
-  const SceneSpec s = parse(two_links);
-  cardan::TableReader r(s.outputs[0].table, "output[0]", s.file.string());
-  const auto e = [&] {
-    try {
-      r.number("fps", 24, cardan::Range::at_least(60));
-    } catch (const SceneError& err) {
-      return err;
-    }
-    FAIL("accepted");
-    throw std::logic_error("unreachable");
-  }();
-  CHECK_THAT(e.what(), StartsWith("scenes/test.toml:57:7: output[0].fps: must be >= 60 (got 30)"));
+TEST_CASE("output keys are read with the scene, with their positions", "[scene]") {
+  std::string t = two_links;
+  t.replace(t.find("fps = 30"), 8, "fps = 0");
+  CHECK_THAT(scene_error(t).what(), StartsWith("scenes/test.toml:57:7: output[0].fps: must be >= 0.001 and <= 10000 (got 0)"));
+  t = two_links;
+  t.replace(t.find("fps = 30"), 8, "fsp = 30");
+  CHECK_THAT(scene_error(t).what(), Contains("output[0].fsp: unknown key `fsp`, did you mean `fps`?"));
+  t = two_links;
+  t.replace(t.find("kind = \"animation\""), 18, "kind = \"animaton\"");
+  CHECK_THAT(scene_error(t).what(), Contains("output[0].kind: unknown value \"animaton\", did you mean \"animation\"?"));
 }
 
 TEST_CASE("missing tables take defaults and the name is the file stem", "[scene]") {
@@ -190,7 +189,7 @@ TEST_CASE("missing tables take defaults and the name is the file stem", "[scene]
   CHECK(s.model.kinematics == cardan::Kinematics::gimbal);
   CHECK(s.model.gravity == 9.81);
   CHECK(s.model.links[0].com == 10.0);
-  CHECK(s.integrator.method == "auto");
+  CHECK((s.integrator.method == cardan::Method::automatic));
   CHECK(s.simulation.t_end == 10.0);
   CHECK_FALSE(s.poincare);
   CHECK(s.outputs.empty());
@@ -247,13 +246,15 @@ TEST_CASE("unknown keys suggest the nearest valid one", "[scene][errors]") {
   CHECK_THAT(scene_error(with_line(2, "omgea = 0.5")).what(), Contains("model.omgea") && Contains("did you mean `omega`?"));
   CHECK_THAT(scene_error(one_link + "[integrator]\nmethod = \"dopri\"\n").what(),
              Contains("integrator.method: unknown value \"dopri\", did you mean \"dopri5\"?"));
-  // Tables of later stages pass through to spec.source.
-  CHECK_NOTHROW(parse(one_link + "[render]\nwidth = 640\n[figure]\n[hashes]\n[camera]\n"));
+  // Every table is read: one no stage knows is an error, not passed over.
+  CHECK_NOTHROW(parse(one_link + "[figure]\n[camera]\n"));
+  CHECK_THAT(scene_error(one_link + "[render]\nwidth = 640\n").what(), Contains("unknown key `render`"));
 }
 
 TEST_CASE("every integrator method of the list is accepted", "[scene]") {
-  for (auto m : cardan::integrator_methods)
-    CHECK(parse(one_link + "[integrator]\nmethod = \"" + std::string(m) + "\"\n").integrator.method == m);
+  for (std::size_t m = 0; m < cardan::method_names.size(); ++m)
+    CHECK((parse(one_link + "[integrator]\nmethod = \"" + std::string(cardan::method_names[m]) + "\"\n").integrator.method ==
+          static_cast<cardan::Method>(m)));
 }
 
 TEST_CASE("a list whose length is not the number of links", "[scene][errors]") {
@@ -279,7 +280,7 @@ TEST_CASE("poincare and outputs are validated", "[scene][errors]") {
   CHECK_THAT(scene_error(one_link + "[poincare]\nkind = \"section\"\nsection = \"dtheta2\"\n").what(),
              Contains("poincare.section: unknown value \"dtheta2\", did you mean \"dtheta1\"?"));
   CHECK_THAT(scene_error(with_line(2, "omega = 0") + "[poincare]\n").what(), Contains("poincare: a Poincare map needs a driven model"));
-  CHECK_THAT(scene_error(one_link + "[[output]]\nname = \"a\"\nkind = \"x\"\n[[output]]\nname = \"a\"\nkind = \"y\"\n").what(),
+  CHECK_THAT(scene_error(one_link + "[[output]]\nname = \"a\"\nkind = \"animation\"\n[[output]]\nname = \"a\"\nkind = \"phase\"\n").what(),
              Contains(":14:") && Contains("output[1].name: duplicate output name \"a\""));
   CHECK_THAT(scene_error(one_link + "[[output]]\nname = \"a b\"\nkind = \"x\"\n").what(), Contains("not a valid output name"));
   CHECK_THAT(scene_error(one_link + "[[output]]\nname = \"a\"\n").what(), Contains("output[0].kind: missing"));
@@ -305,7 +306,7 @@ TEST_CASE("the paper's inertia is a warning, not an error", "[scene][warnings]")
   REQUIRE(s.warnings.size() == 1);
   CHECK_THAT(s.warnings[0], StartsWith("scenes/test.toml:6:11: model.link[0].inertia: (0.005, 0.005, 33) breaks the "
                                        "triangle inequality I1 + I2 >= I3"));
-  CHECK_THAT(s.warnings[0], Contains("look swapped") && Contains("MODEL.md"));
+  CHECK_THAT(s.warnings[0], Contains("look swapped") && Contains("docs/model.md"));
   CHECK(s.model.links[0].inertia == std::array<double, 3>{0.005, 0.005, 33});
 }
 
@@ -327,11 +328,10 @@ TEST_CASE("sweep from/to/count includes both ends", "[scene][sweep]") {
   CHECK(s.sweep->key == "model.link[*].stiffness");
   REQUIRE(s.sweep->values.size() == 10);
   for (std::size_t i = 0; i < 10; ++i) CHECK(s.sweep->values[i] == 33.0 + 0.5 * static_cast<double>(i));
-  CHECK(cardan::sweep_override(*s.sweep, 3) == "model.link[*].stiffness=34.5");
+  CHECK(cardan::override_text(s.sweep->key, s.sweep->values[3]) == "model.link[*].stiffness=34.5");
 
-  const SceneSpec p = cardan::sweep_point(s, 3);
-  CHECK_FALSE(p.sweep);
-  CHECK_FALSE(p.source.contains("sweep"));
+  const auto param = cardan::Parameter::resolve(s, s.sweep->key);
+  const SceneSpec p = cardan::with_parameters(s, {param}, {s.sweep->values[3]});
   CHECK(p.model.links[0].stiffness == 34.5);
   CHECK(p.model.links[1].stiffness == 34.5);
   CHECK(p.model.links[0].mass == 1.5);
@@ -340,16 +340,17 @@ TEST_CASE("sweep from/to/count includes both ends", "[scene][sweep]") {
 TEST_CASE("sweep lists and sweep errors", "[scene][sweep]") {
   const SceneSpec s = parse(one_link + "[sweep]\nkey = \"model.link[0].stiffness\"\nvalues = [33, 35.005, 37.5]\n");
   CHECK(s.sweep->values == std::vector<double>{33, 35.005, 37.5});
-  CHECK(cardan::sweep_point(s, 1).model.links[0].stiffness == 35.005);
+  CHECK(cardan::with_parameters(s, {cardan::Parameter::resolve(s, s.sweep->key)}, {s.sweep->values[1]}).model.links[0].stiffness ==
+        35.005);
 
   const std::string head = one_link + "[sweep]\n";
   CHECK_THAT(scene_error(head + "key = \"model.link[0].mass\"\nfrom = 1\nto = 2\ncount = 1\n").what(),
-             Contains("sweep.count: must be >= 2 (got 1)"));
+             Contains("sweep.count: must be >= 2 and <= 1e+07 (got 1)"));
   CHECK_THAT(scene_error(head + "key = \"model.link[0].mass\"\nvalues = [1]\nfrom = 1\n").what(), Contains("not both"));
   CHECK_THAT(scene_error(head + "key = \"model.link[0].mass\"\nvalues = []\n").what(), Contains("sweep.values: must not be empty"));
   CHECK_THAT(scene_error(head + "key = \"model.link[0].mass\"\n").what(), Contains("sweep.values: missing"));
   CHECK_THAT(scene_error(head + "key = \"model.lnk[*].mass\"\nvalues = [1]\n").what(),
-             Contains(":11:7: sweep.key: `model.lnk` does not exist, did you mean `model.link`?"));
+             Contains(":11:7: sweep.key: `model.lnk[*].mass` is not a key a sweep or scan can set, did you mean `model.link[*].mass`?"));
   // Each value is checked against the scene, at its place in the list.
   CHECK_THAT(scene_error(head + "key = \"model.link[*].mass\"\nvalues = [1, -1]\n").what(),
              Contains(":12:14: sweep.values[1]: with model.link[*].mass=-1: model.link[0].mass: must be > 0 (got -1)"));

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "scene/table_reader.hpp"
+#include "scene/toml_internal.hpp"
 
 using cardan::Range;
 using cardan::SceneError;
@@ -51,7 +52,7 @@ color = [1, 1, "white"]
 struct Fixture {
   toml::table doc = toml::parse(std::string_view(output_text), std::string_view("scenes/cam.toml"));
   const toml::table& entry = *doc["output"][2].as_table();
-  TableReader r{entry, "output[2]", "scenes/cam.toml"};
+  TableReader r{&entry, "output[2]", "scenes/cam.toml"};
 };
 
 }  // namespace

@@ -6,8 +6,29 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "runs/runs.hpp"
+#include "scene/spec.hpp"
 
 namespace cardan::test {
+
+// The scene's [poincare] map, through the runs layer as every command computes it.
+inline MapPoints scene_map(const SceneSpec& scene) {
+  runs::RunPlan plan;
+  plan.scene.map = true;
+  const runs::Results r = runs::SceneRuns(scene).run(plan);
+  r.scene->rethrow();
+  return r.scene->map;
+}
+
+// The maps of the sweep's values (of a shard) on `threads` threads.
+inline std::vector<runs::Record> sweep_maps(const SceneSpec& scene, int threads, runs::Shard shard = {}) {
+  runs::RunPlan plan;
+  plan.sweep.map = true;
+  runs::RunOptions o;
+  o.threads = threads;
+  o.shard = shard;
+  return runs::SceneRuns(scene).run(plan, o).sweep;
+}
 
 // A random, physically valid chain of n links (I1 != I2 unless axisymmetric).
 inline Model random_model(std::mt19937_64& rng, int n, Kinematics kin, bool axisymmetric, bool damped = true) {

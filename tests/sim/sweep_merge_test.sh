@@ -15,7 +15,7 @@ opts=(--set poincare.periods=60 --set poincare.transient=10 -q)
 cmp "$tmp/t1.csv" "$tmp/t2.csv"
 cmp "$tmp/t1.csv" "$tmp/t0.csv"
 cmp "$tmp/t1.csv" "$tmp/merged.csv"
-[ "$(wc -l < "$tmp/t1.csv")" -eq $((1 + 9 * 50)) ] || { echo "expected 450 points"; exit 1; }
+[ "$(grep -vc '^#' "$tmp/t1.csv")" -eq $((1 + 9 * 50)) ] || { echo "expected a header and 450 points"; exit 1; }
 if "$cardan" merge "$tmp/bad.csv" "$tmp/s1.csv" 2> "$tmp/err"; then echo "merge accepted a missing shard"; exit 1; fi
 grep -q "values missing" "$tmp/err"
 [ ! -e "$tmp/bad.csv" ]

@@ -129,7 +129,7 @@ TEST_CASE("small oscillations of one gimbal link have the two circular mode freq
   for (const bool general : {false, true}) {
     ModelSpec spec;
     spec.omega = 0.5;
-    spec.dynamics = general ? "general" : "closed_form";
+    spec.dynamics = general ? DynamicsForm::general : DynamicsForm::closed_form;
     spec.links.push_back(LinkSpec{1.0, 20.0, 10.0, {0.005, 0.005, 33.0}, false, 35.005, 0.0, 0.1});
     const Model model = Model::compile(spec);
     const Link& L = model.link[0];

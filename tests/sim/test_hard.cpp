@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "integrate/integrate.hpp"
+#include "integrate/time_grid.hpp"
 #include "integrate/poincare.hpp"
 #include "model/energy.hpp"
 #include "scene/scene.hpp"
@@ -50,7 +51,7 @@ double angle_difference(const Run& a, const Run& b, int dofs) {
 TEST_CASE("stiff joint (k = 1e6): rosenbrock4 agrees with a tight explicit run and damping only removes energy",
           "[hard]") {
   const SceneSpec scene = load_scene(kHard + "stiff_joint.toml");
-  REQUIRE(scene.integrator.method == "rosenbrock4");
+  REQUIRE((scene.integrator.method == Method::rosenbrock4));
   const Run implicit = run(scene);
   const Run explicit_ = run(load_scene(kHard + "stiff_joint.toml",
                                        {"integrator.method=\"verner87\"", "integrator.rtol=1e-12", "integrator.atol=1e-12"}));

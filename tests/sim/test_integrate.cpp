@@ -8,6 +8,7 @@
 
 #include "helpers.hpp"
 #include "integrate/integrate.hpp"
+#include "integrate/time_grid.hpp"
 #include "model/dynamics.hpp"
 #include "model/energy.hpp"
 
@@ -24,7 +25,7 @@ ModelSpec paper_links(int n, Kinematics kin = Kinematics::gimbal) {
   return spec;
 }
 
-IntegratorSpec tight(const char* method = "dopri5", double tol = 1e-11) {
+IntegratorSpec tight(Method method = Method::dopri5, double tol = 1e-11) {
   IntegratorSpec s;
   s.method = method;
   s.rtol = s.atol = tol;
@@ -86,7 +87,7 @@ TEST_CASE("power balance holds for the nonautonomous double gimbal chain", "[int
     const Model model = Model::compile(spec);
     REQUIRE_FALSE(model.autonomous());
     const double dt = 0.01;
-    const auto s = run(model, tight("dopri5", 1e-12), {0.2, 0.1, -0.1, 0.3, 0, 0, 0, 0}, 20.0, dt);
+    const auto s = run(model, tight(Method::dopri5, 1e-12), {0.2, 0.1, -0.1, 0.3, 0, 0, 0, 0}, 20.0, dt);
     // Simpson's rule on the power dL/dt + sum c q'^2, compared at every even sample.
     double integral = 0, worst = 0, change = 0;
     for (std::size_t i = 2; i < s.size(); i += 2) {
@@ -151,7 +152,7 @@ TEST_CASE("errors fall at each stepper's order as the step shrinks", "[integrate
   const std::vector<double> x0{0.2, 0.1, -0.1, 0.3, 0, 0, 0, 0};
   const double t_end = 4.0;
   std::vector<double> reference;
-  run(model, tight("fehlberg78", 1e-14), x0, t_end, t_end).back().x.swap(reference);
+  run(model, tight(Method::fehlberg78, 1e-14), x0, t_end, t_end).back().x.swap(reference);
   CHECK(observed_order<odeint::runge_kutta4<State>>(model, x0, t_end, 100, reference) == Approx(4).margin(0.3));
   CHECK(observed_order<odeint::runge_kutta_cash_karp54<State>>(model, x0, t_end, 200, reference) == Approx(5).margin(0.4));
   CHECK(observed_order<odeint::runge_kutta_dopri5<State>>(model, x0, t_end, 200, reference) == Approx(5).margin(0.4));
@@ -159,11 +160,11 @@ TEST_CASE("errors fall at each stepper's order as the step shrinks", "[integrate
   // cardan's own fixed-step path (grid plus partial steps) keeps rk4's order at off-grid samples
   auto rk4 = [&](double dt) {
     IntegratorSpec s;
-    s.method = "rk4";
+    s.method = Method::rk4;
     s.dt = dt;
     const auto out = run(model, s, x0, 3.9, 3.9);
     double err = 0;
-    const auto ref = run(model, tight("fehlberg78", 1e-14), x0, 3.9, 3.9).back().x;
+    const auto ref = run(model, tight(Method::fehlberg78, 1e-14), x0, 3.9, 3.9).back().x;
     for (int i = 0; i < 4; ++i) err = std::max(err, std::abs(out.back().x[i] - ref[i]));
     return err;
   };
@@ -174,11 +175,12 @@ TEST_CASE("every method reaches the same trajectory, sampled at exactly the requ
   ModelSpec spec = paper_links(2);
   const Model model = Model::compile(spec);
   const std::vector<double> x0{0.2, 0.1, -0.1, 0.3, 0, 0, 0, 0};
-  const auto ref = run(model, tight("fehlberg78", 1e-13), x0, 10.0, 0.37);
-  for (const auto& method : method_names()) {
+  const auto ref = run(model, tight(Method::fehlberg78, 1e-13), x0, 10.0, 0.37);
+  for (std::size_t m = 1; m < method_names.size(); ++m) {
+    const Method method = static_cast<Method>(m);
     // rosenbrock4's embedded order-3 estimate is looser for the same tolerance.
-    IntegratorSpec s = tight(method.c_str(), method == "rosenbrock4" ? 1e-11 : 1e-10);
-    s.dt = method == "rk4" || method == "adams_bashforth_moulton" ? 2e-3 : 1e-3;
+    IntegratorSpec s = tight(method, method == Method::rosenbrock4 ? 1e-11 : 1e-10);
+    s.dt = method == Method::rk4 || method == Method::adams_bashforth_moulton ? 2e-3 : 1e-3;
     const auto out = run(model, s, x0, 10.0, 0.37);
     REQUIRE(out.size() == ref.size());
     double err = 0;
@@ -186,7 +188,7 @@ TEST_CASE("every method reaches the same trajectory, sampled at exactly the requ
       CHECK(out[i].t == ref[i].t);
       for (int k = 0; k < 4; ++k) err = std::max(err, std::abs(out[i].x[k] - ref[i].x[k]));
     }
-    INFO(method << ": largest angle error " << err);
+    INFO(cardan::method_names[static_cast<std::size_t>(method)] << ": largest angle error " << err);
     CHECK(err < 1e-6);
   }
 }
@@ -226,7 +228,7 @@ TEST_CASE("a zero-inertia link reaching phi = 90 degrees stops with the link, th
 TEST_CASE("a step budget stops the run with a clear message", "[integrate]") {
   const Model model = Model::compile(paper_links(2));
   IntegratorSpec s = tight();
-  s.method = "cash_karp54";
+  s.method = Method::cash_karp54;
   s.max_steps = 50;
   try {
     run(model, s, {0.2, 0.1, -0.1, 0.3, 0, 0, 0, 0}, 100.0, 1.0);

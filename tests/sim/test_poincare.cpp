@@ -2,6 +2,8 @@
 // same points whatever the thread count or sharding.
 #include <catch2/catch.hpp>
 
+#include "helpers.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -49,12 +51,12 @@ values = [34.0, 35.005, 36.0]
 TEST_CASE("strobe points are the states at t0 + n T exactly, transient dropped", "[poincare]") {
   const SceneSpec scene = parse_scene(kScene, "inline.toml");
   const Model model = Model::compile(scene.model);
-  const MapPoints points = poincare_points(scene);
+  const MapPoints points = test::scene_map(scene);
   REQUIRE(points.count() == 10);
   const double T = 2 * std::numbers::pi / 0.5;
   // The same states by integrating to each time on its own, with another method.
   IntegratorSpec other = scene.integrator;
-  other.method = "fehlberg78";
+  other.method = Method::fehlberg78;
   other.rtol = other.atol = 1e-13;
   for (std::int64_t i = 0; i < points.count(); ++i) {
     const auto row = points.row(i);
@@ -73,7 +75,7 @@ TEST_CASE("section crossings lie on the section to interpolant accuracy, in the 
                                 {"poincare.kind=\"section\"", "poincare.section=\"dtheta1\"", "poincare.value=0.0",
                                  "poincare.direction=\"up\"", "poincare.transient=0"});
   const Model model = Model::compile(scene.model);
-  const MapPoints points = poincare_points(scene);
+  const MapPoints points = test::scene_map(scene);
   REQUIRE(points.count() > 5);
   double t_prev = 0;
   for (std::int64_t i = 0; i < points.count(); ++i) {
@@ -85,7 +87,7 @@ TEST_CASE("section crossings lie on the section to interpolant accuracy, in the 
     const double t_after = row[1] + 1e-3;
     double after = 0;
     IntegratorSpec tight = scene.integrator;
-    tight.method = "fehlberg78";
+    tight.method = Method::fehlberg78;
     tight.rtol = tight.atol = 1e-13;
     integrate_at(model, tight, initial_state(model, scene.initial), 0.0, std::span<const double>(&t_after, 1),
                  [&](double, std::span<const double> s) { after = s[5]; });
@@ -95,21 +97,21 @@ TEST_CASE("section crossings lie on the section to interpolant accuracy, in the 
 
 TEST_CASE("each sweep value's points equal a run of that value alone, for any thread count and shard", "[poincare][sweep]") {
   const SceneSpec scene = parse_scene(kScene, "inline.toml");
-  const auto one = run_sweep(scene, 1);
-  const auto two = run_sweep(scene, 2);
-  const auto shard2 = run_sweep(scene, 2, Shard{2, 2});
+  const auto one = test::sweep_maps(scene, 1);
+  const auto two = test::sweep_maps(scene, 2);
+  const auto shard2 = test::sweep_maps(scene, 2, runs::Shard{2, 2});
   REQUIRE(one.size() == 3);
   REQUIRE(shard2.size() == 1);
   CHECK(shard2[0].index == 1);
   for (std::size_t i = 0; i < 3; ++i) {
     CHECK(one[i].error.empty());
-    CHECK(one[i].points.rows == two[i].points.rows);
-    const MapPoints alone =
-        poincare_points(parse_scene(kScene, "inline.toml", {sweep_override(*scene.sweep, i)}));
-    CHECK(alone.rows == one[i].points.rows);
+    CHECK(one[i].map.rows == two[i].map.rows);
+    const MapPoints alone = test::scene_map(
+        parse_scene(kScene, "inline.toml", {override_text(scene.sweep->key, scene.sweep->values[i])}));
+    CHECK(alone.rows == one[i].map.rows);
   }
-  CHECK(shard2[0].points.rows == one[1].points.rows);
-  CHECK(one[0].points.rows != one[1].points.rows);  // the swept value matters
+  CHECK(shard2[0].map.rows == one[1].map.rows);
+  CHECK(one[0].map.rows != one[1].map.rows);  // the swept value matters
 }
 
 TEST_CASE("sweep workers even out the rounds on the cores", "[poincare][sweep]") {

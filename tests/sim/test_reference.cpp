@@ -2,10 +2,13 @@
 // sympy integrated by scipy's DOP853 at 1e-13; see its README). Through the real scene loader.
 #include <catch2/catch.hpp>
 
+#include "helpers.hpp"
+
 #include <fstream>
 #include <sstream>
 
 #include "integrate/integrate.hpp"
+#include "integrate/time_grid.hpp"
 #include "integrate/poincare.hpp"
 #include "model/energy.hpp"
 #include "scene/scene.hpp"
@@ -76,7 +79,7 @@ TEST_CASE("stroboscopic points match the independent reference to 1e-7 rad over 
   const Table ref = read_csv(kDir + "strobe_double.csv");
   for (const char* method : {"dopri5", "verner87"}) {
     SceneSpec s = load_scene(kDir + "strobe_double.toml", {std::string("integrator.method=\"") + method + "\""});
-    const MapPoints points = poincare_points(s);
+    const MapPoints points = test::scene_map(s);
     REQUIRE(points.count() == static_cast<std::int64_t>(ref.rows.size()));
     double worst = 0;
     for (std::int64_t i = 0; i < points.count(); ++i) {
