@@ -11,6 +11,7 @@
 #include "app/render_hashes.hpp"
 #include "io/system.hpp"
 #include "output/scene_outputs.hpp"
+#include "scene/canonical.hpp"
 
 namespace cardan::app {
 
@@ -85,6 +86,7 @@ void run_render(const RenderCommand& o) {
   const std::string& path = o.write_hashes.empty() ? o.add_hashes : o.write_hashes;
   hash::Library lib = o.write_hashes.empty() && std::filesystem::exists(path) ? hash::load_library(path) : hash::Library{};
   lib.stack = render_stack(r.gl);
+  lib.provenance = scene_provenance(spec);
   for (const hash::RenderedHash& h : hash_rendered(r.files, o.out)) hash::add_baseline(lib, h, lib.stack.label());
   hash::save_library(path, lib);
   if (!o.scene.quiet) std::fprintf(stderr, "cardan: %zu file(s) hashed into %s\n", r.files.size(), path.c_str());
