@@ -358,6 +358,7 @@ struct FontCache::Impl {
     if (it != atlases.end()) return it->second;
     FT_Face ft = sized(f, px);
     GlyphAtlas& a = atlases[key];
+    a.face = f;
     a.pixel_size = px;
     a.width = std::clamp(px * 24, 256, 2048);
     a.height = std::clamp(px * 6, 64, 2048);
@@ -380,6 +381,7 @@ struct FontCache::Impl {
     const FT_Bitmap& bm = slot->bitmap;
     Glyph g;
     g.index = index;
+    g.code = c;
     g.width = static_cast<int>(bm.width);
     g.height = static_cast<int>(bm.rows);
     g.bearing_x = slot->bitmap_left;

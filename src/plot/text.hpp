@@ -65,11 +65,13 @@ struct Glyph {
   int width = 0, height = 0;      // bitmap size, px
   int bearing_x = 0, bearing_y = 0;   // pen -> bitmap left, baseline -> bitmap top (up), px
   double advance = 0;             // pen advance, px
-  unsigned index = 0;             // FreeType glyph index (for kerning)
+  unsigned index = 0;             // FreeType glyph index (for kerning, and vector output)
+  char32_t code = 0;              // the character it draws
 };
 
 // A single-channel coverage atlas of the glyphs of one face at one pixel size, filled on demand.
 struct GlyphAtlas {
+  FontFace face = FontFace::sans;         // its glyphs come from font_file(face)
   int pixel_size = 0;
   int width = 0, height = 0;              // atlas size, px
   std::vector<std::uint8_t> coverage;     // width * height, top row first
