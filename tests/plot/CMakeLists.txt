@@ -1,4 +1,5 @@
-# cardan_tests_plot: text, ticks and layout (no GL), and drawn figures (tagged [gl]).
+# cardan_tests_plot: text, ticks and layout (no GL), and drawn figures (tagged [gl]); PDF and SVG
+# figures (tagged [vector]) are read back with poppler-utils and libxml2-utils.
 add_executable(cardan_tests_plot
   test_text.cpp
   test_ticks.cpp
@@ -6,9 +7,12 @@ add_executable(cardan_tests_plot
   test_gl_plot.cpp
   test_figure_output.cpp
   test_overlay.cpp
+  test_vector_plot.cpp
 )
-target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_plot Catch2::Catch2 cardan_options)
+target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_plot cardan_hash Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_plot PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # GL tests carry the ctest label gl (ctest -L gl), as in tests/gfx.
 catch_discover_tests(cardan_tests_plot TEST_SPEC "[gl]" PROPERTIES LABELS gl)
-catch_discover_tests(cardan_tests_plot TEST_SPEC "~[gl]")
+# PDF/SVG tests that need no GL carry the label vector (ctest -L vector).
+catch_discover_tests(cardan_tests_plot TEST_SPEC "[vector]~[gl]" PROPERTIES LABELS vector)
+catch_discover_tests(cardan_tests_plot TEST_SPEC "~[gl]~[vector]")
