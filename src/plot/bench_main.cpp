@@ -1,15 +1,21 @@
 // cardan_plot_bench: times the draw of a nine-panel sheet (3000 x 2000 px, 35000 points per
-// panel, synthetic standard-map points so no simulation is involved) and writes it as a PNG.
+// panel, synthetic standard-map points so no simulation is involved) and writes it as a PNG;
+// with --vector, times writing it as PDF and SVG (layout included) and reports the file sizes.
 //   cardan_plot_bench [out.png] [repeats]
+//   cardan_plot_bench --vector [out/plot_bench_sheet] [repeats]     -> .pdf, .svg; median of repeats
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "image/png.hpp"
 #include "plot/gl_plot.hpp"
+#include "plot/vector_plot.hpp"
 #include "render/gl_context.hpp"
 
 using namespace cardan;
@@ -36,11 +42,8 @@ plot::Series standard_map(double k, int points) {
   return s;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string out = argc > 1 ? argv[1] : "out/plot_bench_sheet.png";
-  int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
+// The benchmark sheet: nine panels of 35000 points, 3000 x 2000 px at 300 dpi.
+plot::Figure sheet() {
   plot::Figure f;
   f.width = 3000;
   f.height = 2000;
@@ -62,6 +65,46 @@ int main(int argc, char** argv) {
     p.corner_label = buf;
     f.panels.push_back(std::move(p));
   }
+  return f;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Lays out and writes the sheet as PDF and SVG `repeats` times each; prints medians.
+int bench_vector(const plot::Figure& f, const std::string& stem, int repeats) {
+  for (plot::VectorFormat format : {plot::VectorFormat::pdf, plot::VectorFormat::svg}) {
+    const bool pdf = format == plot::VectorFormat::pdf;
+    const std::filesystem::path path = stem + (pdf ? ".pdf" : ".svg");
+    std::vector<double> total, layout_s, write_s;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      plot::FontCache fonts;
+      plot::FigureLayout layout = plot::layout_figure(f, fonts);
+      auto t1 = std::chrono::steady_clock::now();
+      plot::write_vector_figure(layout.draw, f.dpi, format, path);
+      auto t2 = std::chrono::steady_clock::now();
+      layout_s.push_back(std::chrono::duration<double>(t1 - t0).count());
+      write_s.push_back(std::chrono::duration<double>(t2 - t1).count());
+      total.push_back(std::chrono::duration<double>(t2 - t0).count());
+    }
+    std::printf("%s: median of %d: %.3f s wall (layout %.3f, write %.3f), %.2f MB -> %s\n", pdf ? "pdf" : "svg",
+                repeats, median(total), median(layout_s), median(write_s),
+                static_cast<double>(std::filesystem::file_size(path)) / 1e6, path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  plot::Figure f = sheet();
+  if (argc > 1 && std::string(argv[1]) == "--vector")
+    return bench_vector(f, argc > 2 ? argv[2] : "out/plot_bench_sheet", argc > 3 ? std::atoi(argv[3]) : 5);
+  std::string out = argc > 1 ? argv[1] : "out/plot_bench_sheet.png";
+  int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   gl::Context ctx;
   std::printf("GL: %s\n", ctx.info().renderer.c_str());
   double best = 1e300;
