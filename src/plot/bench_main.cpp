@@ -78,9 +78,10 @@ int bench_vector(const plot::Figure& f, const std::string& stem, int repeats) {
   for (plot::VectorFormat format : {plot::VectorFormat::pdf, plot::VectorFormat::svg}) {
     const bool pdf = format == plot::VectorFormat::pdf;
     const std::filesystem::path path = stem + (pdf ? ".pdf" : ".svg");
-    std::vector<double> total, layout_s, write_s;
+    std::vector<double> total, layout_s, write_s, cpu;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();
+      std::clock_t c0 = std::clock();
       plot::FontCache fonts;
       plot::FigureLayout layout = plot::layout_figure(f, fonts);
       auto t1 = std::chrono::steady_clock::now();
@@ -89,9 +90,10 @@ int bench_vector(const plot::Figure& f, const std::string& stem, int repeats) {
       layout_s.push_back(std::chrono::duration<double>(t1 - t0).count());
       write_s.push_back(std::chrono::duration<double>(t2 - t1).count());
       total.push_back(std::chrono::duration<double>(t2 - t0).count());
+      cpu.push_back(static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
-    std::printf("%s: median of %d: %.3f s wall (layout %.3f, write %.3f), %.2f MB -> %s\n", pdf ? "pdf" : "svg",
-                repeats, median(total), median(layout_s), median(write_s),
+    std::printf("%s: median of %d: %.3f s wall (layout %.3f, write %.3f), %.3f s CPU, %.2f MB -> %s\n",
+                pdf ? "pdf" : "svg", repeats, median(total), median(layout_s), median(write_s), median(cpu),
                 static_cast<double>(std::filesystem::file_size(path)) / 1e6, path.c_str());
   }
   return 0;
