@@ -2,7 +2,7 @@
 # GL tests are tagged [gl] so they can be picked out: ctest -L gl, or cardan_tests_gfx "[gl]".
 add_library(cardan_test_main OBJECT test_main.cpp)
 target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
-foreach(area sim gfx hash golden plot scene rk)
+foreach(area sim gfx hash golden plot scene rk video)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -223,8 +223,10 @@ struct VideoWriter::Impl {
       // here, files 2.8 times larger; faster costs 1.6 times more for 3% smaller files).
       av_dict_set(&opts, "preset", "veryfast", 0);
     } else {
-      av_dict_set(&opts, "deadline", "good", 0);
-      av_dict_set_int(&opts, "cpu-used", 4, 0);
+      // Real-time mode at speed 6: at 1280x720 about 23 ms a frame, 3 times faster than the
+      // "good" mode at speed 4 for files 1.45 times larger at the same PSNR.
+      av_dict_set(&opts, "deadline", "realtime", 0);
+      av_dict_set_int(&opts, "cpu-used", 6, 0);
       // Threads then work on tile columns only, which leaves the bytes independent of their
       // number; row-mt's row threads change them.
       av_dict_set_int(&opts, "row-mt", 0, 0);
