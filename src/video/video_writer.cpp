@@ -247,7 +247,9 @@ struct VideoWriter::Impl {
     if (!dir.empty()) {
       std::error_code ec;
       std::filesystem::create_directories(dir, ec);
-      if (ec) throw VideoError("cannot write video " + quoted(path) + ": cannot create folder " + quoted(dir) + ": " + ec.message());
+      if (ec)
+        throw VideoError("cannot write video " + quoted(path) + ": cannot create folder " + quoted(dir) + ": " +
+                         ec.message());
     }
     temp = path;
     temp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(temp_counter++) + "." + format_name(o.format);
@@ -342,8 +344,14 @@ struct VideoWriter::Impl {
     if (coded_height > h) std::memcpy(luma + h * ls, luma + (h - 1) * ls, coded_width);
   }
 
+  // Throws once the writer has failed or finished.
+  void check_usable() const {
+    if (failed || finished)
+      throw VideoError("cannot write video " + quoted(path) + ": the writer has " + (failed ? "failed" : "finished"));
+  }
+
   void write(const image::Rgba8& image) {
-    if (failed || finished) throw VideoError("cannot write video " + quoted(path) + ": the writer is " + (failed ? "failed" : "finished"));
+    check_usable();
     const VideoOptions& o = options;
     if (image.width != o.width || image.height != o.height || image.pixels.size() != std::size_t(o.width) * o.height * 4)
       fail("frame " + std::to_string(frames) + " is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
@@ -362,7 +370,7 @@ struct VideoWriter::Impl {
   }
 
   void finish() {
-    if (failed || finished) throw VideoError("cannot write video " + quoted(path) + ": the writer is " + (failed ? "failed" : "finished"));
+    check_usable();
     if (frames == 0) fail("no frame was written");
     int err = avcodec_send_frame(codec, nullptr);
     if (err < 0) fail("flushing the encoder failed", err);

@@ -39,15 +39,24 @@
 // the halved chroma resolution at sharp coloured edges), but a file 5 times the mp4's, and
 // visible dots in smooth gradients.
 //
+// Speed (cardan_bench_video: 1280x720 render-like frames, one thread): mp4 costs about what
+// image::write_png at level 1 does for the same frames (8 to 9 ms of CPU a frame on the 2-core
+// machine) for files 50 times smaller; webm about 11 ms, gif about 7 ms. The encoder's threads
+// help mp4 (frame threads) and webm (threads share out VP9 tile columns, each at least 256
+// pixels wide: up to 4 at 1280 wide).
+//
 // Determinism. The same frames, options and thread count give the same bytes on every run (no
-// dates, no random ids: the muxer and encoder run in bit-exact mode). mp4 bytes change with the
-// thread count (x264's frame threads limit motion search), so keep `threads` fixed where hashes
-// of the file are kept; webm and gif bytes do not depend on it.
+// dates, no random ids: the muxer and encoder run in bit-exact mode, swscale too, so its output
+// does not depend on the CPU's SIMD). mp4 bytes change with the thread count (x264's frame
+// threads see less of the frames they refer to; the first frame decodes the same), so keep
+// `threads` fixed where hashes of the file are kept; webm and gif bytes do not depend on it.
 //
 // Files. The file is written to "<path>.tmp-<pid>-<n>.<ext>" in the same folder (missing
 // folders are created) and renamed over `path` by finish(); a writer destroyed without finish(),
 // or after an error, removes its temporary and leaves an existing file at `path` as it was.
-// Errors are VideoError, naming the file and FFmpeg's own message.
+// Errors are VideoError, naming the file and FFmpeg's own message. FFmpeg's log is not printed:
+// the writer installs a log callback (for the whole process) that keeps each thread's last error
+// line for the next VideoError.
 #pragma once
 
 #include <cstdint>
