@@ -39,11 +39,11 @@
 // the halved chroma resolution at sharp coloured edges), but a file 5 times the mp4's, and
 // visible dots in smooth gradients.
 //
-// Speed (cardan_bench_video: 1280x720 render-like frames, one thread): mp4 costs about what
-// image::write_png at level 1 does for the same frames (8 to 9 ms of CPU a frame on the 2-core
-// machine) for files 50 times smaller; webm about 11 ms, gif about 7 ms. The encoder's threads
-// help mp4 (frame threads) and webm (threads share out VP9 tile columns, each at least 256
-// pixels wide: up to 4 at 1280 wide).
+// Speed (cardan_bench_video: 1280x720 render-like frames, one thread): mp4 costs what
+// image::write_png at level 1 does for the same frames (about 9 ms of CPU a frame each on the
+// 2-core machine) for files 48 times smaller; webm about 11 ms, gif about 7 ms. The encoder's
+// threads help mp4 (frame threads) and webm (threads share out VP9 tile columns, each at least
+// 256 pixels wide: up to 4 at 1280 wide) when a core is free.
 //
 // Determinism. The same frames, options and thread count give the same bytes on every run (no
 // dates, no random ids: the muxer and encoder run in bit-exact mode, swscale too, so its output
