@@ -1,5 +1,6 @@
 // The OpenGL 4.5 core functions cardan uses, loaded at run time from the current context's
-// get-proc-address (OSMesa today, EGL later). Calls read gl::Clear(...), gl::DrawArrays(...).
+// get-proc-address (eglGetProcAddress or OSMesaGetProcAddress, gl/context.hpp). Calls read
+// gl::Clear(...), gl::DrawArrays(...).
 // Prototypes come from the Khronos glcorearb.h, without GL_GLEXT_PROTOTYPES, so nothing here
 // links against a GL library and no global gl* symbol is declared.
 #pragma once
