@@ -12,6 +12,8 @@ void add_sweep_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_figure_command(CLI::App& app);
 void add_check_command(CLI::App& app);
+// --gl (on the app and on every subcommand added before) and --version.
+void add_global_options(CLI::App& app);
 
 }  // namespace cardan::app
 
