@@ -46,6 +46,7 @@ SceneRender render_scene_outputs(const SceneSpec& spec, const std::filesystem::p
     gl::Context context;
     result.stack = hash::parse_render_stack(context.info().renderer, context.info().version, "");
     result.stack.cpu = hash::cpu_class_of_this_machine();
+    result.stack.backend = context.info().backend;
   }
   // Plan (validate, size-check, frame) every animation before rendering any.
   std::vector<render::AnimationPlan> plans;

@@ -76,6 +76,7 @@ std::string RenderStack::label() const {
   if (!mesa.empty()) s += "Mesa " + mesa + ", ";
   s += renderer.empty() ? "unknown renderer" : renderer;
   s += ", " + (cpu.empty() ? std::string("unknown CPU") : cpu);
+  if (!backend.empty()) s += ", " + backend;
   return s;
 }
 
@@ -150,6 +151,7 @@ Library load_library(const std::filesystem::path& path) {
     lib.stack.llvm = string_key(path, *t, "llvm", "stack.", false);
     lib.stack.renderer = string_key(path, *t, "renderer", "stack.", false);
     lib.stack.cpu = string_key(path, *t, "cpu", "stack.", false);
+    lib.stack.backend = string_key(path, *t, "backend", "stack.", false);
   }
   if (const toml::node* o = root.get("output")) {
     const toml::array* outs = o->as_array();
@@ -196,6 +198,8 @@ std::string library_text(const Library& library) {
   s += "llvm = " + toml_string(library.stack.llvm) + "\n";
   s += "renderer = " + toml_string(library.stack.renderer) + "\n";
   s += "cpu = " + toml_string(library.stack.cpu) + "\n";
+  // Libraries written before the backend was recorded keep their bytes.
+  if (!library.stack.backend.empty()) s += "backend = " + toml_string(library.stack.backend) + "\n";
   std::vector<const LibraryEntry*> sorted;
   for (const LibraryEntry& e : library.entries) sorted.push_back(&e);
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->file < b->file; });

@@ -9,6 +9,7 @@
 //   llvm = "15.0.6"
 //   renderer = "llvmpipe (LLVM 15.0.6, 256 bits)"
 //   cpu = "x86_64 avx2 (Intel(R) Xeon(R) ...)"
+//   backend = "egl-surfaceless"                # the GL context's backend; left out when unknown
 //
 //   [[output]]
 //   file = "double/swing/frame_000000.png"   # relative to the render's --out folder
@@ -36,11 +37,12 @@ struct RenderStack {
   std::string llvm;       // LLVM version from GL_RENDERER ("" when not shown)
   std::string renderer;   // GL_RENDERER
   std::string cpu;        // "<arch> <widest SIMD> (<model name>)" from /proc/cpuinfo
+  std::string backend;    // gl::ContextInfo::backend ("egl-surfaceless", "osmesa", ...); "" when unknown
   // One line for an accepted baseline's `stack` field.
   std::string label() const;
 };
 
-// The stack from GL_RENDERER, GL_VERSION and the text of /proc/cpuinfo.
+// The stack from GL_RENDERER, GL_VERSION and the text of /proc/cpuinfo (the backend left empty).
 RenderStack parse_render_stack(std::string_view gl_renderer, std::string_view gl_version, std::string_view cpuinfo);
 
 // The CPU part of parse_render_stack for this machine (reads /proc/cpuinfo; "unknown" if absent).

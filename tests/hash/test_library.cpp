@@ -59,6 +59,24 @@ TEST_CASE("library: save and load keep every baseline, sorted, with the same byt
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
+TEST_CASE("library: the GL backend is in the stack when known, and left out otherwise") {
+  Library lib;
+  lib.stack = parse_render_stack("llvmpipe (LLVM 15.0.6, 256 bits)", "4.5 (Core Profile) Mesa 22.3.6", "");
+  CHECK(lib.stack.backend.empty());
+  const std::string without = library_text(lib);
+  CHECK(without.find("backend") == std::string::npos);
+  CHECK(lib.stack.label() == "Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits), " + lib.stack.cpu);
+
+  lib.stack.backend = "egl-surfaceless";
+  const std::string with = library_text(lib);
+  CHECK(with.find("\nbackend = \"egl-surfaceless\"\n") != std::string::npos);
+  CHECK(lib.stack.label() == "Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits), " + lib.stack.cpu + ", egl-surfaceless");
+  const Library back = load_library(temp_file("backend.toml", with));
+  CHECK(back.stack.backend == "egl-surfaceless");
+  CHECK(library_text(back) == with);
+  CHECK(load_library(temp_file("no_backend.toml", without)).stack.backend.empty());
+}
+
 TEST_CASE("library: bad content is an error naming the file, line and key") {
   const auto check_error = [](const std::string& text, const std::string& expected) {
     auto p = temp_file("bad.toml", text);
