@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "model/model.hpp"
@@ -48,6 +50,10 @@ TEST_CASE("GL context: a 4.5 core context with 4x multisampling", "[gl]") {
   CHECK(!ctx.info().renderer.empty());
   CHECK(ctx.info().version.rfind("4.5", 0) == 0);
   CHECK(ctx.info().max_samples >= 4);
+  // ctest runs this once per backend with CARDAN_GL set (cmake/gl_tests.cmake): the one asked for runs.
+  const std::string asked = std::getenv("CARDAN_GL") ? std::getenv("CARDAN_GL") : "";
+  if (asked == "osmesa") CHECK(ctx.info().backend == "osmesa");
+  if (asked == "egl") CHECK(ctx.info().backend.rfind("egl-", 0) == 0);
   CHECK_THROWS_WITH(gl::RenderTarget(ctx.info().max_renderbuffer_size + 1, 16, 4), Catch::Contains("outside"));
   CHECK_THROWS_WITH(gl::RenderTarget(16, 16, ctx.info().max_samples + 1), Catch::Contains("multisampling"));
 }

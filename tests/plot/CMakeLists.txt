@@ -9,6 +9,13 @@ add_executable(cardan_tests_plot
 )
 target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_plot Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_plot PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# GL tests carry the ctest label gl (ctest -L gl), as in tests/gfx.
-catch_discover_tests(cardan_tests_plot TEST_SPEC "[gl]" PROPERTIES LABELS gl)
+# With both GL backends compiled in: the two side by side, down to the bytes of frames and figures.
+if(CARDAN_HAVE_EGL AND CARDAN_HAVE_OSMESA)
+  target_sources(cardan_tests_plot PRIVATE test_backends.cpp)
+  target_link_libraries(cardan_tests_plot PRIVATE cardan_render)
+  catch_discover_tests(cardan_tests_plot TEST_SPEC "[backends]" PROPERTIES LABELS gl)
+endif()
+# GL tests carry the ctest label gl (ctest -L gl) and run once per GL backend, as in tests/gfx.
+include(${PROJECT_SOURCE_DIR}/cmake/gl_tests.cmake)
+cardan_discover_gl_tests(cardan_tests_plot)
 catch_discover_tests(cardan_tests_plot TEST_SPEC "~[gl]")
