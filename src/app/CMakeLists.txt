@@ -13,6 +13,7 @@ add_executable(cardan
   bench_workprecision.cpp
   bench_maps.cpp
   render_hashes.cpp
+  global_options.cpp
 )
 target_link_libraries(cardan PRIVATE cardan_output cardan_plot cardan_render cardan_gl cardan_hash cardan_image cardan_io
                       cardan_runs cardan_integrate cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)

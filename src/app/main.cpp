@@ -65,7 +65,6 @@ int main(int argc, char** argv) {
       "  cardan simulate scenes/double.toml --set 'model.link[*].stiffness=36' --csv out/double.csv"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
-  app.set_version_flag("--version", [] { return "cardan " + std::string(cardan::io::build_version()); });
   cardan::app::add_simulate_command(app);
   cardan::app::add_sweep_command(app);
   cardan::app::add_render_command(app);
@@ -89,6 +88,7 @@ int main(int argc, char** argv) {
       }
     throw cardan::app::UsageError("help: no command `" + help_for + "`" + suggestion(&app, help_for));
   });
+  cardan::app::add_global_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,7 @@ namespace cardan::app {
 hash::RenderStack render_stack(const gl::ContextInfo& gl) {
   hash::RenderStack stack = hash::parse_render_stack(gl.renderer, gl.version, "");
   stack.cpu = hash::cpu_class_of_this_machine();
+  stack.backend = gl.backend;
   return stack;
 }
 

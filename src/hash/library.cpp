@@ -59,6 +59,7 @@ std::string RenderStack::label() const {
   if (!mesa.empty()) s += "Mesa " + mesa + ", ";
   s += renderer.empty() ? "unknown renderer" : renderer;
   s += ", " + (cpu.empty() ? std::string("unknown CPU") : cpu);
+  if (!backend.empty()) s += ", " + backend;
   return s;
 }
 
