@@ -6,7 +6,9 @@ add_executable(cardan
   cmd_sweep.cpp
   cmd_render.cpp
   cmd_figure.cpp
-  cmd_check.cpp render_outputs.cpp
+  cmd_check.cpp
+  cmd_slurm.cpp
+  render_outputs.cpp
 )
 target_link_libraries(cardan PRIVATE cardan_plot cardan_render cardan_gl cardan_hash cardan_image cardan_io cardan_integrate cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 set_target_properties(cardan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -12,6 +12,7 @@ void add_sweep_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_figure_command(CLI::App& app);
 void add_check_command(CLI::App& app);
+void add_slurm_command(CLI::App& app);
 
 }  // namespace cardan::app
 

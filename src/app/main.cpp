@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cardan::app::add_render_command(app);
   cardan::app::add_figure_command(app);
   cardan::app::add_check_command(app);
+  cardan::app::add_slurm_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
