@@ -1,8 +1,9 @@
 # One Catch2 executable per area, each registered with ctest test by test.
 # GL tests are tagged [gl] so they can be picked out: ctest -L gl, or cardan_tests_gfx "[gl]".
+# Cluster tests (Slurm, GNU parallel) are labelled cluster: ctest -L cluster.
 add_library(cardan_test_main OBJECT test_main.cpp)
 target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
-foreach(area sim gfx hash golden plot scene rk)
+foreach(area sim gfx hash golden plot scene rk cluster)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
