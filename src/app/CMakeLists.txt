@@ -14,6 +14,7 @@ add_executable(cardan
   bench_maps.cpp
   render_hashes.cpp
   global_options.cpp
+  cmd_slurm.cpp
 )
 target_link_libraries(cardan PRIVATE cardan_output cardan_plot cardan_render cardan_gl cardan_hash cardan_image cardan_io
                       cardan_runs cardan_integrate cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)

@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   cardan::app::add_hash_command(app);
   cardan::app::add_bench_command(app);
   cardan::app::add_info_command(app);
+  cardan::app::add_slurm_command(app);
   std::string help_for;
   CLI::App* help = app.add_subcommand("help", "Show the help of a command: cardan help render");
   help->add_option("command", help_for, "A cardan command");
