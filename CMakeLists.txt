@@ -10,6 +10,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(CARDAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CARDAN_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# OFF builds everything that does not draw: simulate, sweep, merge, bench (without --plot), hash,
+# info, slurm, and their tests; no GL library is looked for. CI builds this way once too.
+option(CARDAN_WITH_GL "Build the renderer and the figures (needs EGL or OSMesa)" ON)
 
 # Flags every cardan target shares. No -march=native and no FMA contraction, so that
 # results do not depend on the CPU the tool was built on.
@@ -29,41 +32,45 @@ find_package(Freetype REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 
-# The GL context's platform APIs (src/gl/context.hpp): whichever of EGL and OSMesa is installed
-# (both on Debian 12; Mesa 25.1 removed OSMesa); at least one. CARDAN_WITH_* = OFF leaves one out.
-option(CARDAN_WITH_EGL "Build the EGL backend of the GL context when libEGL is found" ON)
-option(CARDAN_WITH_OSMESA "Build the OSMesa backend of the GL context when OSMesa is found" ON)
-set(CARDAN_HAVE_EGL OFF)
-set(CARDAN_HAVE_OSMESA OFF)
-if(CARDAN_WITH_EGL)
-  pkg_check_modules(EGL IMPORTED_TARGET egl)
-  if(EGL_FOUND)
-    set(CARDAN_HAVE_EGL ON)
+if(CARDAN_WITH_GL)
+  # The GL context's platform APIs (src/gl/context.hpp): whichever of EGL and OSMesa is installed
+  # (both on Debian 12; Mesa 25.1 removed OSMesa); at least one. CARDAN_WITH_* = OFF leaves one out.
+  option(CARDAN_WITH_EGL "Build the EGL backend of the GL context when libEGL is found" ON)
+  option(CARDAN_WITH_OSMESA "Build the OSMesa backend of the GL context when OSMesa is found" ON)
+  set(CARDAN_HAVE_EGL OFF)
+  set(CARDAN_HAVE_OSMESA OFF)
+  if(CARDAN_WITH_EGL)
+    pkg_check_modules(EGL IMPORTED_TARGET egl)
+    if(EGL_FOUND)
+      set(CARDAN_HAVE_EGL ON)
+    endif()
   endif()
-endif()
-if(CARDAN_WITH_OSMESA)
-  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
-  if(OSMESA_FOUND)
-    set(CARDAN_HAVE_OSMESA ON)
+  if(CARDAN_WITH_OSMESA)
+    pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+    if(OSMESA_FOUND)
+      set(CARDAN_HAVE_OSMESA ON)
+    endif()
   endif()
+  if(NOT CARDAN_HAVE_EGL AND NOT CARDAN_HAVE_OSMESA)
+    message(FATAL_ERROR "cardan draws through EGL or OSMesa and found neither (pkg-config egl, osmesa): "
+                        "install libegl-dev with libegl-mesa0 and libgl1-mesa-dri (EGL), or libosmesa6-dev (OSMesa)")
+  endif()
+  find_path(CARDAN_GLCOREARB_DIR GL/glcorearb.h)
+  if(NOT CARDAN_GLCOREARB_DIR)
+    message(FATAL_ERROR "GL/glcorearb.h not found: install libgl-dev")
+  endif()
+  # The backends compiled in, in the order auto tries them; the GL tests run once with each.
+  set(CARDAN_GL_BACKENDS)
+  if(CARDAN_HAVE_EGL)
+    list(APPEND CARDAN_GL_BACKENDS egl)
+  endif()
+  if(CARDAN_HAVE_OSMESA)
+    list(APPEND CARDAN_GL_BACKENDS osmesa)
+  endif()
+  message(STATUS "GL context backends: ${CARDAN_GL_BACKENDS}")
+else()
+  message(STATUS "CARDAN_WITH_GL=OFF: no renderer, no figures")
 endif()
-if(NOT CARDAN_HAVE_EGL AND NOT CARDAN_HAVE_OSMESA)
-  message(FATAL_ERROR "cardan draws through EGL or OSMesa and found neither (pkg-config egl, osmesa): "
-                      "install libegl-dev with libegl-mesa0 and libgl1-mesa-dri (EGL), or libosmesa6-dev (OSMesa)")
-endif()
-find_path(CARDAN_GLCOREARB_DIR GL/glcorearb.h)
-if(NOT CARDAN_GLCOREARB_DIR)
-  message(FATAL_ERROR "GL/glcorearb.h not found: install libgl-dev")
-endif()
-# The backends compiled in, in the order auto tries them; the GL tests run once with each.
-set(CARDAN_GL_BACKENDS)
-if(CARDAN_HAVE_EGL)
-  list(APPEND CARDAN_GL_BACKENDS egl)
-endif()
-if(CARDAN_HAVE_OSMESA)
-  list(APPEND CARDAN_GL_BACKENDS osmesa)
-endif()
-message(STATUS "GL context backends: ${CARDAN_GL_BACKENDS}")
 
 add_subdirectory(src)
 

@@ -3,7 +3,12 @@
 # Cluster tests (Slurm, GNU parallel) are labelled cluster: ctest -L cluster.
 add_library(cardan_test_main OBJECT test_main.cpp)
 target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
-foreach(area sim gfx hash golden plot scene rk video cluster)
+# Without GL (CARDAN_WITH_GL=OFF) the drawing areas are left out.
+set(CARDAN_DRAWING_TESTS gfx golden plot)
+foreach(area sim gfx hash golden plot scene rk video cluster fuzz)
+  if(NOT CARDAN_WITH_GL AND area IN_LIST CARDAN_DRAWING_TESTS)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

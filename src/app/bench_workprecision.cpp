@@ -6,14 +6,17 @@
 #include <cstdio>
 
 #include "app/bench.hpp"
+#if CARDAN_WITH_GL
 #include "gl/context.hpp"
+#include "output/figure_file.hpp"
+#include "plot/figure_output.hpp"
+#endif
 #include "integrate/integrate.hpp"
+#include "integrate/methods.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json.hpp"
 #include "model/energy.hpp"
-#include "output/figure_file.hpp"
-#include "plot/figure_output.hpp"
 #include "scene/canonical.hpp"
 
 namespace cardan::app {
@@ -30,7 +33,7 @@ struct Point {
   bool pareto = false;
 };
 
-bool fixed_step(Method m) { return m == Method::rk4 || m == Method::adams_bashforth_moulton; }
+bool fixed_step(Method m) { return method_info(m).kind == MethodKind::fixed_step; }
 std::string method_name(Method m) { return std::string(name_of(m, method_names)); }
 
 std::vector<std::vector<double>> trajectory(const Model& model, const IntegratorSpec& s, const std::vector<double>& x0,
@@ -84,6 +87,7 @@ double invariant_drift(const Model& model, const std::vector<std::vector<double>
   return worst;
 }
 
+#if CARDAN_WITH_GL
 // The work-precision plot: to `path` when given, and for each workprecision [[output]] of the
 // scene to out/<scene>/<name>.png.
 void write_plots(const SceneSpec& spec, const std::vector<Point>& points, const std::string& path) {
@@ -118,6 +122,15 @@ void write_plots(const SceneSpec& spec, const std::vector<Point>& points, const 
   p.set("benchmark", "workprecision");
   for (const auto& [out, file] : plots) output::write_figure_png(plot::build_figure(spec, out, data), file, plotter, p);
 }
+
+#else
+// Built without GL: no plot can be drawn.
+void write_plots(const SceneSpec& spec, const std::vector<Point>&, const std::string& path) {
+  bool asked = !path.empty();
+  for (const auto& out : spec.outputs) asked |= out.kind == OutputKind::figure && out.figure.kind == FigureKind::workprecision;
+  if (asked) throw std::runtime_error("this cardan is built without GL (CARDAN_WITH_GL=OFF): it draws no work-precision plot");
+}
+#endif
 
 }  // namespace
 

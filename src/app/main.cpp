@@ -67,9 +67,11 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
   cardan::app::add_simulate_command(app);
   cardan::app::add_sweep_command(app);
+#if CARDAN_WITH_GL
   cardan::app::add_render_command(app);
   cardan::app::add_figure_command(app);
   cardan::app::add_check_command(app);
+#endif
   cardan::app::add_hash_command(app);
   cardan::app::add_bench_command(app);
   cardan::app::add_info_command(app);
@@ -87,9 +89,13 @@ int main(int argc, char** argv) {
         std::fputs(s->help().c_str(), stdout);
         return;
       }
-    throw cardan::app::UsageError("help: no command `" + help_for + "`" + suggestion(&app, help_for));
+    throw cardan::app::UsageError("no command `" + help_for + "`" + suggestion(&app, help_for));
   });
+#if CARDAN_WITH_GL
   cardan::app::add_global_options(app);
+#else
+  app.set_version_flag("--version", [] { return "cardan " + std::string(cardan::io::build_version()) + "\nbuilt without GL"; });
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -22,6 +22,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "integrate/dop853.hpp"
+#include "integrate/methods.hpp"
 #include "integrate/poincare.hpp"
 #include "integrate/verner.hpp"
 #include "integrate/rosenbrock.hpp"
@@ -448,7 +449,7 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
                            double t_end, int column, double value, int direction, std::int64_t max_points,
                            const PointObserver& observe) {
-  if (spec.method != Method::dopri5 && spec.method != Method::automatic) {
+  if (method_info(spec.method).kind != MethodKind::dense_output && spec.method != Method::automatic) {
     throw std::invalid_argument("poincare: section maps are located on a dense-output interpolant; use "
                                 "integrator.method = \"dopri5\" (got \"" +
                                 std::string(name_of(spec.method, method_names)) + "\")");

@@ -64,10 +64,13 @@ AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::mov
   const auto status = std::filesystem::status(path_, ec);
   if (std::filesystem::is_directory(status))
     throw std::runtime_error("cannot write " + path_.string() + ": it is a folder");
-  if (std::filesystem::exists(status) && ::access(path_.c_str(), W_OK) != 0)
-    throw std::runtime_error("cannot write " + path_.string() + ": the file exists and is read-only (" +
-                             errno_text(errno) + "); it is left as it is: remove it, make it writable or "
-                             "choose another output");
+  // No write bit for anyone is read-only even for root, who may write it anyway.
+  using std::filesystem::perms;
+  if (std::filesystem::exists(status) &&
+      (::access(path_.c_str(), W_OK) != 0 ||
+       (status.permissions() & (perms::owner_write | perms::group_write | perms::others_write)) == perms::none))
+    throw std::runtime_error("cannot write " + path_.string() + ": the file exists and is read-only; it is left as "
+                             "it is: remove it, make it writable or choose another output");
   make_parent_dirs(path_);
   temp_ = path_;
   temp_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_counter.fetch_add(1));
@@ -89,6 +92,10 @@ AtomicFile::~AtomicFile() {
   }
   unregister_temporary(slot_);
 }
+
+InterruptCleanup::InterruptCleanup(const std::filesystem::path& temporary) : slot_(register_temporary(temporary)) {}
+
+InterruptCleanup::~InterruptCleanup() { unregister_temporary(slot_); }
 
 void AtomicFile::write(std::span<const std::uint8_t> bytes) {
   errno = 0;

@@ -99,196 +99,247 @@ double PanelGeometry::py(double y) const {
   return plot.y1 - t * (plot.y1 - plot.y0);
 }
 
-FigureLayout layout_figure(const Figure& fig, FontCache& fonts) {
-  if (fig.width < 16 || fig.height < 16) throw std::invalid_argument("figure must be at least 16x16 px");
-  if (!(fig.dpi > 0)) throw std::invalid_argument("figure dpi must be > 0");
-  const int rows = std::max(1, fig.rows), cols = std::max(1, fig.columns);
-  const std::size_t n = fig.panels.size();
-  if (n == 0) throw std::invalid_argument("figure has no panels");
-  if (n > static_cast<std::size_t>(rows * cols))
-    throw std::invalid_argument(std::to_string(n) + " panels do not fit a " + std::to_string(rows) + "x" +
-                                std::to_string(cols) + " grid");
-  for (const Panel& p : fig.panels)
-    for (const Series& s : p.series)
-      if (s.x.size() != s.y.size()) throw std::invalid_argument("series \"" + s.name + "\": x and y differ in length");
+namespace {
 
-  FigureLayout out;
-  const double s = fig.dpi / 72.0;
-  out.px_per_pt = s;
-  auto px_of = [&](double pt) { return std::max(1, static_cast<int>(std::lround(pt * s))); };
-  const int tick_px = px_of(fig.font_size), label_px = px_of(fig.label_size), title_px = px_of(fig.title_size),
-            ftitle_px = px_of(fig.figure_title_size);
-  const double tick_len = fig.tick_length * s, gap = 3.0 * s, margin = fig.margin * s;
-  const auto frame_w = static_cast<float>(std::max(1.0, fig.frame_width * s));
-  const Color fg = fig.foreground;
-  // Height of a digit above the baseline: aligns tick labels on their digits.
-  const double digit_h = -fonts.layout("0", fig.font, tick_px).ink_top;
+// One figure's layout, in the order the function below calls its steps; the steps share the
+// sizes in px and what the earlier ones measured.
+class Layouter {
+ public:
+  Layouter(const Figure& fig, FontCache& fonts)
+      : fig_(fig), fonts_(fonts), n_(fig.panels.size()), rows_(std::max(1, fig.rows)), cols_(std::max(1, fig.columns)),
+        s_(fig.dpi / 72.0) {}
 
-  DrawList& d = out.draw;
-  d.width = fig.width;
-  d.height = fig.height;
-  d.background = fig.background;
-
-  // Limits, with sharing.
-  std::vector<Limits> xl(n), yl(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    xl[i] = axis_limits(fig.panels[i], true);
-    yl[i] = axis_limits(fig.panels[i], false);
+  FigureLayout run() {
+    check();
+    sizes();
+    shared_limits();
+    measure();
+    margins();
+    if (ftitle_) add_text(d(), *ftitle_, fig_.width / 2.0 - ftitle_->advance / 2, margin_ + ftitle_->ascent, fig_.foreground);
+    for (std::size_t i = 0; i < n_; ++i) draw_panel(i);
+    return std::move(out_);
   }
-  std::vector<Limits> xs = xl, ys = yl;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      if (same_group(fig, fig.share_x, i, j) && fig.panels[i].x.scale == fig.panels[j].x.scale) xs[i] = merge(xs[i], xl[j]);
-      if (same_group(fig, fig.share_y, i, j) && fig.panels[i].y.scale == fig.panels[j].y.scale) ys[i] = merge(ys[i], yl[j]);
+
+ private:
+  DrawList& d() { return out_.draw; }
+  int px_of(double pt) const { return std::max(1, static_cast<int>(std::lround(pt * s_))); }
+
+  // The figure must be drawable at all.
+  void check() const {
+    if (fig_.width < 16 || fig_.height < 16) throw std::invalid_argument("figure must be at least 16x16 px");
+    if (!(fig_.dpi > 0)) throw std::invalid_argument("figure dpi must be > 0");
+    if (n_ == 0) throw std::invalid_argument("figure has no panels");
+    if (n_ > static_cast<std::size_t>(rows_ * cols_))
+      throw std::invalid_argument(std::to_string(n_) + " panels do not fit a " + std::to_string(rows_) + "x" +
+                                  std::to_string(cols_) + " grid");
+    for (const Panel& p : fig_.panels)
+      for (const Series& se : p.series)
+        if (se.x.size() != se.y.size()) throw std::invalid_argument("series \"" + se.name + "\": x and y differ in length");
+  }
+
+  // Sizes in px from the figure's pt.
+  void sizes() {
+    out_.px_per_pt = s_;
+    tick_px_ = px_of(fig_.font_size);
+    label_px_ = px_of(fig_.label_size);
+    title_px_ = px_of(fig_.title_size);
+    ftitle_px_ = px_of(fig_.figure_title_size);
+    tick_len_ = fig_.tick_length * s_;
+    gap_ = 3.0 * s_;
+    margin_ = fig_.margin * s_;
+    frame_w_ = static_cast<float>(std::max(1.0, fig_.frame_width * s_));
+    // Height of a digit above the baseline: aligns tick labels on their digits.
+    digit_h_ = -fonts_.layout("0", fig_.font, tick_px_).ink_top;
+    d().width = fig_.width;
+    d().height = fig_.height;
+    d().background = fig_.background;
+  }
+
+  // Each panel's limits, merged over the panels that share them.
+  void shared_limits() {
+    std::vector<Limits> xl(n_), yl(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      xl[i] = axis_limits(fig_.panels[i], true);
+      yl[i] = axis_limits(fig_.panels[i], false);
     }
-
-  out.panels.resize(n);
-  std::vector<PanelText> text(n);
-  double ftitle_h = 0;
-  std::optional<TextLayout> ftitle;
-  if (!fig.title.empty()) {
-    ftitle = fonts.layout(fig.title, fig.font, ftitle_px);
-    ftitle_h = ftitle->ascent + ftitle->descent + gap;
+    xs_ = xl;
+    ys_ = yl;
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t j = 0; j < n_; ++j) {
+        if (same_group(fig_, fig_.share_x, i, j) && fig_.panels[i].x.scale == fig_.panels[j].x.scale) xs_[i] = merge(xs_[i], xl[j]);
+        if (same_group(fig_, fig_.share_y, i, j) && fig_.panels[i].y.scale == fig_.panels[j].y.scale) ys_[i] = merge(ys_[i], yl[j]);
+      }
   }
-  const double cell_w = (fig.width - 2 * margin) / cols, cell_h = (fig.height - 2 * margin - ftitle_h) / rows;
 
-  auto measure_x_ticks = [&](std::size_t i) {
-    PanelText& t = text[i];
+  // The x tick labels of panel i, laid out, with their height and widest width.
+  void measure_x_ticks(std::size_t i) {
+    PanelText& t = text_[i];
     t.x_ticks.clear();
     t.x_tick_height = 0;
     t.x_tick_max_width = 0;
-    if (!out.panels[i].x_labels) return;
-    for (const Tick& tk : out.panels[i].x_ticks) {
-      TextLayout l = tk.label.empty() ? TextLayout{} : fonts.layout(tk.label, fig.font, tick_px);
-      t.x_tick_height = std::max(t.x_tick_height, digit_h + l.ink_bottom);
+    if (!out_.panels[i].x_labels) return;
+    for (const Tick& tk : out_.panels[i].x_ticks) {
+      TextLayout l = tk.label.empty() ? TextLayout{} : fonts_.layout(tk.label, fig_.font, tick_px_);
+      t.x_tick_height = std::max(t.x_tick_height, digit_h_ + l.ink_bottom);
       t.x_tick_max_width = std::max(t.x_tick_max_width, l.advance);
       t.x_ticks.push_back(std::move(l));
     }
-  };
-
-  for (std::size_t i = 0; i < n; ++i) {
-    const Panel& p = fig.panels[i];
-    PanelGeometry& g = out.panels[i];
-    g.x = xs[i];
-    g.y = ys[i];
-    g.x_scale = p.x.scale;
-    g.y_scale = p.y.scale;
-    // Outer panels only carry labels of shared axes.
-    bool shared_x = fig.share_x == Share::all || fig.share_x == Share::column;
-    bool shared_y = fig.share_y == Share::all || fig.share_y == Share::row;
-    bool bottom = i + cols >= n;
-    bool left = panel_column(fig, i) == 0;
-    g.x_labels = p.x.ticks && (!fig.outer_labels_only || !shared_x || bottom);
-    g.y_labels = p.y.ticks && (!fig.outer_labels_only || !shared_y || left);
-    int x_target = std::clamp(static_cast<int>(cell_w / (7.0 * tick_px)), 2, 8);
-    int y_target = std::clamp(static_cast<int>(cell_h / (5.0 * tick_px)), 2, 7);
-    if (p.x.ticks) g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, x_target);
-    if (p.y.ticks) g.y_ticks = make_ticks(g.y.lo, g.y.hi, g.y_scale, y_target);
-    PanelText& t = text[i];
-    measure_x_ticks(i);
-    if (g.y_labels)
-      for (const Tick& tk : g.y_ticks) {
-        TextLayout l = tk.label.empty() ? TextLayout{} : fonts.layout(tk.label, fig.font, tick_px);
-        t.y_tick_max_width = std::max(t.y_tick_max_width, static_cast<double>(l.ink_right));
-        t.y_ticks.push_back(std::move(l));
-      }
-    bool show_x_label = (!fig.outer_labels_only || !shared_x || bottom) && !axis_text(p.x).empty();
-    bool show_y_label = (!fig.outer_labels_only || !shared_y || left) && !axis_text(p.y).empty();
-    if (show_x_label) t.x_label = fonts.layout(axis_text(p.x), fig.font, label_px);
-    if (show_y_label) t.y_label = fonts.layout(axis_text(p.y), fig.font, label_px);
-    if (!p.title.empty()) t.title = fonts.layout(p.title, fig.font, title_px);
   }
 
-  // Margins per grid column and row.
-  std::vector<double> left_m(cols, 0), right_m(cols, 0), top_m(rows, 0), bottom_m(rows, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const PanelText& t = text[i];
-    const PanelGeometry& g = out.panels[i];
-    int r = panel_row(fig, i), c = panel_column(fig, i);
-    double l = tick_len + gap;
-    if (g.y_labels) l += t.y_tick_max_width + gap;
-    if (t.y_label) l += t.y_label->ascent + t.y_label->descent + gap;
-    double b = tick_len + gap;
-    if (g.x_labels) b += t.x_tick_height + gap;
-    if (t.x_label) b += t.x_label->ascent + t.x_label->descent + gap;
-    double top = t.title ? t.title->ascent + t.title->descent + gap : (g.y_labels ? digit_h : 0);
-    double rt = g.x_labels ? t.x_tick_max_width / 2 : 0;
-    left_m[c] = std::max(left_m[c], l);
-    right_m[c] = std::max(right_m[c], rt);
-    top_m[r] = std::max(top_m[r], top);
-    bottom_m[r] = std::max(bottom_m[r], b);
-  }
-  double sum_w = 0, sum_h = 0;
-  for (int c = 0; c < cols; ++c) sum_w += left_m[c] + right_m[c];
-  for (int r = 0; r < rows; ++r) sum_h += top_m[r] + bottom_m[r];
-  const double between = margin;
-  const double plot_w = std::floor((fig.width - 2 * margin - sum_w - (cols - 1) * between) / cols);
-  const double plot_h = std::floor((fig.height - 2 * margin - ftitle_h - sum_h - (rows - 1) * between) / rows);
-  if (plot_w < 8 || plot_h < 8)
-    throw std::invalid_argument("figure of " + std::to_string(fig.width) + "x" + std::to_string(fig.height) +
-                                " px is too small for its panels and text at " + std::to_string(fig.dpi) + " dpi");
-  // Centre the grid in what the margins leave.
-  const double used_w = sum_w + cols * plot_w + (cols - 1) * between;
-  const double used_h = sum_h + rows * plot_h + (rows - 1) * between;
-  const double origin_x = std::floor((fig.width - used_w) / 2);
-  const double origin_y = std::floor(margin + ftitle_h + (fig.height - 2 * margin - ftitle_h - used_h) / 2);
-
-  if (ftitle) add_text(d, *ftitle, fig.width / 2.0 - ftitle->advance / 2, margin + ftitle->ascent, fg);
-
-  for (std::size_t i = 0; i < n; ++i) {
-    const Panel& p = fig.panels[i];
-    PanelGeometry& g = out.panels[i];
-    PanelText& t = text[i];
-    int r = panel_row(fig, i), c = panel_column(fig, i);
-    double x0 = origin_x, y0 = origin_y;
-    for (int k = 0; k < c; ++k) x0 += left_m[k] + plot_w + right_m[k] + between;
-    for (int k = 0; k < r; ++k) y0 += top_m[k] + plot_h + bottom_m[k] + between;
-    x0 += left_m[c];
-    y0 += top_m[r];
-    g.plot = {static_cast<float>(std::round(x0)), static_cast<float>(std::round(y0)),
-              static_cast<float>(std::round(x0) + plot_w), static_cast<float>(std::round(y0) + plot_h)};
-    const Rect& pr = g.plot;
-
-    // Fewer x ticks while their labels would touch.
-    if (g.x_labels && g.x_scale == Scale::linear) {
-      int target = static_cast<int>(g.x_ticks.size());
-      while (target > 2) {
-        bool overlap = false;
-        for (std::size_t k = 1; k < g.x_ticks.size(); ++k) {
-          double a = g.px(g.x_ticks[k - 1].value) + t.x_ticks[k - 1].advance / 2;
-          double b = g.px(g.x_ticks[k].value) - t.x_ticks[k].advance / 2;
-          if (b - a < 1.5 * gap) overlap = true;
+  // Ticks and every text of every panel, laid out (their sizes decide the margins).
+  void measure() {
+    out_.panels.resize(n_);
+    text_.resize(n_);
+    if (!fig_.title.empty()) {
+      ftitle_ = fonts_.layout(fig_.title, fig_.font, ftitle_px_);
+      ftitle_h_ = ftitle_->ascent + ftitle_->descent + gap_;
+    }
+    const double cell_w = (fig_.width - 2 * margin_) / cols_, cell_h = (fig_.height - 2 * margin_ - ftitle_h_) / rows_;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Panel& p = fig_.panels[i];
+      PanelGeometry& g = out_.panels[i];
+      g.x = xs_[i];
+      g.y = ys_[i];
+      g.x_scale = p.x.scale;
+      g.y_scale = p.y.scale;
+      // Outer panels only carry labels of shared axes.
+      const bool shared_x = fig_.share_x == Share::all || fig_.share_x == Share::column;
+      const bool shared_y = fig_.share_y == Share::all || fig_.share_y == Share::row;
+      const bool bottom = i + cols_ >= n_;
+      const bool left = panel_column(fig_, i) == 0;
+      g.x_labels = p.x.ticks && (!fig_.outer_labels_only || !shared_x || bottom);
+      g.y_labels = p.y.ticks && (!fig_.outer_labels_only || !shared_y || left);
+      const int x_target = std::clamp(static_cast<int>(cell_w / (7.0 * tick_px_)), 2, 8);
+      const int y_target = std::clamp(static_cast<int>(cell_h / (5.0 * tick_px_)), 2, 7);
+      if (p.x.ticks) g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, x_target);
+      if (p.y.ticks) g.y_ticks = make_ticks(g.y.lo, g.y.hi, g.y_scale, y_target);
+      PanelText& t = text_[i];
+      measure_x_ticks(i);
+      if (g.y_labels)
+        for (const Tick& tk : g.y_ticks) {
+          TextLayout l = tk.label.empty() ? TextLayout{} : fonts_.layout(tk.label, fig_.font, tick_px_);
+          t.y_tick_max_width = std::max(t.y_tick_max_width, static_cast<double>(l.ink_right));
+          t.y_ticks.push_back(std::move(l));
         }
-        if (!overlap) break;
-        --target;
-        g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, target);
-        measure_x_ticks(i);
+      const bool show_x_label = (!fig_.outer_labels_only || !shared_x || bottom) && !axis_text(p.x).empty();
+      const bool show_y_label = (!fig_.outer_labels_only || !shared_y || left) && !axis_text(p.y).empty();
+      if (show_x_label) t.x_label = fonts_.layout(axis_text(p.x), fig_.font, label_px_);
+      if (show_y_label) t.y_label = fonts_.layout(axis_text(p.y), fig_.font, label_px_);
+      if (!p.title.empty()) t.title = fonts_.layout(p.title, fig_.font, title_px_);
+    }
+  }
+
+  // Margins per grid column and row, the plot areas' common size, and the grid's origin.
+  void margins() {
+    left_m_.assign(cols_, 0);
+    right_m_.assign(cols_, 0);
+    top_m_.assign(rows_, 0);
+    bottom_m_.assign(rows_, 0);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const PanelText& t = text_[i];
+      const PanelGeometry& g = out_.panels[i];
+      const int r = panel_row(fig_, i), c = panel_column(fig_, i);
+      double l = tick_len_ + gap_;
+      if (g.y_labels) l += t.y_tick_max_width + gap_;
+      if (t.y_label) l += t.y_label->ascent + t.y_label->descent + gap_;
+      double b = tick_len_ + gap_;
+      if (g.x_labels) b += t.x_tick_height + gap_;
+      if (t.x_label) b += t.x_label->ascent + t.x_label->descent + gap_;
+      const double top = t.title ? t.title->ascent + t.title->descent + gap_ : (g.y_labels ? digit_h_ : 0);
+      const double rt = g.x_labels ? t.x_tick_max_width / 2 : 0;
+      left_m_[c] = std::max(left_m_[c], l);
+      right_m_[c] = std::max(right_m_[c], rt);
+      top_m_[r] = std::max(top_m_[r], top);
+      bottom_m_[r] = std::max(bottom_m_[r], b);
+    }
+    double sum_w = 0, sum_h = 0;
+    for (int c = 0; c < cols_; ++c) sum_w += left_m_[c] + right_m_[c];
+    for (int r = 0; r < rows_; ++r) sum_h += top_m_[r] + bottom_m_[r];
+    between_ = margin_;
+    plot_w_ = std::floor((fig_.width - 2 * margin_ - sum_w - (cols_ - 1) * between_) / cols_);
+    plot_h_ = std::floor((fig_.height - 2 * margin_ - ftitle_h_ - sum_h - (rows_ - 1) * between_) / rows_);
+    if (plot_w_ < 8 || plot_h_ < 8)
+      throw std::invalid_argument("figure of " + std::to_string(fig_.width) + "x" + std::to_string(fig_.height) +
+                                  " px is too small for its panels and text at " + std::to_string(fig_.dpi) + " dpi");
+    // Centre the grid in what the margins leave.
+    const double used_w = sum_w + cols_ * plot_w_ + (cols_ - 1) * between_;
+    const double used_h = sum_h + rows_ * plot_h_ + (rows_ - 1) * between_;
+    origin_x_ = std::floor((fig_.width - used_w) / 2);
+    origin_y_ = std::floor(margin_ + ftitle_h_ + (fig_.height - 2 * margin_ - ftitle_h_ - used_h) / 2);
+  }
+
+  // Panel i: its place, then what it draws, back to front.
+  void draw_panel(std::size_t i) {
+    place(i);
+    thin_x_ticks(i);
+    if (fig_.grid) draw_grid(i);
+    draw_series(i);
+    draw_frame_and_ticks(i);
+    draw_labels(i);
+    draw_corner_label(i);
+    draw_legend(i);
+  }
+
+  void place(std::size_t i) {
+    PanelGeometry& g = out_.panels[i];
+    const int r = panel_row(fig_, i), c = panel_column(fig_, i);
+    double x0 = origin_x_, y0 = origin_y_;
+    for (int k = 0; k < c; ++k) x0 += left_m_[k] + plot_w_ + right_m_[k] + between_;
+    for (int k = 0; k < r; ++k) y0 += top_m_[k] + plot_h_ + bottom_m_[k] + between_;
+    x0 += left_m_[c];
+    y0 += top_m_[r];
+    g.plot = {static_cast<float>(std::round(x0)), static_cast<float>(std::round(y0)),
+              static_cast<float>(std::round(x0) + plot_w_), static_cast<float>(std::round(y0) + plot_h_)};
+  }
+
+  // Fewer x ticks while their labels would touch.
+  void thin_x_ticks(std::size_t i) {
+    PanelGeometry& g = out_.panels[i];
+    const PanelText& t = text_[i];
+    if (!g.x_labels || g.x_scale != Scale::linear) return;
+    int target = static_cast<int>(g.x_ticks.size());
+    while (target > 2) {
+      bool overlap = false;
+      for (std::size_t k = 1; k < g.x_ticks.size(); ++k) {
+        const double a = g.px(g.x_ticks[k - 1].value) + t.x_ticks[k - 1].advance / 2;
+        const double b = g.px(g.x_ticks[k].value) - t.x_ticks[k].advance / 2;
+        if (b - a < 1.5 * gap_) overlap = true;
       }
+      if (!overlap) break;
+      --target;
+      g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, target);
+      measure_x_ticks(i);
     }
+  }
 
-    if (fig.grid) {
-      Color gc{0.85f, 0.85f, 0.85f, 1};
-      float gw = std::max(1.0f, static_cast<float>(0.5 * s));
-      for (const Tick& tk : g.x_ticks)
-        if (tk.major) add_segment(d, g.px(tk.value), pr.y0, g.px(tk.value), pr.y1, gw, gc);
-      for (const Tick& tk : g.y_ticks)
-        if (tk.major) add_segment(d, pr.x0, g.py(tk.value), pr.x1, g.py(tk.value), gw, gc);
-    }
+  void draw_grid(std::size_t i) {
+    const PanelGeometry& g = out_.panels[i];
+    const Rect& pr = g.plot;
+    const Color gc{0.85f, 0.85f, 0.85f, 1};
+    const float gw = std::max(1.0f, static_cast<float>(0.5 * s_));
+    for (const Tick& tk : g.x_ticks)
+      if (tk.major) add_segment(d(), g.px(tk.value), pr.y0, g.px(tk.value), pr.y1, gw, gc);
+    for (const Tick& tk : g.y_ticks)
+      if (tk.major) add_segment(d(), pr.x0, g.py(tk.value), pr.x1, g.py(tk.value), gw, gc);
+  }
 
-    // Series, clipped to the plot area.
+  // Series, clipped to the plot area: lines break at non-finite points, scatter drops them.
+  void draw_series(std::size_t i) {
+    const Panel& p = fig_.panels[i];
+    const PanelGeometry& g = out_.panels[i];
     std::size_t auto_index = 0;
     for (const Series& se : p.series) {
-      Color col = se.auto_color ? cycle_color(auto_index++) : se.color;
+      const Color col = se.auto_color ? cycle_color(auto_index++) : se.color;
       auto ok = [&](double x, double y) {
         return std::isfinite(x) && std::isfinite(y) && (g.x_scale != Scale::log || x > 0) &&
                (g.y_scale != Scale::log || y > 0);
       };
       if (se.kind == SeriesKind::line) {
         StrokeCmd cmd;
-        cmd.width = static_cast<float>(std::max(0.25, se.width * s));
+        cmd.width = static_cast<float>(std::max(0.25, se.width * s_));
         cmd.color = col;
-        for (double dl : se.dash) cmd.dash.push_back(static_cast<float>(dl * s));
-        cmd.clip = pr;
+        for (double dl : se.dash) cmd.dash.push_back(static_cast<float>(dl * s_));
+        cmd.clip = g.plot;
         cmd.xy.reserve(se.x.size() * 2);
         for (std::size_t k = 0; k < se.x.size(); ++k) {
           if (ok(se.x[k], se.y[k])) {
@@ -299,147 +350,188 @@ FigureLayout layout_figure(const Figure& fig, FontCache& fonts) {
             cmd.xy.push_back(std::numeric_limits<float>::quiet_NaN());
           }
         }
-        d.commands.emplace_back(std::move(cmd));
+        d().commands.emplace_back(std::move(cmd));
       } else {
         MarkersCmd cmd;
-        cmd.diameter = static_cast<float>(std::max(0.5, se.point_size * s));
+        cmd.diameter = static_cast<float>(std::max(0.5, se.point_size * s_));
         cmd.color = col;
-        cmd.clip = pr;
+        cmd.clip = g.plot;
         cmd.xy.reserve(se.x.size() * 2);
         for (std::size_t k = 0; k < se.x.size(); ++k) {
           if (!ok(se.x[k], se.y[k])) continue;
           cmd.xy.push_back(static_cast<float>(g.px(se.x[k])));
           cmd.xy.push_back(static_cast<float>(g.py(se.y[k])));
         }
-        d.commands.emplace_back(std::move(cmd));
-      }
-    }
-
-    // Frame and ticks (outward).
-    {
-      StrokeCmd frame;
-      frame.xy = {pr.x0, pr.y0, pr.x1, pr.y0, pr.x1, pr.y1, pr.x0, pr.y1, pr.x0, pr.y0};
-      frame.width = frame_w;
-      frame.color = fg;
-      d.commands.emplace_back(std::move(frame));
-    }
-    for (std::size_t k = 0; k < g.x_ticks.size(); ++k) {
-      const Tick& tk = g.x_ticks[k];
-      double x = g.px(tk.value);
-      double len = tk.major ? tick_len : tick_len * 0.55;
-      add_segment(d, x, pr.y1, x, pr.y1 + len, frame_w, fg);
-      if (g.x_labels && !tk.label.empty())
-        add_text(d, t.x_ticks[k], x - t.x_ticks[k].advance / 2, pr.y1 + tick_len + gap + digit_h, fg);
-    }
-    for (std::size_t k = 0; k < g.y_ticks.size(); ++k) {
-      const Tick& tk = g.y_ticks[k];
-      double y = g.py(tk.value);
-      double len = tk.major ? tick_len : tick_len * 0.55;
-      add_segment(d, pr.x0 - len, y, pr.x0, y, frame_w, fg);
-      if (g.y_labels && !tk.label.empty())
-        add_text(d, t.y_ticks[k], pr.x0 - tick_len - gap - t.y_ticks[k].ink_right, y + digit_h / 2, fg);
-    }
-    if (t.x_label) {
-      double top = pr.y1 + tick_len + gap + (g.x_labels ? t.x_tick_height + gap : 0);
-      add_text(d, *t.x_label, (pr.x0 + pr.x1) / 2 - t.x_label->advance / 2, top + t.x_label->ascent, fg);
-    }
-    if (t.y_label) {
-      // Rotated: the text's top (ascent side) faces left, at the left edge of the margin.
-      double right = pr.x0 - tick_len - gap - (g.y_labels ? t.y_tick_max_width + gap : 0);
-      double lx = right - t.y_label->ascent - t.y_label->descent;
-      add_text(d, *t.y_label, lx + t.y_label->ascent, (pr.y0 + pr.y1) / 2 + t.y_label->advance / 2, fg, true);
-    }
-    if (t.title) add_text(d, *t.title, (pr.x0 + pr.x1) / 2 - t.title->advance / 2, pr.y0 - gap - t.title->descent, fg);
-
-    // Corner label on a translucent box so it reads over dense points.
-    const double inset = 4 * s;
-    auto boxed_corner = [&](double w, double h, Corner corner) {
-      double bx = (corner == Corner::upper_left || corner == Corner::lower_left) ? pr.x0 + inset : pr.x1 - inset - w;
-      double by = (corner == Corner::upper_left || corner == Corner::upper_right) ? pr.y0 + inset : pr.y1 - inset - h;
-      return std::pair<double, double>{bx, by};
-    };
-    if (!p.corner_label.empty()) {
-      TextLayout l = fonts.layout(p.corner_label, fig.font, label_px);
-      double padx = 2 * s, pady = 1 * s;
-      double w = l.advance + 2 * padx, h = l.ascent + l.descent + 2 * pady;
-      auto [bx, by] = boxed_corner(w, h, p.corner);
-      Color bg = fig.background;
-      bg.a = 0.8f;
-      d.commands.emplace_back(FillCmd{{static_cast<float>(bx), static_cast<float>(by), static_cast<float>(bx + w),
-                                       static_cast<float>(by + h)},
-                                      bg});
-      const double baseline = by + pady + l.ascent;
-      add_text(d, std::move(l), bx + padx, baseline, fg);
-    }
-
-    // Legend: a line or a dot per named series, then its name.
-    std::vector<std::pair<std::size_t, TextLayout>> entries;
-    for (std::size_t k = 0; k < p.series.size(); ++k)
-      if (!p.series[k].name.empty()) entries.emplace_back(k, fonts.layout(p.series[k].name, fig.font, label_px));
-    if (p.legend.show && !entries.empty()) {
-      double sample = 16 * s, pad = 3 * s, row_h = 0, text_w = 0;
-      for (auto& [k, l] : entries) {
-        row_h = std::max(row_h, l.ascent + l.descent);
-        text_w = std::max(text_w, l.advance);
-      }
-      double w = pad + sample + pad + text_w + pad, h = pad + row_h * entries.size() + pad;
-      Corner corner = p.legend.corner;
-      if (p.legend.automatic) {
-        // The corner whose box covers the fewest data points (first in order on ties).
-        std::size_t best = SIZE_MAX;
-        for (Corner c : {Corner::upper_right, Corner::upper_left, Corner::lower_right, Corner::lower_left}) {
-          if (!p.corner_label.empty() && c == p.corner) continue;
-          auto [cx, cy] = boxed_corner(w, h, c);
-          std::size_t n = 0;
-          for (const Series& se : p.series)
-            for (std::size_t k = 0; k < se.x.size(); ++k) {
-              double x = g.px(se.x[k]), y = g.py(se.y[k]);
-              n += x >= cx && x <= cx + w && y >= cy && y <= cy + h;
-            }
-          if (n < best) {
-            best = n;
-            corner = c;
-          }
-        }
-      }
-      auto [bx, by] = boxed_corner(w, h, corner);
-      Color bg = fig.background;
-      bg.a = 0.85f;
-      Rect box{static_cast<float>(bx), static_cast<float>(by), static_cast<float>(bx + w), static_cast<float>(by + h)};
-      d.commands.emplace_back(FillCmd{box, bg});
-      StrokeCmd bf;
-      bf.xy = {box.x0, box.y0, box.x1, box.y0, box.x1, box.y1, box.x0, box.y1, box.x0, box.y0};
-      bf.width = std::max(1.0f, static_cast<float>(0.5 * s));
-      bf.color = {0.6f, 0.6f, 0.6f, 1};
-      d.commands.emplace_back(std::move(bf));
-      std::size_t auto_count = 0;
-      std::vector<Color> colors;
-      for (const Series& se : p.series) colors.push_back(se.auto_color ? cycle_color(auto_count++) : se.color);
-      double yrow = by + pad;
-      for (auto& [k, l] : entries) {
-        const Series& se = p.series[k];
-        double cy = yrow + row_h / 2;
-        if (se.kind == SeriesKind::line) {
-          StrokeCmd sc;
-          sc.xy = {static_cast<float>(bx + pad), static_cast<float>(cy), static_cast<float>(bx + pad + sample),
-                   static_cast<float>(cy)};
-          sc.width = static_cast<float>(std::max(0.25, se.width * s));
-          sc.color = colors[k];
-          for (double dl : se.dash) sc.dash.push_back(static_cast<float>(dl * s));
-          d.commands.emplace_back(std::move(sc));
-        } else {
-          MarkersCmd mc;
-          mc.xy = {static_cast<float>(bx + pad + sample / 2), static_cast<float>(cy)};
-          mc.diameter = static_cast<float>(std::max(3.0, se.point_size * s * 2));
-          mc.color = colors[k];
-          d.commands.emplace_back(std::move(mc));
-        }
-        add_text(d, l, bx + pad + sample + pad, yrow + l.ascent, fg);
-        yrow += row_h;
+        d().commands.emplace_back(std::move(cmd));
       }
     }
   }
-  return out;
-}
+
+  // The frame, ticks outward, and the tick labels.
+  void draw_frame_and_ticks(std::size_t i) {
+    const PanelGeometry& g = out_.panels[i];
+    const PanelText& t = text_[i];
+    const Rect& pr = g.plot;
+    const Color fg = fig_.foreground;
+    StrokeCmd frame;
+    frame.xy = {pr.x0, pr.y0, pr.x1, pr.y0, pr.x1, pr.y1, pr.x0, pr.y1, pr.x0, pr.y0};
+    frame.width = frame_w_;
+    frame.color = fg;
+    d().commands.emplace_back(std::move(frame));
+    for (std::size_t k = 0; k < g.x_ticks.size(); ++k) {
+      const Tick& tk = g.x_ticks[k];
+      const double x = g.px(tk.value);
+      const double len = tk.major ? tick_len_ : tick_len_ * 0.55;
+      add_segment(d(), x, pr.y1, x, pr.y1 + len, frame_w_, fg);
+      if (g.x_labels && !tk.label.empty())
+        add_text(d(), t.x_ticks[k], x - t.x_ticks[k].advance / 2, pr.y1 + tick_len_ + gap_ + digit_h_, fg);
+    }
+    for (std::size_t k = 0; k < g.y_ticks.size(); ++k) {
+      const Tick& tk = g.y_ticks[k];
+      const double y = g.py(tk.value);
+      const double len = tk.major ? tick_len_ : tick_len_ * 0.55;
+      add_segment(d(), pr.x0 - len, y, pr.x0, y, frame_w_, fg);
+      if (g.y_labels && !tk.label.empty())
+        add_text(d(), t.y_ticks[k], pr.x0 - tick_len_ - gap_ - t.y_ticks[k].ink_right, y + digit_h_ / 2, fg);
+    }
+  }
+
+  // The axis labels and the panel's title.
+  void draw_labels(std::size_t i) {
+    const PanelGeometry& g = out_.panels[i];
+    const PanelText& t = text_[i];
+    const Rect& pr = g.plot;
+    const Color fg = fig_.foreground;
+    if (t.x_label) {
+      const double top = pr.y1 + tick_len_ + gap_ + (g.x_labels ? t.x_tick_height + gap_ : 0);
+      add_text(d(), *t.x_label, (pr.x0 + pr.x1) / 2 - t.x_label->advance / 2, top + t.x_label->ascent, fg);
+    }
+    if (t.y_label) {
+      // Rotated: the text's top (ascent side) faces left, at the left edge of the margin.
+      const double right = pr.x0 - tick_len_ - gap_ - (g.y_labels ? t.y_tick_max_width + gap_ : 0);
+      const double lx = right - t.y_label->ascent - t.y_label->descent;
+      add_text(d(), *t.y_label, lx + t.y_label->ascent, (pr.y0 + pr.y1) / 2 + t.y_label->advance / 2, fg, true);
+    }
+    if (t.title) add_text(d(), *t.title, (pr.x0 + pr.x1) / 2 - t.title->advance / 2, pr.y0 - gap_ - t.title->descent, fg);
+  }
+
+  // Where a w x h box goes in a corner of panel i's plot area.
+  std::pair<double, double> boxed_corner(std::size_t i, double w, double h, Corner corner) const {
+    const Rect& pr = out_.panels[i].plot;
+    const double inset = 4 * s_;
+    const double bx = (corner == Corner::upper_left || corner == Corner::lower_left) ? pr.x0 + inset : pr.x1 - inset - w;
+    const double by = (corner == Corner::upper_left || corner == Corner::upper_right) ? pr.y0 + inset : pr.y1 - inset - h;
+    return {bx, by};
+  }
+
+  // The corner label on a translucent box so it reads over dense points.
+  void draw_corner_label(std::size_t i) {
+    const Panel& p = fig_.panels[i];
+    if (p.corner_label.empty()) return;
+    TextLayout l = fonts_.layout(p.corner_label, fig_.font, label_px_);
+    const double padx = 2 * s_, pady = 1 * s_;
+    const double w = l.advance + 2 * padx, h = l.ascent + l.descent + 2 * pady;
+    const auto [bx, by] = boxed_corner(i, w, h, p.corner);
+    Color bg = fig_.background;
+    bg.a = 0.8f;
+    d().commands.emplace_back(FillCmd{{static_cast<float>(bx), static_cast<float>(by), static_cast<float>(bx + w),
+                                       static_cast<float>(by + h)},
+                                      bg});
+    const double baseline = by + pady + l.ascent;
+    add_text(d(), std::move(l), bx + padx, baseline, fig_.foreground);
+  }
+
+  // The legend: a line or a dot per named series, then its name; in the corner that covers the
+  // fewest data points when automatic.
+  void draw_legend(std::size_t i) {
+    const Panel& p = fig_.panels[i];
+    const PanelGeometry& g = out_.panels[i];
+    std::vector<std::pair<std::size_t, TextLayout>> entries;
+    for (std::size_t k = 0; k < p.series.size(); ++k)
+      if (!p.series[k].name.empty()) entries.emplace_back(k, fonts_.layout(p.series[k].name, fig_.font, label_px_));
+    if (!p.legend.show || entries.empty()) return;
+    const double sample = 16 * s_, pad = 3 * s_;
+    double row_h = 0, text_w = 0;
+    for (auto& [k, l] : entries) {
+      row_h = std::max(row_h, l.ascent + l.descent);
+      text_w = std::max(text_w, l.advance);
+    }
+    const double w = pad + sample + pad + text_w + pad, h = pad + row_h * entries.size() + pad;
+    Corner corner = p.legend.corner;
+    if (p.legend.automatic) {
+      // The corner whose box covers the fewest data points (first in order on ties).
+      std::size_t best = SIZE_MAX;
+      for (Corner c : {Corner::upper_right, Corner::upper_left, Corner::lower_right, Corner::lower_left}) {
+        if (!p.corner_label.empty() && c == p.corner) continue;
+        const auto [cx, cy] = boxed_corner(i, w, h, c);
+        std::size_t covered = 0;
+        for (const Series& se : p.series)
+          for (std::size_t k = 0; k < se.x.size(); ++k) {
+            const double x = g.px(se.x[k]), y = g.py(se.y[k]);
+            covered += x >= cx && x <= cx + w && y >= cy && y <= cy + h;
+          }
+        if (covered < best) {
+          best = covered;
+          corner = c;
+        }
+      }
+    }
+    const auto [bx, by] = boxed_corner(i, w, h, corner);
+    Color bg = fig_.background;
+    bg.a = 0.85f;
+    const Rect box{static_cast<float>(bx), static_cast<float>(by), static_cast<float>(bx + w), static_cast<float>(by + h)};
+    d().commands.emplace_back(FillCmd{box, bg});
+    StrokeCmd bf;
+    bf.xy = {box.x0, box.y0, box.x1, box.y0, box.x1, box.y1, box.x0, box.y1, box.x0, box.y0};
+    bf.width = std::max(1.0f, static_cast<float>(0.5 * s_));
+    bf.color = {0.6f, 0.6f, 0.6f, 1};
+    d().commands.emplace_back(std::move(bf));
+    std::size_t auto_count = 0;
+    std::vector<Color> colors;
+    for (const Series& se : p.series) colors.push_back(se.auto_color ? cycle_color(auto_count++) : se.color);
+    double yrow = by + pad;
+    for (auto& [k, l] : entries) {
+      const Series& se = p.series[k];
+      const double cy = yrow + row_h / 2;
+      if (se.kind == SeriesKind::line) {
+        StrokeCmd sc;
+        sc.xy = {static_cast<float>(bx + pad), static_cast<float>(cy), static_cast<float>(bx + pad + sample),
+                 static_cast<float>(cy)};
+        sc.width = static_cast<float>(std::max(0.25, se.width * s_));
+        sc.color = colors[k];
+        for (double dl : se.dash) sc.dash.push_back(static_cast<float>(dl * s_));
+        d().commands.emplace_back(std::move(sc));
+      } else {
+        MarkersCmd mc;
+        mc.xy = {static_cast<float>(bx + pad + sample / 2), static_cast<float>(cy)};
+        mc.diameter = static_cast<float>(std::max(3.0, se.point_size * s_ * 2));
+        mc.color = colors[k];
+        d().commands.emplace_back(std::move(mc));
+      }
+      add_text(d(), l, bx + pad + sample + pad, yrow + l.ascent, fig_.foreground);
+      yrow += row_h;
+    }
+  }
+
+  const Figure& fig_;
+  FontCache& fonts_;
+  const std::size_t n_;
+  const int rows_, cols_;
+  const double s_;   // px per pt
+  FigureLayout out_;
+  int tick_px_ = 0, label_px_ = 0, title_px_ = 0, ftitle_px_ = 0;
+  double tick_len_ = 0, gap_ = 0, margin_ = 0, digit_h_ = 0;
+  float frame_w_ = 1;
+  std::vector<Limits> xs_, ys_;
+  std::vector<PanelText> text_;
+  std::optional<TextLayout> ftitle_;
+  double ftitle_h_ = 0;
+  std::vector<double> left_m_, right_m_, top_m_, bottom_m_;
+  double between_ = 0, plot_w_ = 0, plot_h_ = 0, origin_x_ = 0, origin_y_ = 0;
+};
+
+}  // namespace
+
+FigureLayout layout_figure(const Figure& fig, FontCache& fonts) { return Layouter(fig, fonts).run(); }
 
 }  // namespace cardan::plot

@@ -90,7 +90,6 @@ void animation(Lines& L, const std::string& k, const AnimationSpec& a) {
   L.flag(k + ".floor", a.floor);
   L.flag(k + ".shadows", a.shadows);
   L.flag(k + ".labels", a.labels);
-  L.word(k + ".background", name_of(a.background, background_names));
   camera(L, k + ".camera", a.camera);
   for (std::size_t i = 0; i < a.overlays.size(); ++i) {
     const OverlaySpec& o = a.overlays[i];

@@ -111,7 +111,6 @@ AnimationSpec read_animation(TableReader& r, const SceneSpec& scene) {
   a.floor = r.boolean("floor", a.floor);
   a.shadows = r.boolean("shadows", a.shadows);
   a.labels = r.boolean("labels", a.labels);
-  a.background = r.choice("background", a.background, background_names);
   const double frames = std::floor((a.t_end - a.t_start) * a.fps + 1e-9) + 1;
   if (frames > 1e8) r.fail("fps", "asks for " + format_number(frames) + " frames (at most 1e8)");
   a.camera = scene.camera;

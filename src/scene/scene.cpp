@@ -35,7 +35,10 @@ toml::table parse_document(std::string_view text, const std::string& file, const
 }
 
 std::string triple(const std::array<double, 3>& v) {
-  return "(" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + ")";
+  // Appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on that chain.
+  std::string s(1, '(');
+  s.append(format_number(v[0])).append(", ").append(format_number(v[1])).append(", ").append(format_number(v[2]));
+  return s.append(")");
 }
 
 // A warning shared by several links becomes one line naming all of them, at the first one.

@@ -149,9 +149,6 @@ struct OverlaySpec {
   double font_size = 7;                         // pt
 };
 
-enum class Background { opaque, transparent };
-inline constexpr std::array<std::string_view, 2> background_names{"opaque", "transparent"};
-
 struct AnimationSpec {
   int width = 1280, height = 720;               // px
   double fps = 30;                              // frames per second of scene time
@@ -160,7 +157,6 @@ struct AnimationSpec {
   int compression = 1;                          // PNG compression level, 0..9
   double trail = 1.5;                           // s of fading trail behind each link end
   bool triads = true, cross = true, floor = true, shadows = true, labels = true;
-  Background background = Background::opaque;   // transparent: alpha from the 3D coverage
   CameraSpec camera;                            // the output's own, else the scene's [camera]
   std::vector<OverlaySpec> overlays;
   // The number of frames: floor((t_end - t_start) fps) + 1 (t_end is the last when on the grid).

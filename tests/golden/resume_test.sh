@@ -52,4 +52,34 @@ for sig in INT KILL; do
   "$cardan" render "$root/scenes/double.toml" "${long[@]}" --out "$work/d" --threads 2 --resume 2> "$work/d.log"
   diff -r "$work/c" "$work/d" > /dev/null || fail "after SIG$sig and --resume the frames differ"
 done
+# Every frame is opaque: RGB, what the renderer showed (no alpha left by GL blending).
+/usr/bin/python3 - "$work/c/double/swing" <<'PY' || fail "a frame is not opaque"
+import os, sys
+from PIL import Image
+d = sys.argv[1]
+for f in sorted(os.listdir(d)):
+    im = Image.open(os.path.join(d, f))
+    assert im.mode == "RGB", f"{f}: mode {im.mode}"
+print(f"resume_test: {len(os.listdir(d))} frames, all RGB")
+PY
+
+# Resume after a changed scene (another stiffness): refused, naming the key, nothing touched;
+# --force renders every frame again, the same bytes as a fresh render of the new scene.
+rm "$work"/b/double/swing/frame_00001[0-5].png
+before=$(cat "$work"/b/double/swing/frame_*.png | sha256sum)
+if "$cardan" render "$root/scenes/double.toml" "${small[@]}" --set 'model.link[*].stiffness=36' --out "$work/b" \
+     --threads 2 --resume 2> "$work/changed.log"; then fail "resume accepted frames of another scene"; fi
+grep -q "model.link\[0\].stiffness = 35.005 -> 36" "$work/changed.log" || fail "which key differs is not said: $(cat "$work/changed.log")"
+grep -q -- "--force" "$work/changed.log" || fail "no hint at --force: $(cat "$work/changed.log")"
+[ "$(cat "$work"/b/double/swing/frame_*.png | sha256sum)" = "$before" ] || fail "a refused resume changed frames"
+"$cardan" render "$root/scenes/double.toml" "${small[@]}" --set 'model.link[*].stiffness=36' --out "$work/b" \
+  --threads 2 --resume --force --quiet
+"$cardan" render "$root/scenes/double.toml" "${small[@]}" --set 'model.link[*].stiffness=36' --out "$work/k36" \
+  --threads 2 --quiet
+diff -r "$work/k36/double" "$work/b/double" > /dev/null || fail "--resume --force did not render the new scene"
+# Frames of another cardan build are not kept either.
+if CARDAN_TEST_FAKE_VERSION=0.0.1+other "$cardan" render "$root/scenes/double.toml" "${small[@]}" \
+     --set 'model.link[*].stiffness=36' --out "$work/b" --threads 2 --resume 2> "$work/build.log"; then
+  fail "resume accepted frames of another build"; fi
+grep -q "cardan: .* -> 0.0.1+other" "$work/build.log" || fail "the build difference is not said: $(cat "$work/build.log")"
 echo "resume_test: ok"

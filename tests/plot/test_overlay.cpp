@@ -158,3 +158,14 @@ TEST_CASE("the Poincare overlay gathers the strobe points up to the frame's time
   o->draw(80, late);
   CHECK(dark(late) > dark(early) + 6);   // three more points of at least 2.5 px
 }
+
+TEST_CASE("a Poincare overlay with a negative drive speed takes the period from |omega|", "[overlay]") {
+  // Before the one drive_period, the overlay used the sign of omega, and its strobe loop never ended.
+  const std::string overlay = "[[output.overlay]]\nkind = \"poincare\"\n";
+  const SceneSpec ahead = parse_scene(scene_text + overlay, "inline.toml");
+  const SceneSpec back = parse_scene(scene_text + overlay, "inline.toml", {"model.omega=-0.5"});
+  const auto a = AnimationOverlay::grids(ahead, ahead.outputs[0]), b = AnimationOverlay::grids(back, back.outputs[0]);
+  REQUIRE(b.size() == 2);
+  CHECK(b[1] == a[1]);   // the strobe times: n 4 pi <= 40 s, n = 0 .. 3
+  CHECK(b[1].size() == 4);
+}

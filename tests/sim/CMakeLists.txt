@@ -12,3 +12,9 @@ catch_discover_tests(cardan_tests_sim)
 
 add_test(NAME cardan_sweep_merge_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_merge_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
+
+# Nothing lost, nothing mixed: merge refuses parts that do not belong, interrupted runs leave no
+# temporary, read-only outputs are kept, usage errors exit 2 with a did-you-mean.
+add_test(NAME cardan_integrity_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integrity_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cardan_integrity_cli PROPERTIES TIMEOUT 300)

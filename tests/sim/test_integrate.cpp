@@ -8,6 +8,7 @@
 
 #include "helpers.hpp"
 #include "integrate/integrate.hpp"
+#include "integrate/methods.hpp"
 #include "integrate/time_grid.hpp"
 #include "model/dynamics.hpp"
 #include "model/energy.hpp"
@@ -242,4 +243,11 @@ TEST_CASE("a non-finite state stops the run instead of being integrated", "[inte
   const Model model = Model::compile(paper_links(1));
   std::vector<double> x0{0.2, std::nan(""), 0, 0};
   CHECK_THROWS_AS(run(model, tight(), x0, 1.0, 0.1), NumericalError);
+}
+
+TEST_CASE("the method table has one row per name, in the enum's order", "[integrate]") {
+  for (std::size_t m = 0; m < cardan::method_names.size(); ++m)
+    CHECK(static_cast<std::size_t>(cardan::method_table[m].method) == m);
+  CHECK((cardan::method_info(cardan::Method::rk4).kind == cardan::MethodKind::fixed_step));
+  CHECK((cardan::method_info(cardan::Method::dopri5).kind == cardan::MethodKind::dense_output));
 }
