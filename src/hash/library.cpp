@@ -19,6 +19,9 @@
 #include "hash/imagehash.hpp"
 
 namespace cardan::hash {
+
+Library read_library(const TomlDocument& doc);
+
 namespace {
 
 bool is_hex(std::string_view s, std::size_t n) {
@@ -112,7 +115,14 @@ const LibraryEntry* Library::find(std::string_view file) const {
 }
 
 Library load_library(const std::filesystem::path& path) {
-  const TomlDocument doc = TomlDocument::parse_file(path);
+  return read_library(TomlDocument::parse_file(path));
+}
+
+Library parse_library(std::string_view text, const std::string& name) {
+  return read_library(TomlDocument::parse_text(text, name));
+}
+
+Library read_library(const TomlDocument& doc) {
   TableReader root = doc.root();
   Library lib;
   if (auto t = root.table("provenance")) {

@@ -70,6 +70,8 @@ struct Library {
 
 // Reads a library; throws std::runtime_error naming the file, line and key on bad content.
 Library load_library(const std::filesystem::path& path);
+// The same for a library's text; `name` names it in errors.
+Library parse_library(std::string_view text, const std::string& name);
 
 // The library as TOML text (entries sorted by file, fixed formatting: same library, same bytes).
 std::string library_text(const Library& library);

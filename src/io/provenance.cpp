@@ -1,6 +1,7 @@
 #include "io/provenance.hpp"
 
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 
@@ -132,6 +133,10 @@ Provenance from_json(const Json& j) {
 std::optional<Provenance> read_csv_provenance(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
+  return read_csv_provenance(in);
+}
+
+std::optional<Provenance> read_csv_provenance(std::istream& in) {
   Provenance p;
   bool any = false;
   std::string line;
@@ -147,17 +152,23 @@ std::optional<Provenance> read_csv_provenance(const std::filesystem::path& path)
 std::optional<Provenance> read_json_provenance(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return json_text_provenance(text, path.string());
+}
+
+std::optional<Provenance> json_text_provenance(std::string_view text, const std::string& name) {
+  const std::string path = name;
   Json doc;
   try {
-    doc = Json::parse(in);
+    doc = Json::parse(text);
   } catch (const Json::parse_error& e) {
-    throw std::runtime_error(path.string() + ": not JSON: " + e.what());
+    throw std::runtime_error(path + ": not JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("provenance")) return std::nullopt;
   try {
     return from_json(doc["provenance"]);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
+    throw std::runtime_error(path + ": " + e.what());
   }
 }
 

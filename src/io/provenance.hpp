@@ -20,6 +20,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -61,9 +62,12 @@ Provenance from_json(const Json& j);
 // Reads the comment lines of a CSV file (up to the first data row); nullopt when it has none.
 // Throws std::runtime_error naming the file when it cannot be read.
 std::optional<Provenance> read_csv_provenance(const std::filesystem::path& path);
+std::optional<Provenance> read_csv_provenance(std::istream& in);
 
 // The "provenance" object of a JSON file, or nullopt; throws naming the file on bad JSON.
 std::optional<Provenance> read_json_provenance(const std::filesystem::path& path);
+// The same for JSON text; `name` names it in errors.
+std::optional<Provenance> json_text_provenance(std::string_view text, const std::string& name);
 
 // The lines where two records differ ("key: a -> b", resolved lines by their key), for messages.
 std::vector<std::string> differences(const Provenance& a, const Provenance& b);

@@ -50,7 +50,9 @@ bool is_number(std::string_view field) {
   return ec == std::errc() && p == field.data() + field.size();
 }
 
-struct Part {
+}  // namespace
+
+struct SweepPart {
   std::filesystem::path path;
   std::string header;
   io::Provenance provenance;
@@ -64,11 +66,13 @@ struct Part {
   throw std::runtime_error("merge: " + f.string() + (line ? ":" + std::to_string(line) : "") + ": " + why);
 }
 
-Part read_part(const std::filesystem::path& path) {
+namespace {
+using Part = SweepPart;
+}  // namespace
+
+SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& path) {
   Part part;
   part.path = path;
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot read it");
   std::string line;
   if (!std::getline(in, line) || line.rfind("index,value,n,t", 0) != 0)
     fail(path, 1, "not a sweep file of cardan (its first line is not the header index,value,n,t,...)");
@@ -122,6 +126,14 @@ Part read_part(const std::filesystem::path& path) {
   }
   if (in_comments) fail(path, lineno, "no rows and no shard lines after the header (an empty or cut file)");
   return part;
+}
+
+namespace {
+
+Part read_part(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, 0, "cannot read it");
+  return read_sweep_part(in, path);
 }
 
 }  // namespace

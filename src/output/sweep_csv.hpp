@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <istream>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ io::Provenance sweep_provenance(const SceneSpec& scene, const runs::Shard& shard
 // Writes the header, the provenance and the rows of `records` (in their order).
 void write_sweep_csv(std::ostream& out, const SceneSpec& scene, const io::Provenance& provenance,
                      const std::vector<runs::Record>& records);
+
+// One part as merge reads it (rows checked, values and shard lines parsed); throws
+// std::runtime_error "merge: NAME:LINE: reason". The fuzz target reads parts from memory with it.
+struct SweepPart;
+SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& name);
 
 // Checks the parts and writes their merge to `out` (through a temporary name); throws
 // std::runtime_error "FILE:LINE: reason" on the first problem, writing nothing.

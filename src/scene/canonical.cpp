@@ -160,6 +160,7 @@ std::vector<std::string> canonical_lines(const SceneSpec& s) {
     L.num(k + ".com", l.com);
     L.nums(k + ".inertia", l.inertia);
     L.flag(k + ".inertia_from_cylinder", l.inertia_from_cylinder);
+    L.flag(k + ".point_mass", l.point_mass);
     L.num(k + ".stiffness", l.stiffness);
     L.num(k + ".damping", l.damping);
     L.num(k + ".radius", l.radius);
@@ -191,6 +192,16 @@ std::vector<std::string> canonical_lines(const SceneSpec& s) {
   if (const auto& w = s.sweep) {
     L.str("sweep.key", w->key);
     L.nums("sweep.values", w->values);
+  }
+  if (const auto& c = s.scan) {
+    L.word("scan.indicator", name_of(c->indicator, indicator_names));
+    L.integer("scan.periods", c->periods);
+    L.integer("scan.transient", c->transient);
+    if (c->threshold) L.num("scan.threshold", *c->threshold);
+    L.str("scan.x.key", c->x.key);
+    L.nums("scan.x.values", c->x.values);
+    L.str("scan.y.key", c->y.key);
+    L.nums("scan.y.values", c->y.values);
   }
   camera(L, "camera", s.camera);
   for (std::size_t i = 0; i < s.outputs.size(); ++i) {

@@ -76,7 +76,14 @@ LinkSpec read_link(TableReader& r, LinkWarnings& warnings) {
   l.stiffness = r.number("stiffness", 0.0, Range::non_negative());
   l.damping = r.number("damping", 0.0, Range::non_negative());
 
-  switch (r.type("inertia")) {
+  l.point_mass = r.boolean("point_mass", false);
+  if (l.point_mass && r.has("inertia"))
+    r.fail("inertia", "point_mass = true drops the link's rotational kinetic energy: give no inertia");
+  switch (l.point_mass ? ValueType::other : r.type("inertia")) {
+    case ValueType::other:
+      if (!l.point_mass) r.fail("inertia", "expected [I1, I2, I3] or \"cylinder\", got " + r.describe("inertia"));
+      l.inertia = {0, 0, 0};
+      break;
     case ValueType::none:
       r.fail("inertia", "missing: give [I1, I2, I3] (kg m^2, about the centre of mass, axis 3 along the link) "
                         "or \"cylinder\"");
@@ -97,6 +104,12 @@ LinkSpec read_link(TableReader& r, LinkWarnings& warnings) {
     default:
       r.fail("inertia", "expected [I1, I2, I3] or \"cylinder\", got " + r.describe("inertia"));
   }
+  const std::string zero_inertia =
+      l.point_mass ? "point_mass = true: the link has no rotational kinetic energy (the paper's simplification of "
+                     "link 2); the mass matrix becomes singular where theta no longer moves the link (phi = +-90 "
+                     "degrees), and a run that gets there stops"
+                   : "zero inertia: a point mass; the mass matrix can become singular (at phi = +-90 degrees theta no "
+                     "longer moves the link), and a run that gets there stops";
 
   const auto& I = l.inertia;
   static constexpr const char* names[3] = {"I1", "I2", "I3"};
@@ -114,8 +127,7 @@ LinkSpec read_link(TableReader& r, LinkWarnings& warnings) {
     }
   }
   if (I[0] == 0 && I[1] == 0 && I[2] == 0) {
-    warnings.add(r, "inertia", "zero inertia: a point mass; the mass matrix can become singular (at phi = +-90 "
-                               "degrees theta no longer moves the link), and a run that gets there stops");
+    warnings.add(r, l.point_mass ? "point_mass" : "inertia", zero_inertia);
   } else if (I[0] == 0 || I[1] == 0 || I[2] == 0) {
     std::string zeros;
     for (int c = 0; c < 3; ++c)
@@ -254,27 +266,57 @@ std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& mo
   return p;
 }
 
+// The values of a sweep or a scan axis: values = [...], or from/to/count (both ends included).
+std::vector<double> read_values(TableReader& r) {
+  const bool has_list = r.has("values");
+  const bool has_range = r.has("from") || r.has("to") || r.has("count");
+  if (has_list && has_range) r.fail("values", "give either values = [...] or from/to/count, not both");
+  if (has_list) {
+    auto v = *r.optional_numbers("values");
+    if (v.empty()) r.fail("values", "must not be empty");
+    return v;
+  }
+  if (!has_range) r.fail("values", "missing: values = [...] or from/to/count");
+  const double from = r.required_number("from");
+  const double to = r.required_number("to");
+  const auto count_value = r.optional_integer("count", Range::closed(2, 1e7));
+  if (!count_value) r.fail("count", "missing: the number of values, >= 2 (from and to are both included)");
+  return linear_values(from, to, static_cast<std::size_t>(*count_value));
+}
+
 // [sweep]: the key and its values (each value is checked by reading the scene with it, below).
 std::optional<SweepSpec> read_sweep(TableReader& root) {
   auto r = root.table("sweep");
   if (!r) return std::nullopt;
   SweepSpec s;
   s.key = r->required_string("key");
-  const bool has_list = r->has("values");
-  const bool has_range = r->has("from") || r->has("to") || r->has("count");
-  if (has_list && has_range) r->fail("values", "give either values = [...] or from/to/count, not both");
-  if (has_list) {
-    s.values = *r->optional_numbers("values");
-    if (s.values.empty()) r->fail("values", "must not be empty");
-  } else if (has_range) {
-    const double from = r->required_number("from");
-    const double to = r->required_number("to");
-    const auto count_value = r->optional_integer("count", Range::closed(2, 1e7));
-    if (!count_value) r->fail("count", "missing: the number of values, >= 2 (from and to are both included)");
-    s.values = linear_values(from, to, static_cast<std::size_t>(*count_value));
-  } else {
-    r->fail("values", "missing: values = [...] or from/to/count");
+  s.values = read_values(*r);
+  r->finish();
+  return s;
+}
+
+// [scan]: two axes, each a key and its values, and the indicator over their plane.
+std::optional<ScanSpec> read_scan(TableReader& root, const ModelSpec& model) {
+  auto r = root.table("scan");
+  if (!r) return std::nullopt;
+  ScanSpec s;
+  s.indicator = r->choice("indicator", s.indicator, indicator_names);
+  s.periods = r->integer("periods", s.periods, Range::closed(1, 1e9));
+  s.transient = r->integer("transient", s.transient, Range::non_negative());
+  if (s.transient >= s.periods)
+    r->fail("transient", "must be < scan.periods (" + std::to_string(s.transient) + " >= " + std::to_string(s.periods) + ")");
+  if (auto t = r->optional_number("threshold", Range::positive())) s.threshold = *t;
+  for (const char* name : {"x", "y"}) {
+    auto a = r->table(name);
+    if (!a) r->fail(name, std::string("missing: the ") + name + " axis, e.g. " + name +
+                              " = {key = \"model.link[*].stiffness\", from = 33, to = 37.5, count = 64}");
+    ScanAxis& axis = std::string(name) == "x" ? s.x : s.y;
+    axis.key = a->required_string("key");
+    axis.values = read_values(*a);
+    a->finish();
   }
+  if (s.cells() > 100'000'000) r->fail("scan: more than 1e8 cells");
+  if (model.omega == 0) r->fail("a scan counts drive periods, and model.omega is 0");
   r->finish();
   return s;
 }
@@ -335,6 +377,7 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
                       "the map of " + std::to_string(spec.poincare->periods) + " drive periods");
   }
   spec.sweep = read_sweep(root);
+  spec.scan = read_scan(root, spec.model);
   if (auto c = root.table("camera")) spec.camera = read_camera(*c);
   spec.outputs = read_outputs(root, spec);
   root.allow({"figure"});  // read by read_outputs as the figures' defaults
@@ -347,29 +390,36 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
   const std::string file_name = file.string();
   const toml::table doc = parse_document(text, file_name, overrides);
   SceneSpec spec = read_document(doc, file, overrides);
-  if (spec.sweep) {
-    const toml::table& sweep_table = *doc.get_as<toml::table>("sweep");
-    const toml::node* key_node = sweep_table.get("key");
+  // Each value of a sweep or scan axis is checked by reading the scene with it, so its errors
+  // name the value's position.
+  auto check_values = [&](const toml::table& table, const std::string& prefix, const std::string& key,
+                          const std::vector<double>& values) {
+    const toml::node* key_node = table.get("key");
     try {
-      check_parameter_key(spec, spec.sweep->key);
+      check_parameter_key(spec, key);
     } catch (const std::invalid_argument& e) {
       const SourceLocation at = locate(key_node->source(), file_name);
-      throw SceneError(at.file, at.line, at.column, "sweep.key", e.what());
+      throw SceneError(at.file, at.line, at.column, prefix + ".key", e.what());
     }
-    for (std::size_t i = 0; i < spec.sweep->values.size(); ++i) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
       try {
         toml::table point = doc;
-        apply_override(point, override_text(spec.sweep->key, spec.sweep->values[i]));
+        apply_override(point, override_text(key, values[i]));
         read_document(point, file, overrides);
       } catch (const SceneError& e) {
-        const toml::node* values = sweep_table.get("values");
-        const toml::node* at_node = values ? values->as_array()->get(i) : sweep_table.get("count");
+        const toml::node* list = table.get("values");
+        const toml::node* at_node = list ? list->as_array()->get(i) : table.get("count");
         const SourceLocation at = locate(at_node->source(), file_name);
-        throw SceneError(at.file, at.line, at.column, values ? "sweep.values[" + std::to_string(i) + "]" : "sweep",
-                         "with " + override_text(spec.sweep->key, spec.sweep->values[i]) + ": " +
-                             (e.key.empty() ? e.message : e.key + ": " + e.message));
+        throw SceneError(at.file, at.line, at.column, list ? prefix + ".values[" + std::to_string(i) + "]" : prefix,
+                         "with " + override_text(key, values[i]) + ": " + (e.key.empty() ? e.message : e.key + ": " + e.message));
       }
     }
+  };
+  if (spec.sweep) check_values(*doc.get_as<toml::table>("sweep"), "sweep", spec.sweep->key, spec.sweep->values);
+  if (spec.scan) {
+    const toml::table& scan = *doc.get_as<toml::table>("scan");
+    check_values(*scan.get_as<toml::table>("x"), "scan.x", spec.scan->x.key, spec.scan->x.values);
+    check_values(*scan.get_as<toml::table>("y"), "scan.y", spec.scan->y.key, spec.scan->y.values);
   }
   return spec;
 }

@@ -48,6 +48,8 @@ struct LinkSpec {
   std::array<double, 3> inertia{0.0, 0.0, 0.0}; // I1, I2, I3 about the centre of mass, link frame
                                                 // (axis 3 along the link), kg m^2
   bool inertia_from_cylinder = false;           // inertia = "cylinder": from mass, radius, length
+  bool point_mass = false;                      // no rotational kinetic energy: inertia 0 (the paper's
+                                                // double-link simplification of link 2)
   double stiffness = 0.0;                       // k of the joint above this link, N m/rad
   double damping = 0.0;                         // c of the joint above this link, N m s/rad
   double radius = 0.05;                         // m; drawing, and inertia = "cylinder"
@@ -104,6 +106,24 @@ struct PoincareSpec {
 struct SweepSpec {
   std::string key;                              // scene key path, [*] allowed: model.link[*].stiffness
   std::vector<double> values;
+};
+
+// [scan]: a chaos indicator over a plane of two scene keys (docs/scenes.md).
+enum class Indicator { megno, lyapunov };
+inline constexpr std::array<std::string_view, 2> indicator_names{"megno", "lyapunov"};
+
+struct ScanAxis {
+  std::string key;                              // a key sweeps can set (scene/parameters.hpp)
+  std::vector<double> values;
+};
+
+struct ScanSpec {
+  Indicator indicator = Indicator::megno;
+  std::int64_t periods = 200;                   // drive periods per cell
+  std::int64_t transient = 0;                   // periods before the indicator starts counting
+  ScanAxis x, y;                                // cell (ix, iy) sets x.values[ix] and y.values[iy]
+  std::optional<double> threshold;              // the verdict's: <Y> (megno) or 1/s (lyapunov); default per indicator
+  std::size_t cells() const { return x.values.size() * y.values.size(); }
 };
 
 // ---- outputs ------------------------------------------------------------------------------
@@ -242,6 +262,7 @@ struct SceneSpec {
   SimulationSpec simulation;
   std::optional<PoincareSpec> poincare;
   std::optional<SweepSpec> sweep;
+  std::optional<ScanSpec> scan;
   CameraSpec camera;                            // [camera]
   std::vector<OutputSpec> outputs;
   std::vector<std::string> warnings;            // non-fatal findings, one line each
