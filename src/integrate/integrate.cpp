@@ -76,11 +76,12 @@ class Loop {
        const Observer& observe)
       : model_(model), spec_(spec), dyn_(model), count_(count), time_(time), observe_(observe) {
     // A link with no inertia about its own axis (I3 = 0) makes M singular where the joint's
-    // other angle turns it about that axis: phi = +-90 deg (gimbal) or theta = +-90 deg (hooke).
-    // Steps may jump over the exact point, so watch cos of that angle change sign.
+    // other angle turns it about that axis: the kinematics' locking angle at +-90 deg (phi for
+    // gimbal, theta for hooke). Steps may jump over the exact point, so watch cos of that angle
+    // change sign.
     for (int i = 0; i < model.links(); ++i) {
       if (model.link[i].inertia.z() == 0.0 && model.link[i].com > 0.0) {
-        watch_.push_back(model.kinematics == Kinematics::gimbal ? 2 * i : 2 * i + 1);
+        watch_.push_back(dof_of(model.joint->locking, i));
       }
     }
     watch_cos_.assign(watch_.size(), 0.0);

@@ -1,7 +1,8 @@
 // The chain's kinematics at (q, q', t), shared by the dynamics, the energies and the poses.
 // Internal to src/model.
 //
-// Each universal joint is a stack of revolute axes meeting at the joint point P_i:
+// Each universal joint is a stack of revolute axes meeting at the joint point P_i, given per
+// kinematics by the registry of joint_kinematics.hpp:
 //   gimbal: R_i = R_{i-1} Ry(theta_i) Rx(phi_i) [Rz(psi_1) for i = 1]
 //   hooke:  R_i = R_{i-1} [Rz(psi_1) for i = 1] Rx(phi_i) Ry(theta_i)
 // Walking down the stack, an axis a (world frame) is fixed in the frame turned so far, whose

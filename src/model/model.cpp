@@ -28,6 +28,7 @@ Model Model::compile(const ModelSpec& spec) {
   if (!std::isfinite(spec.psi0)) throw std::invalid_argument("model.psi0: must be finite");
   Model m;
   m.kinematics = spec.kinematics;
+  m.joint = &joint_kinematics(spec.kinematics);
   m.gravity = spec.gravity;
   m.omega = spec.omega;
   m.psi0 = spec.psi0;
@@ -67,10 +68,10 @@ Model Model::compile(const ModelSpec& spec) {
 }
 
 bool Model::autonomous() const {
-  // Gimbal: psi_1 is the spin about link 1's own axis, last in Y-X-Z, so L depends on it
-  // unless a single link is axisymmetric. Hooke: psi_1 turns about the fixed vertical, a symmetry.
-  if (kinematics == Kinematics::hooke || omega == 0.0) return true;
-  return links() == 1 && link[0].inertia.x() == link[0].inertia.y();
+  // L depends on t only through psi. A drive about the fixed vertical (hooke) is a symmetry; a
+  // drive that spins link 1 about its own axis (gimbal) is one only for a single axisymmetric link.
+  if (joint->drive_is_symmetry || omega == 0.0) return true;
+  return joint->drive_spins_link() && links() == 1 && link[0].inertia.x() == link[0].inertia.y();
 }
 
 std::vector<std::string> Model::state_names() const {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "model/joint_kinematics.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan {
@@ -42,6 +43,7 @@ class Model {
   std::vector<std::string> state_names() const;
 
   Kinematics kinematics = Kinematics::gimbal;
+  const JointKinematics* joint = &joint_kinematics(Kinematics::gimbal);  // the registry entry of `kinematics`
   double gravity = 9.81;
   double omega = 0.0;
   double psi0 = 0.0;

@@ -209,3 +209,51 @@ TEST_CASE("joint-angle sin and cos are within 1 ulp of the exact values, and lib
   CHECK(std::isnan(s));
   CHECK(std::isnan(c));
 }
+
+TEST_CASE("Model::autonomous() holds exactly when the Lagrangian's dL/dt vanishes", "[dynamics][kinematics]") {
+  std::mt19937_64 rng(12);
+  for (int n = 1; n <= 3; ++n) {
+    for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
+      for (const bool axisymmetric : {false, true}) {
+        const Model model = random_model(rng, n, kin, axisymmetric);
+        double largest = 0;
+        for (int trial = 0; trial < 5; ++trial) {
+          const auto x = random_state(rng, model);
+          largest = std::max(largest, std::abs(lagrange(model, x.data(), x.data() + model.dofs(), 0.3 * trial).dLdt));
+        }
+        INFO("links " << n << (kin == Kinematics::gimbal ? " gimbal" : " hooke") << (axisymmetric ? " I1 = I2" : ""));
+        CHECK(model.autonomous() == (largest < 1e-12));
+        if (!model.autonomous()) CHECK(largest > 1e-6);
+      }
+    }
+  }
+}
+
+TEST_CASE("the yoke's cross arm is the joint's first axis, the inner arm its second", "[kinematics]") {
+  // Independent of the registry: the first axis of a joint is a column of the parent's frame
+  // (for link 1 the fixed frame under gimbal; under hooke the drive-turned shaft, so no column),
+  // the second is perpendicular to it and a column of the link's frame (for link 1 under gimbal
+  // it is fixed before the spin psi about the link's axis, so only across that axis).
+  std::mt19937_64 rng(13);
+  for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
+    const Model model = random_model(rng, 3, kin, false);
+    const auto x = random_state(rng, model);
+    std::vector<LinkPose> poses;
+    link_poses(model, std::span(x).subspan(0, model.dofs()), 0.4, poses);
+    for (int i = 0; i < 3; ++i) {
+      const LinkPose& p = poses[i];
+      const Eigen::Vector3d outer_local = p.world_R_parent.transpose() * p.cross_axis_outer;
+      const Eigen::Vector3d inner_local = p.world_R_link.transpose() * p.cross_axis_inner;
+      INFO((kin == Kinematics::gimbal ? "gimbal" : "hooke") << " link " << i + 1);
+      CHECK(std::abs(p.cross_axis_outer.dot(p.cross_axis_inner)) < 1e-14);
+      if (i > 0 || kin == Kinematics::gimbal) {
+        CHECK(outer_local.cwiseAbs().maxCoeff() == Approx(1.0).epsilon(1e-14));  // a column of the parent
+      }
+      if (i > 0 || kin == Kinematics::hooke) {
+        CHECK(inner_local.cwiseAbs().maxCoeff() == Approx(1.0).epsilon(1e-14));  // a column of the link
+      } else {
+        CHECK(std::abs(inner_local.z()) < 1e-14);  // in the shaft, across the spin psi about the link axis
+      }
+    }
+  }
+}
