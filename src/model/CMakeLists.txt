@@ -2,6 +2,7 @@ add_library(cardan_model
   model.cpp
   kinematics.cpp
   dynamics.cpp
+  tangent.cpp
   closed_form.cpp
   energy.cpp
 )

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -22,11 +23,30 @@
 
 namespace cardan::detail {
 
-// A symmetric 3x3 matrix (inertia tensors) by its six entries.
-struct Sym3 {
-  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+// The scalar S is double, or a dual number (dual.hpp) to carry derivatives through the same code.
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
 
-  Eigen::Vector3d operator*(const Eigen::Vector3d& v) const {
+// a . b. For double, Eigen's dot, whose association follows its SIMD packets (for SSE2,
+// (a0 b0 + a1 b1) + a2 b2); for duals, the value is that same double dot of the values, so the
+// value parts stay bit for bit those of the double code.
+inline double dot(const Vec3<double>& a, const Vec3<double>& b) { return a.dot(b); }
+template <class S>
+S dot(const Vec3<S>& a, const Vec3<S>& b) {
+  S r = a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
+  r.set_value(dot(Vec3<double>(a.x().value(), a.y().value(), a.z().value()),
+                  Vec3<double>(b.x().value(), b.y().value(), b.z().value())));
+  return r;
+}
+
+// A symmetric 3x3 matrix (inertia tensors) by its six entries.
+template <class S>
+struct Sym3 {
+  S xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+
+  Vec3<S> operator*(const Vec3<S>& v) const {
     return {xx * v.x() + xy * v.y() + xz * v.z(), xy * v.x() + yy * v.y() + yz * v.z(),
             xz * v.x() + yz * v.y() + zz * v.z()};
   }
@@ -35,8 +55,8 @@ struct Sym3 {
     return *this;
   }
   // this += m (|d|^2 1 - d d^T): a point mass m at offset d (parallel axes).
-  void add_point(double m, const Eigen::Vector3d& d) {
-    const double mx = m * d.x(), my = m * d.y(), mz = m * d.z();
+  void add_point(double m, const Vec3<S>& d) {
+    const S mx = m * d.x(), my = m * d.y(), mz = m * d.z();
     xx += my * d.y() + mz * d.z();
     yy += mx * d.x() + mz * d.z();
     zz += mx * d.x() + my * d.y();
@@ -46,7 +66,7 @@ struct Sym3 {
   }
   // this += 2 (s.d) 1 - s d^T - d s^T: the cross terms of moving a body with first moment s
   // (about its old point) by d.
-  void add_shift(const Eigen::Vector3d& s, const Eigen::Vector3d& d) {
+  void add_shift(const Vec3<S>& s, const Vec3<S>& d) {
     xx += 2 * (s.y() * d.y() + s.z() * d.z());
     yy += 2 * (s.x() * d.x() + s.z() * d.z());
     zz += 2 * (s.x() * d.x() + s.y() * d.y());
@@ -57,57 +77,64 @@ struct Sym3 {
 };
 
 // R diag(I) R^T; for I1 = I2 it is I1 1 + (I3 - I1) z z^T with z = R e3.
-inline Sym3 rotated_inertia(const Eigen::Matrix3d& R, const Eigen::Vector3d& I) {
-  Sym3 s;
+template <class S>
+inline Sym3<S> rotated_inertia(const Mat3<S>& R, const Eigen::Vector3d& I) {
+  Sym3<S> s;
   if (I.x() == I.y()) {
-    const Eigen::Vector3d z = R.col(2), dz = (I.z() - I.x()) * z;
+    const Vec3<S> z = R.col(2), dz = (I.z() - I.x()) * z;
     s.xx = I.x() + dz.x() * z.x(), s.yy = I.x() + dz.y() * z.y(), s.zz = I.x() + dz.z() * z.z();
     s.xy = dz.x() * z.y(), s.xz = dz.x() * z.z(), s.yz = dz.y() * z.z();
     return s;
   }
   for (int c = 0; c < 3; ++c) {
-    const Eigen::Vector3d v = R.col(c), Iv = I[c] * v;
+    const Vec3<S> v = R.col(c), Iv = I[c] * v;
     s.xx += Iv.x() * v.x(), s.yy += Iv.y() * v.y(), s.zz += Iv.z() * v.z();
     s.xy += Iv.x() * v.y(), s.xz += Iv.x() * v.z(), s.yz += Iv.y() * v.z();
   }
   return s;
 }
 
+template <class S>
 struct Axis {
-  Eigen::Vector3d a;       // world direction
-  Eigen::Vector3d frame_w; // drive axis only: angular velocity of the frame holding a (da/dt = frame_w x a)
+  Vec3<S> a;       // world direction
+  Vec3<S> frame_w; // drive axis only: angular velocity of the frame holding a (da/dt = frame_w x a)
 };
 
+template <class S>
 struct LinkKinematics {
-  Eigen::Vector3d p_joint, p_com, p_end;
+  Vec3<S> p_joint, p_com, p_end;
   // Poses only (Rates = false):
-  Eigen::Matrix3d world_R_link;
-  Eigen::Matrix3d world_R_parent;
+  Mat3<S> world_R_link;
+  Mat3<S> world_R_parent;
   // With rates only (Rates = true):
-  Eigen::Vector3d w, alpha_bias;      // angular velocity, bias angular acceleration
-  Eigen::Vector3d v_com, a_com_bias;  // velocity and bias acceleration of C
-  Sym3 inertia_world;                 // R diag(I) R^T about C
+  Vec3<S> w, alpha_bias;      // angular velocity, bias angular acceleration
+  Vec3<S> v_com, a_com_bias;  // velocity and bias acceleration of C
+  Sym3<S> inertia_world;      // R diag(I) R^T about C
 };
 
 inline constexpr int kMaxLinks = 8;  // Model::compile refuses more
 
+template <class S>
 struct Chain {
-  std::array<LinkKinematics, kMaxLinks> link;
-  std::array<Axis, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N), on link j / 2; the drive axis apart, on link 1
-  Axis drive;
+  std::array<LinkKinematics<S>, kMaxLinks> link;
+  std::array<Axis<S>, 2 * kMaxLinks> axis;  // axis[j] for dof j (j < 2N), on link j / 2; the drive axis apart, on link 1
+  Axis<S> drive;
 
   // Fills link[] and axes at (q, q', t). Rates = true (dynamics, energies) gives the rates and
   // inertias but not the poses' rotations (world_R_link, world_R_parent); Rates = false gives
   // poses only, with qd unused. NL > 0 fixes the number of links at compile time (so the loops
-  // unroll); NL = 0 takes it from the model.
+  // unroll); NL = 0 takes it from the model. Instantiated in kinematics.cpp for double, and for
+  // the dual widths of tangent.cpp.
   template <int NL, bool Rates>
-  void forward(const Model& model, const double* q, const double* qd, double t);
+  void forward(const Model& model, const S* q, const S* qd, double t);
 };
 
-// R <- R * Rot_axis(angle) about local axis `col` (0 = x, 1 = y, 2 = z), in place.
-inline void rotate_local(Eigen::Matrix3d& R, int col, double c, double s) {
+// R <- R * Rot_axis(angle) about local axis `col` (0 = x, 1 = y, 2 = z), in place; c, s are
+// cos and sin of the angle (double for the prescribed drive angle).
+template <class S, class T>
+inline void rotate_local(Mat3<S>& R, int col, T c, T s) {
   const int i = (col + 1) % 3, k = (col + 2) % 3;
-  const Eigen::Vector3d ci = R.col(i), ck = R.col(k);
+  const Vec3<S> ci = R.col(i), ck = R.col(k);
   R.col(i) = c * ci + s * ck;
   R.col(k) = c * ck - s * ci;
 }

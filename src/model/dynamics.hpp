@@ -25,19 +25,20 @@ class SingularMassMatrix : public std::runtime_error {
 using MatrixX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
 using VectorX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
 
-// One thread's evaluator of the dynamics of a Model (which it references, and which must
-// outlive it). Holds scratch space, so it is not shared between threads.
 namespace detail {
-// Links l..N as one body about the joint point P_l, and their bias wrenches (dynamics.cpp).
+// Links l..N as one body about the joint point P_l, and their bias wrenches (equations.hpp).
+template <class S>
 struct Composite {
-  double mass = 0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // sum m (C - P_l)
-  Sym3 inertia;                                            // about P_l
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();         // bias force sum
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();        // bias moment about P_l
+  double mass = 0;                         // a constant of the model, not of the state
+  Vec3<S> first_moment = Vec3<S>::Zero();  // sum m (C - P_l)
+  Sym3<S> inertia;                         // about P_l
+  Vec3<S> force = Vec3<S>::Zero();         // bias force sum
+  Vec3<S> moment = Vec3<S>::Zero();        // bias moment about P_l
 };
 }  // namespace detail
 
+// One thread's evaluator of the dynamics of a Model (which it references, and which must
+// outlive it). Holds scratch space, so it is not shared between threads.
 class Dynamics {
  public:
   explicit Dynamics(const Model& model);
@@ -60,21 +61,25 @@ class Dynamics {
     ++evaluations;
   }
 
+  // The tangent dynamics, exact (forward-mode derivatives through the same equations, not
+  // differences): x' = F(x, t) into dxdt (4N), bit for bit what operator() gives, and
+  // dV = J(x, t) V for the K tangent vectors that are the columns of V (4N x K, column-major:
+  // vector j at V + 4N j) into dV (same layout), J = dF/dx. K >= 0. Throws SingularMassMatrix.
+  void tangent(const double* x, double t, const double* V, int K, double* dxdt, double* dV) const;
+  // J = dF/dx at (x, t) into J (4N x 4N, column-major), and F into dxdt when it is given.
+  void jacobian(const double* x, double t, double* J, double* dxdt = nullptr) const;
+
   const Model& model() const { return *model_; }
-  const detail::Chain& chain() const { return chain_; }
+  const detail::Chain<double>& chain() const { return chain_; }
   mutable std::int64_t evaluations = 0;
 
  private:
   const Model* model_;
-  mutable detail::Chain chain_;
+  mutable detail::Chain<double> chain_;
   template <int NL>
   void accelerations_n(const double* q, const double* qd, double t, double* qdd) const;
-  // M (row-major, 2N x 2N) and f into plain arrays; the drive row too when drive_row is given.
-  template <int NL>
-  void equations_n(const double* q, const double* qd, double t, double* M, double* f, double* drive_row,
-                   double* drive_bias) const;
 
-  mutable std::array<detail::Composite, detail::kMaxLinks> composites_;
+  mutable std::array<detail::Composite<double>, detail::kMaxLinks> composites_;
 };
 
 // The corrected Eq. (5) of MODEL.md for one axisymmetric gimbal link, with joint damping.

@@ -19,17 +19,17 @@ Energies energies(const Model& model, std::span<const double> q, std::span<const
   VectorX f, drive_row;
   double drive_bias = 0;
   dyn.equations(q.data(), qd.data(), t, M, f, &drive_row, &drive_bias);
-  const detail::Chain& chain = dyn.chain();
+  const detail::Chain<double>& chain = dyn.chain();
   const int dofs = model.dofs();
   Eigen::Map<const Eigen::VectorXd> rates(qd.data(), dofs);
 
   Energies e;
-  const detail::Axis& drive = chain.drive;
+  const detail::Axis<double>& drive = chain.drive;
   const Eigen::Vector3d drive_rate = drive.frame_w.cross(drive.a);
   double dT_dpsi = 0, dV_dpsi = 0, M_psipsi = 0;
   const Eigen::Vector3d up(0, 0, 1);
   for (int i = 0; i < model.links(); ++i) {
-    const detail::LinkKinematics& k = chain.link[i];
+    const detail::LinkKinematics<double>& k = chain.link[i];
     const Link& L = model.link[i];
     e.T += 0.5 * L.mass * k.v_com.squaredNorm() + 0.5 * k.w.dot(k.inertia_world * k.w);
     e.V += L.mass * model.gravity * k.p_com.z();

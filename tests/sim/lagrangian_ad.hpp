@@ -122,6 +122,58 @@ S lagrangian(const Model& model, const std::vector<S>& Q, const std::vector<S>& 
   return T - V - U;
 }
 
+// Derivatives of L at Q = (q, psi), Qd = (q', psi') for T = double or a dual number (whose own
+// direction then rides along): `which` = 0 picks Q, 1 picks Qd.
+// The second derivative d2L / dX_a dY_b:
+template <class T>
+T lagrangian_second(const Model& model, const std::vector<T>& Q, const std::vector<T>& Qd, int wa, int a, int wb, int b) {
+  using D1 = Dual<T>;
+  using D2 = Dual<D1>;
+  const std::size_t m = Q.size();
+  std::vector<D2> q2(m), qd2(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    q2[i] = D2(D1(Q[i], T(0.0)), D1(T(0.0), T(0.0)));
+    qd2[i] = D2(D1(Qd[i], T(0.0)), D1(T(0.0), T(0.0)));
+  }
+  auto& A = wa == 0 ? q2 : qd2;
+  A[a].b.a = A[a].b.a + T(1.0);  // outer direction
+  auto& B = wb == 0 ? q2 : qd2;
+  B[b].a.b = B[b].a.b + T(1.0);  // inner direction
+  return lagrangian(model, q2, qd2).b.b;
+}
+// L and its first derivative along X_a:
+template <class T>
+Dual<T> lagrangian_first(const Model& model, const std::vector<T>& Q, const std::vector<T>& Qd, int wa, int a) {
+  using D1 = Dual<T>;
+  const std::size_t m = Q.size();
+  std::vector<D1> q1(m), qd1(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    q1[i] = D1(Q[i], T(0.0));
+    qd1[i] = D1(Qd[i], T(0.0));
+  }
+  (wa == 0 ? q1 : qd1)[a].b = T(1.0);
+  return lagrangian(model, q1, qd1);
+}
+
+// Lagrange's equations M q'' = f at (q, q', t), M row-major, for T = double or a dual number:
+// with duals, M and f carry their derivatives along the direction seeded in q, q'.
+template <class T>
+void lagrange_equations(const Model& model, const T* q, const T* qd, double t, std::vector<T>& M, std::vector<T>& f) {
+  const int dofs = model.dofs(), m = dofs + 1;  // + psi
+  std::vector<T> Q(q, q + dofs), Qd(qd, qd + dofs);
+  Q.push_back(T(model.drive_angle(t)));
+  Qd.push_back(T(model.omega));
+  M.assign(dofs * dofs, T(0.0));
+  f.assign(dofs, T(0.0));
+  for (int j = 0; j < dofs; ++j) {
+    T rhs = lagrangian_first(model, Q, Qd, 0, j).b - model.link[j / 2].damping * qd[j];
+    // d/dt of dL/dq'_j: the q' terms and the psi' term
+    for (int k = 0; k < m; ++k) rhs = rhs - lagrangian_second(model, Q, Qd, 1, j, 0, k) * Qd[k];
+    for (int k = 0; k < dofs; ++k) M[j * dofs + k] = lagrangian_second(model, Q, Qd, 1, j, 1, k);
+    f[j] = rhs;
+  }
+}
+
 // Lagrange's equations of the independent formulation at (q, q', t).
 struct LagrangeResult {
   Eigen::MatrixXd M;          // d2L/dq'dq'
@@ -134,45 +186,19 @@ struct LagrangeResult {
 };
 
 inline LagrangeResult lagrange(const Model& model, const double* q, const double* qd, double t) {
-  using D1 = Dual<double>;
-  using D2 = Dual<D1>;
-  const int dofs = model.dofs(), m = dofs + 1;  // + psi
+  const int dofs = model.dofs();
   std::vector<double> Q(q, q + dofs), Qd(qd, qd + dofs);
   Q.push_back(model.drive_angle(t));
   Qd.push_back(model.omega);
-  // Second derivative d2L / dX_a dY_b, X, Y each one of Q or Qd (which = 0 or 1).
-  auto second = [&](int wa, int a, int wb, int b) {
-    std::vector<D2> q2(m), qd2(m);
-    for (int i = 0; i < m; ++i) {
-      q2[i] = D2(D1(Q[i], 0.0), D1(0.0, 0.0));
-      qd2[i] = D2(D1(Qd[i], 0.0), D1(0.0, 0.0));
-    }
-    auto& A = wa == 0 ? q2 : qd2;
-    A[a].b.a += 1.0;  // outer direction
-    auto& B = wb == 0 ? q2 : qd2;
-    B[b].a.b += 1.0;  // inner direction
-    return lagrangian(model, q2, qd2).b.b;
-  };
-  auto first = [&](int wa, int a) {
-    std::vector<D1> q1(m), qd1(m);
-    for (int i = 0; i < m; ++i) {
-      q1[i] = D1(Q[i], 0.0);
-      qd1[i] = D1(Qd[i], 0.0);
-    }
-    (wa == 0 ? q1 : qd1)[a].b = 1.0;
-    return lagrangian(model, q1, qd1);
-  };
+  auto second = [&](int wa, int a, int wb, int b) { return lagrangian_second(model, Q, Qd, wa, a, wb, b); };
+  auto first = [&](int wa, int a) { return lagrangian_first(model, Q, Qd, wa, a); };
   LagrangeResult r;
-  r.M.resize(dofs, dofs);
-  r.f.resize(dofs);
-  for (int j = 0; j < dofs; ++j) {
-    double rhs = first(0, j).b - model.link[j / 2].damping * qd[j];
-    for (int k = 0; k < m; ++k) rhs -= second(1, j, 0, k) * Qd[k];  // d/dt of dL/dq'_j: q' terms, psi' term
-    for (int k = 0; k < dofs; ++k) r.M(j, k) = second(1, j, 1, k);
-    r.f(j) = rhs;
-  }
+  std::vector<double> M, f;
+  lagrange_equations(model, q, qd, t, M, f);
+  r.M = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(M.data(), dofs, dofs);
+  r.f = Eigen::Map<const Eigen::VectorXd>(f.data(), dofs);
   r.qdd = r.M.ldlt().solve(r.f);
-  const D1 base = first(0, 0);
+  const Dual<double> base = first(0, 0);
   r.L = base.a;
   double p = 0;
   for (int j = 0; j < dofs; ++j) p += qd[j] * first(1, j).b;
@@ -184,6 +210,40 @@ inline LagrangeResult lagrange(const Model& model, const double* q, const double
   tau += second(1, dofs, 0, dofs) * Qd[dofs];
   r.drive_torque = tau;
   return r;
+}
+
+// The Jacobian of x' = F(x, t) = (q', q'') of the independent formulation (4N x 4N): one more
+// dual level seeds each state direction e_j, and M q'' = f differentiated along it gives
+// dq'' = M^-1 (df - dM q'').
+inline Eigen::MatrixXd lagrange_jacobian(const Model& model, const double* x, double t) {
+  using T = Dual<double>;
+  const int dofs = model.dofs(), n4 = 2 * dofs;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n4, n4);
+  Eigen::VectorXd qdd;
+  Eigen::LDLT<Eigen::MatrixXd> factor;
+  for (int j = 0; j < n4; ++j) {
+    std::vector<T> xs(n4);
+    for (int i = 0; i < n4; ++i) xs[i] = T(x[i], i == j ? 1.0 : 0.0);
+    std::vector<T> M, f;
+    lagrange_equations(model, xs.data(), xs.data() + dofs, t, M, f);
+    Eigen::MatrixXd M0(dofs, dofs), dM(dofs, dofs);
+    Eigen::VectorXd f0(dofs), df(dofs);
+    for (int r = 0; r < dofs; ++r) {
+      f0(r) = f[r].a;
+      df(r) = f[r].b;
+      for (int c = 0; c < dofs; ++c) {
+        M0(r, c) = M[r * dofs + c].a;
+        dM(r, c) = M[r * dofs + c].b;
+      }
+    }
+    if (j == 0) {
+      factor.compute(M0);
+      qdd = factor.solve(f0);
+    }
+    if (j >= dofs) J(j - dofs, j) = 1.0;  // dq'/dq' = 1
+    J.block(dofs, j, dofs, 1) = factor.solve(df - dM * qdd);
+  }
+  return J;
 }
 
 }  // namespace cardan::test

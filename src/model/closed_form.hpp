@@ -1,0 +1,38 @@
+// One axisymmetric gimbal link: the corrected Eq. (5) of MODEL.md, from the Lagrangian
+//   T = 1/2 J1 (phi'^2 + cos^2(phi) theta'^2) + 1/2 I3 (omega - theta' sin(phi))^2,  J1 = I1 + m e^2,
+//   V = m g e (-cos phi cos theta),  U = k/2 (phi^2 + theta^2),
+// with joint damping -c phi', -c theta':
+//   J1 phi''                              = -k phi   - m g e sin(phi) cos(theta)
+//                                           - theta' cos(phi) [I3 omega + (J1 - I3) theta' sin(phi)] - c phi'
+//   (J1 cos^2 phi + I3 sin^2 phi) theta'' = -k theta - m g e cos(phi) sin(theta)
+//                                           + phi' [(J1 - I3) theta' sin(2 phi) + I3 omega cos(phi)] - c theta'
+// Written for a scalar S: double (closed_form.cpp), or a dual number, whose derivatives make
+// it its own exact tangent (tangent.cpp). Internal to src/model.
+#pragma once
+
+#include <cmath>
+
+#include "model/dual.hpp"
+#include "model/dynamics.hpp"
+
+namespace cardan::detail {
+
+// Inlined, so closed_form_accelerations is the same code as before it was a template.
+template <class S>
+[[gnu::always_inline]] inline void closed_form(const Model& model, const S* q, const S* qd, S* qdd) {
+  using std::cos;
+  using std::sin;
+  const Link& L = model.link[0];
+  const S phi = q[0], theta = q[1], dphi = qd[0], dtheta = qd[1];
+  const double J1 = L.inertia.x() + L.mass * L.com * L.com, I3 = L.inertia.z();
+  const double mge = L.mass * model.gravity * L.com, w = model.omega;
+  const S sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
+  const S m22 = J1 * cp * cp + I3 * sp * sp;
+  if (!(value_of(m22) > 1e-10 * J1)) throw SingularMassMatrix(1, value_of(m22), J1);
+  qdd[0] = (-L.stiffness * phi - mge * sp * ct - dtheta * cp * (I3 * w + (J1 - I3) * dtheta * sp) -
+            L.damping * dphi) / J1;
+  qdd[1] = (-L.stiffness * theta - mge * cp * st + dphi * ((J1 - I3) * dtheta * 2 * sp * cp + I3 * w * cp) -
+            L.damping * dtheta) / m22;
+}
+
+}  // namespace cardan::detail
