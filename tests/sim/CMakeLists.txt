@@ -1,6 +1,7 @@
 add_executable(cardan_tests_sim
   test_dynamics.cpp
   test_tangent.cpp
+  test_variational.cpp
   test_integrate.cpp
   test_poincare.cpp
   test_reference.cpp
