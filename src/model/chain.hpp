@@ -41,10 +41,11 @@ S dot(const Vec3<S>& a, const Vec3<S>& b) {
   return r;
 }
 
-// A symmetric 3x3 matrix (inertia tensors) by its six entries.
+// A symmetric 3x3 matrix (inertia tensors) by its six entries; Sym3<S>{} is zero. Left
+// uninitialised otherwise, so scratch arrays of dual ones cost nothing to set up.
 template <class S>
 struct Sym3 {
-  S xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+  S xx, yy, zz, xy, xz, yz;
 
   Vec3<S> operator*(const Vec3<S>& v) const {
     return {xx * v.x() + xy * v.y() + xz * v.z(), xy * v.x() + yy * v.y() + yz * v.z(),
@@ -79,7 +80,7 @@ struct Sym3 {
 // R diag(I) R^T; for I1 = I2 it is I1 1 + (I3 - I1) z z^T with z = R e3.
 template <class S>
 inline Sym3<S> rotated_inertia(const Mat3<S>& R, const Eigen::Vector3d& I) {
-  Sym3<S> s;
+  Sym3<S> s{};
   if (I.x() == I.y()) {
     const Vec3<S> z = R.col(2), dz = (I.z() - I.x()) * z;
     s.xx = I.x() + dz.x() * z.x(), s.yy = I.x() + dz.y() * z.y(), s.zz = I.x() + dz.z() * z.z();

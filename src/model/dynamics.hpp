@@ -27,13 +27,14 @@ using VectorX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
 
 namespace detail {
 // Links l..N as one body about the joint point P_l, and their bias wrenches (equations.hpp).
+// Scratch: the backward pass sets every field before it is read.
 template <class S>
 struct Composite {
-  double mass = 0;                         // a constant of the model, not of the state
-  Vec3<S> first_moment = Vec3<S>::Zero();  // sum m (C - P_l)
-  Sym3<S> inertia;                         // about P_l
-  Vec3<S> force = Vec3<S>::Zero();         // bias force sum
-  Vec3<S> moment = Vec3<S>::Zero();        // bias moment about P_l
+  double mass;           // a constant of the model, not of the state
+  Vec3<S> first_moment;  // sum m (C - P_l)
+  Sym3<S> inertia;       // about P_l
+  Vec3<S> force;         // bias force sum
+  Vec3<S> moment;        // bias moment about P_l
 };
 }  // namespace detail
 

@@ -150,8 +150,10 @@ void Dynamics::tangent(const double* x, double t, const double* V, int K, double
 void Dynamics::jacobian(const double* x, double t, double* J, double* dxdt) const {
   const int n4 = model_->state_size();
   static_assert(4 * detail::kMaxLinks == 32);
-  double identity[32 * 32] = {};
-  for (int i = 0; i < n4; ++i) identity[i * n4 + i] = 1.0;
+  double identity[32 * 32];
+  for (int j = 0; j < n4; ++j) {
+    for (int i = 0; i < n4; ++i) identity[j * n4 + i] = i == j ? 1.0 : 0.0;
+  }
   tangent(x, t, identity, n4, dxdt, J);
 }
 
