@@ -1,5 +1,6 @@
 // `cardan bench`: what the numerics cost.
-//   cardan bench --rhs                 ns per right-hand-side evaluation, 1, 2 and 5 links
+//   cardan bench --rhs                 ns per right-hand-side evaluation, 1, 2 and 5 links, and per
+//                                      tangent evaluation (F, J V) for 1, 2, 4N vectors and the Jacobian
 //   cardan bench SCENE [--methods ...] work-precision: error, evaluations, steps, time per method
 //                                      and tolerance against a far tighter reference
 //   cardan bench SCENE --maps          the scene's Poincare maps at its tolerance against maps at a
@@ -74,65 +75,157 @@ double thread_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Median over repeats of the thread CPU time per evaluation, cycling through 64 random states.
-double ns_per_eval(const Model& model, int repeats) {
-  Dynamics dyn(model);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int n = model.state_size();
-  std::vector<std::vector<double>> states(64, std::vector<double>(n));
-  for (auto& s : states) for (auto& v : s) v = u(rng);
-  std::vector<double> dx(n);
+// Median over repeats of the thread CPU time per call of eval(i), i = 0 .. evals - 1; eval
+// returns a number that is summed, so the work is not optimised away.
+template <class Eval>
+double ns_per_call(int repeats, int evals, Eval&& eval) {
   double sink = 0;
   std::vector<double> samples;
-  const int evals = 200000;
   for (int r = 0; r < repeats + 1; ++r) {
     const double t0 = thread_seconds();
-    for (int i = 0; i < evals; ++i) {
-      const auto& x = states[i & 63];
-      dyn(x, dx, 0.001 * i);
-      sink += dx[n - 1];
-    }
+    for (int i = 0; i < evals; ++i) sink += eval(i);
     const double ns = (thread_seconds() - t0) * 1e9 / evals;
     if (r > 0) samples.push_back(ns);  // the first pass warms caches and clocks
   }
-  if (sink == 42.0) std::fprintf(stderr, " ");  // keeps the loop from being optimised away
+  if (sink == 42.0) std::fprintf(stderr, " ");
   return median(samples);
+}
+
+// `count` vectors of n entries uniform in [-1, 1].
+std::vector<std::vector<double>> random_vectors(int n, int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<double>> out(count, std::vector<double>(n));
+  for (auto& s : out) for (auto& v : s) v = u(rng);
+  return out;
+}
+
+// ns per x' = F(x, t), cycling through 64 random states.
+double ns_per_eval(const Model& model, int repeats) {
+  Dynamics dyn(model);
+  const int n = model.state_size();
+  const auto states = random_vectors(n, 64, 7);
+  std::vector<double> dx(n);
+  return ns_per_call(repeats, 200000, [&](int i) {
+    dyn(states[i & 63], dx, 0.001 * i);
+    return dx[n - 1];
+  });
+}
+
+// Medians over repeats of the thread CPU time per call of a(i) and of b(i), i = 0 .. evals - 1,
+// timed in turn within each repeat, and the median of the per-repeat ratios b / a: robust to
+// the load of a shared machine changing between repeats.
+struct PairTiming {
+  double a_ns, b_ns, ratio;
+};
+template <class A, class B>
+PairTiming ns_per_call_pair(int repeats, int evals, A&& a, B&& b) {
+  double sink = 0;
+  std::vector<double> as, bs, ratios;
+  for (int r = 0; r < repeats + 1; ++r) {
+    double t0 = thread_seconds();
+    for (int i = 0; i < evals; ++i) sink += a(i);
+    const double a_ns = (thread_seconds() - t0) * 1e9 / evals;
+    t0 = thread_seconds();
+    for (int i = 0; i < evals; ++i) sink += b(i);
+    const double b_ns = (thread_seconds() - t0) * 1e9 / evals;
+    if (r == 0) continue;  // the first pass warms caches and clocks
+    as.push_back(a_ns);
+    bs.push_back(b_ns);
+    ratios.push_back(b_ns / a_ns);
+  }
+  if (sink == 42.0) std::fprintf(stderr, " ");
+  return {median(as), median(bs), median(ratios)};
+}
+
+// ns per (F, J V) for K random tangent vectors, timed in turn with the plain F at the same
+// states; K = 0 is the full Jacobian (Dynamics::jacobian). Fewer evaluations for larger K, so a
+// run takes about as long.
+PairTiming ns_per_tangent(const Model& model, int K, int repeats) {
+  Dynamics dyn(model);
+  const int n = model.state_size(), cols = K > 0 ? K : n;
+  const auto states = random_vectors(n, 64, 7);
+  const std::vector<double> V = random_vectors(n * cols, 1, 8)[0];
+  std::vector<double> dx(n), dV(static_cast<std::size_t>(n) * cols);
+  const auto plain = [&](int i) {
+    dyn(states[i & 63], dx, 0.001 * i);
+    return dx[n - 1];
+  };
+  const auto tangent = [&](int i) {
+    if (K > 0) {
+      dyn.tangent(states[i & 63].data(), 0.001 * i, V.data(), K, dx.data(), dV.data());
+    } else {
+      dyn.jacobian(states[i & 63].data(), 0.001 * i, dV.data(), dx.data());
+    }
+    return dx[n - 1] + dV.back();
+  };
+  return ns_per_call_pair(repeats, std::max(4000, 200000 / (1 + cols)), plain, tangent);
 }
 
 void run_rhs(const BenchOptions& o) {
   struct Row {
     int links;
-    const char* kinematics;
+    std::string kinematics;
     bool closed_form;
+    int tangents;      // K; 0 for the plain evaluation
+    bool jacobian;     // the full Jacobian (K = 4N through Dynamics::jacobian)
     double ns;
+    double ratio;      // to the plain evaluation of the same model, timed in turn with it
   };
-  std::vector<Row> rows;
+  std::vector<Row> plain, tangent;
+  std::vector<Model> models;
   for (int links : {1, 2, 5}) {
     for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
-      const Model model = Model::compile(paper_chain(links, kin));
-      rows.push_back({links, kin == Kinematics::gimbal ? "gimbal" : "hooke", model.closed_form(),
-                      ns_per_eval(model, o.repeats)});
+      models.push_back(Model::compile(paper_chain(links, kin)));
       if (links == 1 && kin == Kinematics::gimbal) {
         ModelSpec general = paper_chain(1, kin);
         general.dynamics = "general";
-        rows.push_back({1, "gimbal", false, ns_per_eval(Model::compile(general), o.repeats)});
+        models.push_back(Model::compile(general));
       }
+    }
+  }
+  // The plain rows first, all together, as they were timed before there were tangent rows.
+  for (const Model& model : models) {
+    plain.push_back({model.links(), std::string(model.joint->name), model.closed_form(), 0, false,
+                     ns_per_eval(model, o.repeats), 1.0});
+  }
+  for (const Model& model : models) {
+    const int n = model.state_size();
+    for (int K : {1, 2, n, 0}) {
+      const PairTiming t = ns_per_tangent(model, K, o.repeats);
+      tangent.push_back({model.links(), std::string(model.joint->name), model.closed_form(), K > 0 ? K : n, K == 0,
+                         t.b_ns, t.ratio});
     }
   }
   std::printf("right-hand side q, q' -> q'' (thread CPU time, median of %d runs of 200000 evaluations)\n", o.repeats);
   std::printf("%6s  %-9s %-12s %12s\n", "links", "kinematics", "formulation", "ns/eval");
-  for (const auto& r : rows) {
-    std::printf("%6d  %-9s %-12s %12.1f\n", r.links, r.kinematics, r.closed_form ? "closed form" : "general", r.ns);
+  for (const auto& r : plain) {
+    std::printf("%6d  %-9s %-12s %12.1f\n", r.links, r.kinematics.c_str(), r.closed_form ? "closed form" : "general", r.ns);
+  }
+  std::printf("\ntangent dynamics x, V -> F, J V for K tangent vectors (thread CPU time, median of %d runs);\n"
+              "x plain: median ratio to plain evaluations timed in turn with it, against 1 + K for K extra\n"
+              "trajectories; J: Dynamics::jacobian\n",
+              o.repeats);
+  std::printf("%6s  %-9s %-12s %4s %12s %8s %6s\n", "links", "kinematics", "formulation", "K", "ns/eval", "x plain", "1 + K");
+  for (const auto& r : tangent) {
+    char k[16];
+    std::snprintf(k, sizeof k, r.jacobian ? "J" : "%d", r.tangents);
+    std::printf("%6d  %-9s %-12s %4s %12.1f %8.2f %6d\n", r.links, r.kinematics.c_str(),
+                r.closed_form ? "closed form" : "general", k, r.ns, r.ratio, 1 + r.tangents);
   }
   if (!o.json.empty()) {
     io::AtomicFile f(o.json);
     f.stream() << "[\n";
+    std::vector<Row> rows = plain;
+    rows.insert(rows.end(), tangent.begin(), tangent.end());
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "  {\"links\": %d, \"kinematics\": \"%s\", \"formulation\": \"%s\", \"ns_per_eval\": %.2f}%s\n",
-                    r.links, r.kinematics, r.closed_form ? "closed_form" : "general", r.ns, i + 1 < rows.size() ? "," : "");
+      char buf[300];
+      std::snprintf(buf, sizeof buf,
+                    "  {\"links\": %d, \"kinematics\": \"%s\", \"formulation\": \"%s\", \"tangents\": %d, "
+                    "\"jacobian\": %s, \"ns_per_eval\": %.2f, \"ratio_to_plain\": %.3f}%s\n",
+                    r.links, r.kinematics.c_str(), r.closed_form ? "closed_form" : "general", r.tangents,
+                    r.jacobian ? "true" : "false", r.ns, r.ratio, i + 1 < rows.size() ? "," : "");
       f.stream() << buf;
     }
     f.stream() << "]\n";
@@ -585,7 +678,8 @@ void add_bench_command(CLI::App& app) {
       "--maps exits with status 1 if any map disagrees with its tighter twin, 2 if none does but some are\n"
       "inconclusive (a rerun at the tight tolerance differs as much: run longer).");
   cmd->add_option("scene", o->scene, "Scene to run (work-precision mode)")->check(CLI::ExistingFile);
-  cmd->add_flag("--rhs", o->rhs, "Time one right-hand-side evaluation for 1, 2 and 5 links");
+  cmd->add_flag("--rhs", o->rhs,
+                "Time one right-hand-side evaluation, and one tangent evaluation (F, J V), for 1, 2 and 5 links");
   cmd->add_option("--methods", o->methods, "Methods to compare (default: all)")->delimiter(',');
   cmd->add_option("--tolerances", o->tolerances, "rtol = atol values for adaptive methods")->delimiter(',');
   cmd->add_option("--dts", o->dts, "Step sizes for fixed-step methods, s")->delimiter(',');
