@@ -124,8 +124,8 @@ struct Chain {
   // Fills link[] and axes at (q, q', t). Rates = true (dynamics, energies) gives the rates and
   // inertias but not the poses' rotations (world_R_link, world_R_parent); Rates = false gives
   // poses only, with qd unused. NL > 0 fixes the number of links at compile time (so the loops
-  // unroll); NL = 0 takes it from the model. Instantiated in kinematics.cpp for double, and for
-  // the dual widths of tangent.cpp.
+  // unroll); NL = 0 takes it from the model. Defined in forward.hpp; kinematics.cpp holds the
+  // double instances, tangent.cpp instantiates the dual ones.
   template <int NL, bool Rates>
   void forward(const Model& model, const S* q, const S* qd, double t);
 };

@@ -7,8 +7,6 @@
 // the constant (they have none). Usable as an Eigen scalar (traits below).
 #pragma once
 
-#include <array>
-
 #include <Eigen/Core>
 
 #include "model/sincos.hpp"
@@ -41,18 +39,8 @@ struct Dual {
     for (int j = 0; j < kPairs; ++j) p[j] -= o.p[j];
     return *this;
   }
-  Dual& operator*=(const Dual& o) { return *this = *this * o; }
-  Dual& operator/=(const Dual& o) { return *this = *this / o; }
   Dual& operator+=(double s) {
     p[0][0] += s;
-    return *this;
-  }
-  Dual& operator-=(double s) {
-    p[0][0] -= s;
-    return *this;
-  }
-  Dual& operator*=(double s) {
-    for (int j = 0; j < kPairs; ++j) p[j] *= s;
     return *this;
   }
 
@@ -127,7 +115,6 @@ struct Dual {
     r.p[0][0] = a.value() / s;
     return r;
   }
-  friend Dual operator/(double s, const Dual& b) { return Dual(s) / b; }
 };
 
 // f(x) with f(x.v) = fv and f'(x.v) = dv: the chain rule on every direction.
