@@ -48,11 +48,11 @@ struct LinkSpec {
   std::array<double, 3> inertia{0.0, 0.0, 0.0}; // I1, I2, I3 about the centre of mass, link frame
                                                 // (axis 3 along the link), kg m^2
   bool inertia_from_cylinder = false;           // inertia = "cylinder": from mass, radius, length
-  bool point_mass = false;                      // no rotational kinetic energy: inertia 0 (the paper's
-                                                // double-link simplification of link 2)
   double stiffness = 0.0;                       // k of the joint above this link, N m/rad
   double damping = 0.0;                         // c of the joint above this link, N m s/rad
   double radius = 0.05;                         // m; drawing, and inertia = "cylinder"
+  bool point_mass = false;                      // no rotational kinetic energy: inertia 0 (the paper's
+                                                // double-link simplification of link 2)
 };
 
 // Solid cylinder of mass m, radius r and length L about its centre, axis 3 along the link:
