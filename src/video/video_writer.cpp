@@ -13,63 +13,44 @@
 // no creation time, no random Matroska segment id); x264 is deterministic for a fixed thread count
 // (its default, without --non-deterministic); libvpx and the GIF encoder are deterministic.
 //
-// FFmpeg reports details of an error (e.g. why an encoder refused to open) only through its log;
-// the log callback keeps the last error line of the calling thread, and it goes into the
-// VideoError after FFmpeg's own av_strerror message. Other log lines are dropped.
+// FFmpeg's error details come from its log (ffmpeg_log.hpp).
+//
+// GIF comment: FFmpeg's GIF muxer writes no metadata, so finish() inserts the "comment" tag as a
+// Comment Extension (0x21 0xFE, sub-blocks of at most 255 bytes, a zero-length terminator) after
+// the header, the logical screen descriptor (13 bytes) and the global colour table (3 * 2^(n+1)
+// bytes when flag 0x80 of byte 10 is set, n its low 3 bits), where the GIF demuxer reads it.
 #include "video/video_writer.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <optional>
+#include <vector>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/dict.h>
-#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libavutil/rational.h>
 #include <libswscale/swscale.h>
 }
 
+#include "video/ffmpeg_log.hpp"
 #include "video/palette.hpp"
 
 namespace cardan::video {
 namespace {
 
-thread_local char last_log_line[512];
-
-// av_log callback: keeps the last error line of this thread, drops everything else.
-void keep_errors(void* avcl, int level, const char* fmt, va_list args) {
-  if (level > AV_LOG_ERROR) return;
-  int print_prefix = 1;
-  av_log_format_line2(avcl, level, fmt, args, last_log_line, sizeof last_log_line, &print_prefix);
-  const std::size_t n = std::strlen(last_log_line);
-  if (n > 0 && last_log_line[n - 1] == '\n') last_log_line[n - 1] = 0;
-}
-
-void install_log_callback() {
-  static std::once_flag once;
-  std::call_once(once, [] { av_log_set_callback(keep_errors); });
-}
-
-// FFmpeg's message for an error code, and the last error line it logged on this thread.
-std::string av_message(int err) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(err, text, sizeof text);
-  std::string message = text;
-  if (last_log_line[0] != 0) message += " (" + std::string(last_log_line) + ")";
-  last_log_line[0] = 0;
-  return message;
-}
+using detail::av_message;
 
 std::string quoted(const std::filesystem::path& path) {
   std::string q(1, '\'');
@@ -95,6 +76,48 @@ FormatInfo info(VideoFormat format) {
 }
 
 std::atomic<unsigned> temp_counter{0};
+
+// The Comment Extension blocks of `text` (see the top of this file).
+std::string gif_comment_block(const std::string& text) {
+  std::string block = "\x21\xfe";
+  for (std::size_t at = 0; at < text.size(); at += 255) {
+    const std::size_t n = std::min<std::size_t>(255, text.size() - at);
+    block += static_cast<char>(n);
+    block.append(text, at, n);
+  }
+  block += '\0';
+  return block;
+}
+
+// Inserts `block` after the global colour table of the GIF file at `path`, moving the rest of
+// the file up by its size in place, 1 MiB at a time from the end; returns an error text or "".
+std::string insert_after_gif_palette(const std::filesystem::path& path, const std::string& block) {
+  const int fd = ::open(path.c_str(), O_RDWR);
+  if (fd < 0) return std::string("cannot reopen it: ") + std::strerror(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  unsigned char head[13];
+  if (::fstat(fd, &st) != 0 || ::pread(fd, head, sizeof head, 0) != ssize_t(sizeof head) ||
+      std::memcmp(head, "GIF8", 4) != 0)
+    return "the encoder wrote no GIF header";
+  const off_t at = 13 + ((head[10] & 0x80) ? 3 << ((head[10] & 7) + 1) : 0);
+  const off_t shift = static_cast<off_t>(block.size());
+  std::vector<char> buffer(std::size_t(1) << 20);
+  for (off_t end = st.st_size; end > at;) {
+    const off_t n = std::min<off_t>(static_cast<off_t>(buffer.size()), end - at);
+    const off_t from = end - n;
+    if (::pread(fd, buffer.data(), std::size_t(n), from) != ssize_t(n) ||
+        ::pwrite(fd, buffer.data(), std::size_t(n), from + shift) != ssize_t(n))
+      return std::string("moving its frames up failed: ") + std::strerror(errno);
+    end = from;
+  }
+  if (::pwrite(fd, block.data(), block.size(), at) != ssize_t(block.size()))
+    return std::string("writing the comment failed: ") + std::strerror(errno);
+  return "";
+}
 
 }  // namespace
 
@@ -136,6 +159,7 @@ struct VideoWriter::Impl {
   AVPacket* packet = nullptr;
   SwsContext* sws = nullptr;
   std::optional<Palette> palette;
+  std::string gif_comment;          // the "comment" tag of a GIF, inserted by finish()
   std::int64_t frames = 0;
   bool failed = false, finished = false;
 
@@ -235,8 +259,8 @@ struct VideoWriter::Impl {
   }
 
   void open() {
-    install_log_callback();
-    last_log_line[0] = 0;
+    detail::install_log_callback();
+    detail::clear_log();
     check_options();
     const VideoOptions& o = options;
     const bool even = o.format == VideoFormat::mp4;
@@ -280,6 +304,10 @@ struct VideoWriter::Impl {
 
     err = avio_open(&format->pb, temp.c_str(), AVIO_FLAG_WRITE);
     if (err < 0) fail("cannot create " + quoted(temp), err);
+    for (const auto& [key, value] : o.tags) {
+      if (o.format != VideoFormat::gif) av_dict_set(&format->metadata, key.c_str(), value.c_str(), 0);
+      else if (key == "comment") gif_comment = value;
+    }
     AVDictionary* mux = nullptr;
     if (o.format == VideoFormat::mp4) av_dict_set(&mux, "movflags", "+faststart", 0);
     err = avformat_write_header(format, &mux);
@@ -380,6 +408,9 @@ struct VideoWriter::Impl {
     err = avio_closep(&format->pb);
     if (err < 0) fail("writing " + quoted(temp) + " failed", err);
     release();
+    if (!gif_comment.empty())
+      if (const std::string e = insert_after_gif_palette(temp, gif_comment_block(gif_comment)); !e.empty())
+        fail("adding the comment to " + quoted(temp) + ": " + e);
     std::error_code ec;
     std::filesystem::rename(temp, path, ec);
     if (ec) fail("cannot rename " + quoted(temp) + " to it: " + ec.message());
@@ -398,6 +429,7 @@ VideoWriter::~VideoWriter() = default;
 void VideoWriter::write(const image::Rgba8& frame) { impl_->write(frame); }
 void VideoWriter::finish() { impl_->finish(); }
 const std::filesystem::path& VideoWriter::path() const { return impl_->path; }
+const std::filesystem::path& VideoWriter::temporary() const { return impl_->temp; }
 std::int64_t VideoWriter::frames() const { return impl_->frames; }
 int VideoWriter::coded_width() const { return impl_->coded_width; }
 int VideoWriter::coded_height() const { return impl_->coded_height; }

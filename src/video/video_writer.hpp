@@ -50,6 +50,15 @@
 // does not depend on the CPU's SIMD). mp4 bytes change with the thread count (x264's frame
 // threads see less of the frames they refer to; the first frame decodes the same), so keep
 // `threads` fixed where hashes of the file are kept; webm and gif bytes do not depend on it.
+// Small mp4 frames are the exception: x264's output for frames of 64x48 to 160x96 was seen to
+// change from one file to the next within one process, depending on what the process encoded
+// before (never at 640x360 or above; reruns in fresh processes agree).
+//
+// Tags. VideoOptions::tags go into the container (read back by read_video_tags, video_tags.hpp):
+// mp4 keeps the keys of its iTunes-style list (title, comment, description, ...; other keys are
+// dropped by the muxer), webm every key (Matroska tags), gif only "comment", written as a GIF
+// comment extension right after the global palette (after the encoder has finished: the rest of
+// the file is moved up in place, a block at a time).
 //
 // Files. The file is written to "<path>.tmp-<pid>-<n>.<ext>" in the same folder (missing
 // folders are created) and renamed over `path` by finish(); a writer destroyed without finish(),
@@ -65,6 +74,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "image/png.hpp"
 
@@ -105,6 +116,7 @@ struct VideoOptions {
   int quality = -1;                 // CRF (see the table above); -1: default_quality(format)
   bool bottom_up = false;           // frames are bottom row first, as glReadPixels returns them
   int threads = 1;                  // encoder threads, 1 .. 64 (the bytes depend on it for mp4)
+  std::vector<std::pair<std::string, std::string>> tags;   // container tags (see "Tags" above)
 };
 
 class VideoWriter {
@@ -127,6 +139,8 @@ class VideoWriter {
   void finish();
 
   const std::filesystem::path& path() const;
+  // The temporary the file is written to until finish() renames it (for interrupt cleanup).
+  const std::filesystem::path& temporary() const;
   std::int64_t frames() const;      // frames written so far
   int coded_width() const;          // the stored size: width, or width + 1 for odd mp4 widths
   int coded_height() const;

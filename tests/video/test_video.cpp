@@ -13,6 +13,7 @@
 
 #include "decode.hpp"
 #include "synthetic.hpp"
+#include "video/video_tags.hpp"
 #include "video/video_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -315,6 +316,37 @@ TEST_CASE("webm: a rerun writes the same bytes, with any thread count", "[video]
 
 TEST_CASE("gif: a rerun writes the same bytes, with any thread count", "[video]") {
   CHECK(check_reruns(VideoFormat::gif, work_dir("rerun_gif")));
+}
+
+TEST_CASE("tags: title and a long multi-line comment come back from every format; a GIF's pixels do not change", "[video]") {
+  const fs::path dir = work_dir("tags");
+  // Longer than a GIF sub-block (255 bytes), with newlines, quotes and brackets.
+  std::string comment = "cardan: 0.1.0+test\nscene: scenes/a b.toml\n";
+  for (int i = 0; i < 40; ++i) comment += "resolved: output[0].title = \"(\\phi_" + std::to_string(i) + ")\"\n";
+  for (VideoFormat f : {VideoFormat::mp4, VideoFormat::webm, VideoFormat::gif}) {
+    const std::string ext = video::format_name(f);
+    INFO(ext);
+    // 640x360: small mp4 frames are not repeatable within a process (video_writer.hpp).
+    VideoOptions o = options(f, 640, 360);
+    write_video(dir / ("plain." + ext), o);
+    o.tags = {{"title", "swing/top"}, {"comment", comment}};
+    const fs::path path = dir / ("tagged." + ext);
+    write_video(path, o);
+    const auto tags = video::read_video_tags(path);
+    CHECK(video::tag_value(tags, "comment") == comment);
+    if (f != VideoFormat::gif) CHECK(video::tag_value(tags, "title") == "swing/top");
+    CHECK(video::tag_value(tags, "no such key").empty());
+    // The comment is all that differs: every frame decodes to the same pixels as without it.
+    std::vector<image::Rgba8> plain, tagged;
+    const auto plain_info = video::test::decode_video(dir / ("plain." + ext), [&](std::int64_t, const image::Rgba8& im) { plain.push_back(im); });
+    const auto tagged_info = video::test::decode_video(path, [&](std::int64_t, const image::Rgba8& im) { tagged.push_back(im); });
+    CHECK(tagged_info.frames == kFrames);
+    CHECK(tagged_info.pts == plain_info.pts);
+    REQUIRE(tagged.size() == plain.size());
+    for (std::size_t i = 0; i < plain.size(); ++i) CHECK(tagged[i].pixels == plain[i].pixels);
+  }
+  CHECK_THROWS_WITH(video::read_video_tags(dir / "missing.mp4"), Catch::Contains("missing.mp4"));
+  CHECK(temporaries(dir) == 0);
 }
 
 TEST_CASE("mp4: moov before mdat (+faststart), as ffprobe reads it", "[video][ffprobe]") {
