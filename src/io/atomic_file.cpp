@@ -90,6 +90,10 @@ AtomicFile::~AtomicFile() {
   unregister_temporary(slot_);
 }
 
+InterruptCleanup::InterruptCleanup(const std::filesystem::path& temporary) : slot_(register_temporary(temporary)) {}
+
+InterruptCleanup::~InterruptCleanup() { unregister_temporary(slot_); }
+
 void AtomicFile::write(std::span<const std::uint8_t> bytes) {
   errno = 0;
   out_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

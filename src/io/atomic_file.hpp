@@ -39,6 +39,20 @@ class AtomicFile {
   bool done_ = false;
 };
 
+// A temporary that other code writes (FFmpeg's muxer, under a name with ".tmp-"), registered so
+// that an interrupt removes it as it removes AtomicFile's own, until this is destroyed (which
+// leaves the file alone: its writer removes or renames it).
+class InterruptCleanup {
+ public:
+  explicit InterruptCleanup(const std::filesystem::path& temporary);
+  InterruptCleanup(const InterruptCleanup&) = delete;
+  InterruptCleanup& operator=(const InterruptCleanup&) = delete;
+  ~InterruptCleanup();
+
+ private:
+  int slot_ = -1;
+};
+
 // Writes `bytes` to `path` through an AtomicFile.
 void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 

@@ -73,6 +73,30 @@ bool read_csv_comment_line(std::string_view line, Provenance& p) {
   return true;
 }
 
+std::string record_text(const Provenance& p) {
+  std::string out;
+  const std::string lines = csv_comment_lines(p);
+  for (std::size_t at = 0; at < lines.size();) {
+    const std::size_t nl = lines.find('\n', at);
+    out.append(lines, at + 2, nl + 1 - (at + 2));
+    at = nl + 1;
+  }
+  return out;
+}
+
+std::optional<Provenance> from_record_text(std::string_view text) {
+  Provenance p;
+  bool any = false;
+  for (std::size_t at = 0; at < text.size();) {
+    std::size_t nl = text.find('\n', at);
+    if (nl == std::string_view::npos) nl = text.size();
+    if (read_csv_comment_line("# " + std::string(text.substr(at, nl - at)), p)) any = true;
+    at = nl + 1;
+  }
+  if (!any) return std::nullopt;
+  return p;
+}
+
 std::vector<std::pair<std::string, std::string>> png_text_chunks(const Provenance& p) {
   std::vector<std::pair<std::string, std::string>> out{
       {std::string(kVersion), p.version}, {std::string(kScene), p.scene}, {std::string(kFingerprint), p.fingerprint}};

@@ -17,6 +17,9 @@
 //           # resolved: model.omega = 0.5
 //   PNG   tEXt chunks "cardan", "scene", "fingerprint", one per field, and "resolved" (the lines).
 //   JSON  a top-level "provenance" object with the same fields ("resolved" an array of lines).
+//   mp4, webm, gif, PDF, SVG: the record as text, one "key: value" line each in the CSV order
+//         (record_text), in the file's own place for it: a video's "comment" tag, a PDF's
+//         /Keywords, an SVG's <metadata> element (output/video_sink.hpp, output/figure_file.hpp).
 #pragma once
 
 #include <filesystem>
@@ -49,6 +52,11 @@ std::string csv_comment_lines(const Provenance& p);
 // Folds one CSV comment line ("# key: value", without the newline) into `p`; false when the
 // line is not a provenance line.
 bool read_csv_comment_line(std::string_view line, Provenance& p);
+
+// The record as text: the CSV comment lines without their "# ", each ending in '\n'; and back
+// (lines that are not "key: value" are skipped; nullopt when none is).
+std::string record_text(const Provenance& p);
+std::optional<Provenance> from_record_text(std::string_view text);
 
 // PNG text chunks (keyword, text).
 std::vector<std::pair<std::string, std::string>> png_text_chunks(const Provenance& p);
