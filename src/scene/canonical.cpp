@@ -32,6 +32,12 @@ class Lines {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
     out.push_back(s + "]");
   }
+  template <class E, std::size_t N>
+  void words(const std::string& key, const std::vector<E>& v, const std::array<std::string_view, N>& names) {
+    std::string s = key + " = [";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + std::string(name_of(v[i], names)) + "\"";
+    out.push_back(s + "]");
+  }
   void color(const std::string& key, const Color& c) {
     nums(key, std::array<double, 4>{c.r, c.g, c.b, c.a});
   }
@@ -92,6 +98,13 @@ void animation(Lines& L, const std::string& k, const AnimationSpec& a) {
   L.flag(k + ".labels", a.labels);
   L.word(k + ".background", name_of(a.background, background_names));
   camera(L, k + ".camera", a.camera);
+  // Only with a video (without one, frames is true and quality absent), so that the scenes
+  // written before these keys keep their fingerprints.
+  if (!a.videos.empty()) {
+    L.words(k + ".video", a.videos, video_type_names);
+    L.flag(k + ".frames", a.png_frames);
+    if (a.quality) L.integer(k + ".quality", *a.quality);
+  }
   for (std::size_t i = 0; i < a.overlays.size(); ++i) {
     const OverlaySpec& o = a.overlays[i];
     const std::string p = k + ".overlay[" + std::to_string(i) + "]";
@@ -133,6 +146,8 @@ void figure(Lines& L, const std::string& k, const FigureSpec& f) {
   L.flag(k + ".grid", s.grid);
   L.flag(k + ".wrap_all", s.wrap_all);
   if (!s.wrap.empty()) L.strs(k + ".wrap", s.wrap);
+  // Only when not the default PNG alone, so that older scenes keep their fingerprints.
+  if (s.formats != std::vector<FigureFormat>{FigureFormat::png}) L.words(k + ".format", s.formats, figure_format_names);
   for (std::size_t i = 0; i < f.panels.size(); ++i) panel(L, k + ".panel[" + std::to_string(i) + "]", f.panels[i]);
   L.integer(k + ".columns", f.columns);
   L.word(k + ".share", name_of(f.share, share_names));

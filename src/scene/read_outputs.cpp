@@ -46,6 +46,27 @@ void check_limits(TableReader& r, std::optional<double> lo, std::optional<double
     r.fail(hi_key, "must be above " + std::string(lo_key) + " (" + format_number(*hi) + " <= " + format_number(*lo) + ")");
 }
 
+// A key that names one choice or a list of them (video = "mp4", format = ["pdf", "png"]), each
+// at most once, in the order given; nullopt when absent.
+template <class E, std::size_t N>
+std::optional<std::vector<E>> read_choice_list(TableReader& r, std::string_view key, const std::array<std::string_view, N>& names) {
+  std::vector<std::string> given;
+  switch (r.type(key)) {
+    case ValueType::none: return std::nullopt;
+    case ValueType::string: given.push_back(*r.optional_string(key, Choices(names))); break;
+    case ValueType::array: given = *r.optional_strings(key, Choices(names)); break;
+    default: r.fail(key, "expected a name or a list of names, got " + r.describe(key));
+  }
+  if (given.empty()) r.fail(key, "names nothing: give one of them or leave the key out");
+  std::vector<E> out;
+  for (const std::string& g : given) {
+    const auto e = static_cast<E>(std::find(names.begin(), names.end(), g) - names.begin());
+    if (std::find(out.begin(), out.end(), e) != out.end()) r.fail(key, "names \"" + g + "\" twice");
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::array<double, 3> vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -93,6 +114,31 @@ OverlaySpec read_overlay(TableReader& r, const SceneSpec& scene, const Columns& 
   return p;
 }
 
+// video, frames and quality, checked against the writer's limits (video/video_writer.hpp), so a
+// bad combination stops the load, not the render.
+void read_video_keys(TableReader& r, AnimationSpec& a) {
+  if (auto v = read_choice_list<VideoType>(r, "video", video_type_names)) a.videos = *v;
+  const auto has = [&](VideoType t) { return std::find(a.videos.begin(), a.videos.end(), t) != a.videos.end(); };
+  a.png_frames = r.boolean("frames", a.videos.empty());
+  if (!a.png_frames && a.videos.empty())
+    r.fail("frames", "is false and there is no video: the animation would write nothing (add video = \"mp4\")");
+  if (auto q = r.optional_integer("quality", Range::closed(0, 63))) {
+    if (a.videos.empty()) r.fail("quality", "is the CRF of a video: it needs video = \"mp4\" or \"webm\"");
+    if (!has(VideoType::mp4) && !has(VideoType::webm))
+      r.fail("quality", "a GIF has no quality setting (one palette of 255 colours); leave quality out");
+    if (has(VideoType::mp4) && *q > 51)
+      r.fail("quality", "is " + std::to_string(*q) + ": mp4 (H.264) takes a CRF of 0..51 (webm 0..63; lower is better)");
+    a.quality = static_cast<int>(*q);
+  }
+  const std::string_view rate_key = r.has("fps") ? "fps" : "video";
+  if (!a.videos.empty() && a.fps > 1000)
+    r.fail(rate_key, "is " + format_number(a.fps) + " fps: a video file plays at most 1000 fps");
+  if (has(VideoType::gif) && a.fps > 50)
+    r.fail(rate_key, "is " + format_number(a.fps) +
+                         " fps: a GIF plays at most 50 fps (its delays are in 1/100 s, and browsers show delays "
+                         "under 2/100 s as 1/10 s)");
+}
+
 AnimationSpec read_animation(TableReader& r, const SceneSpec& scene) {
   AnimationSpec a;
   a.width = static_cast<int>(r.integer("width", a.width, Range::closed(1, 16384)));
@@ -116,6 +162,7 @@ AnimationSpec read_animation(TableReader& r, const SceneSpec& scene) {
   if (frames > 1e8) r.fail("fps", "asks for " + format_number(frames) + " frames (at most 1e8)");
   a.camera = scene.camera;
   if (auto c = r.table("camera")) a.camera = read_camera(*c);
+  read_video_keys(r, a);
   const Columns cols(scene.model.links.size(), false);
   for (auto& o : r.tables("overlay")) a.overlays.push_back(read_overlay(o, scene, cols));
   if (r.type("overlay") != ValueType::none && r.type("overlay") != ValueType::array)
@@ -168,6 +215,7 @@ void read_style(TableReader& r, FigureStyle& s, const Columns& cols, const Scene
     }
   }
   s.grid = r.boolean("grid", s.grid);
+  if (auto f = read_choice_list<FigureFormat>(r, "format", figure_format_names)) s.formats = *f;
   switch (r.type("wrap")) {
     case ValueType::none: break;
     case ValueType::boolean:

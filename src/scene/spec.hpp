@@ -152,6 +152,10 @@ struct OverlaySpec {
 enum class Background { opaque, transparent };
 inline constexpr std::array<std::string_view, 2> background_names{"opaque", "transparent"};
 
+// The video files an animation can write (src/video: H.264, VP9, GIF).
+enum class VideoType { mp4, webm, gif };
+inline constexpr std::array<std::string_view, 3> video_type_names{"mp4", "webm", "gif"};
+
 struct AnimationSpec {
   int width = 1280, height = 720;               // px
   double fps = 30;                              // frames per second of scene time
@@ -163,6 +167,9 @@ struct AnimationSpec {
   Background background = Background::opaque;   // transparent: alpha from the 3D coverage
   CameraSpec camera;                            // the output's own, else the scene's [camera]
   std::vector<OverlaySpec> overlays;
+  std::vector<VideoType> videos;                // video = "mp4" or a list: out/<scene>/<name>.<ext> each
+  bool png_frames = true;                       // frames: the PNG sequence (default: true without video)
+  std::optional<int> quality;                   // the videos' CRF (mp4 0..51, webm 0..63); none: theirs
   // The number of frames: floor((t_end - t_start) fps) + 1 (t_end is the last when on the grid).
   std::int64_t frames() const;
   // The time of frame i: t_start + i / fps.
@@ -182,6 +189,10 @@ inline constexpr std::array<std::string_view, 4> share_names{"all", "none", "row
 enum class WorkAxis { both, seconds, evaluations };
 inline constexpr std::array<std::string_view, 3> work_axis_names{"both", "seconds", "evaluations"};
 
+// The files a figure can be written as: PNG (GL), PDF and SVG (cairo).
+enum class FigureFormat { png, pdf, svg };
+inline constexpr std::array<std::string_view, 3> figure_format_names{"png", "pdf", "svg"};
+
 // Style keys of a figure (the top-level [figure] table sets them for every figure).
 struct FigureStyle {
   int width = 1800, height = 1200;              // px
@@ -195,6 +206,8 @@ struct FigureStyle {
   bool grid = false;
   bool wrap_all = false;                        // every angle column wrapped to (-pi, pi]
   std::vector<std::string> wrap;                // or these columns
+  std::vector<FigureFormat> formats{FigureFormat::png};   // format = "png", "pdf", "svg" or a list:
+                                                // out/<scene>/<name>.<ext> each
 };
 
 enum class PanelKind { timeseries, phase, poincare };
