@@ -27,6 +27,7 @@
 #include <numbers>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <cairo-ft.h>
@@ -237,11 +238,66 @@ void set_pdf_date(cairo_surface_t* surface) {
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date);
 }
 
-// cairo's write callback: appends to the temporary file's stream.
+// &, < and > as XML character references.
+std::string xml_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
+// The SVG elements of the metadata (VectorMetadata), each on its own line.
+std::string svg_metadata(const VectorMetadata& m) {
+  std::string out;
+  if (!m.title.empty()) out += "<title>" + xml_text(m.title) + "</title>\n";
+  if (!m.subject.empty()) out += "<desc>" + xml_text(m.subject) + "</desc>\n";
+  if (!m.record.empty()) out += "<metadata id=\"cardan-record\">\n" + xml_text(m.record) + "</metadata>\n";
+  return out;
+}
+
+// Where cairo's output goes: the temporary file's stream and, for SVG, the metadata elements
+// after the root element's start tag (the first '>' after "<svg"; cairo writes the XML
+// declaration and that tag first, and no attribute value of it holds a '>').
+struct OutputStream {
+  std::ostream& out;
+  std::string insert;      // still to be inserted ("" once done, or for PDF)
+  std::string pending;     // bytes held until the root start tag is complete
+
+  bool write(const char* data, std::size_t length) {
+    if (insert.empty()) {
+      out.write(data, static_cast<std::streamsize>(length));
+      return static_cast<bool>(out);
+    }
+    pending.append(data, length);
+    const std::size_t root = pending.find("<svg");
+    const std::size_t end = root == std::string::npos ? root : pending.find('>', root);
+    if (end == std::string::npos) return pending.size() < (1u << 20);
+    out.write(pending.data(), static_cast<std::streamsize>(end + 1));
+    out << '\n' << insert;
+    out.write(pending.data() + end + 1, static_cast<std::streamsize>(pending.size() - end - 1));
+    insert.clear();
+    pending.clear();
+    return static_cast<bool>(out);
+  }
+};
+
+// cairo's write callback.
 cairo_status_t write_to_stream(void* closure, const unsigned char* data, unsigned int length) {
-  auto& out = *static_cast<std::ostream*>(closure);
-  out.write(reinterpret_cast<const char*>(data), length);
-  return out ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+  auto& stream = *static_cast<OutputStream*>(closure);
+  return stream.write(reinterpret_cast<const char*>(data), length) ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+void set_pdf_metadata(cairo_surface_t* surface, const VectorMetadata& m) {
+  const std::pair<cairo_pdf_metadata_t, const std::string*> entries[] = {{CAIRO_PDF_METADATA_TITLE, &m.title},
+                                                                          {CAIRO_PDF_METADATA_CREATOR, &m.creator},
+                                                                          {CAIRO_PDF_METADATA_SUBJECT, &m.subject},
+                                                                          {CAIRO_PDF_METADATA_KEYWORDS, &m.record}};
+  for (const auto& [key, value] : entries)
+    if (!value->empty()) cairo_pdf_surface_set_metadata(surface, key, value->c_str());
 }
 
 }  // namespace
@@ -256,12 +312,13 @@ void write_vector_figure(const DrawList& list, double dpi, VectorFormat format, 
   const std::string what = std::string(format_name(format)) + " " + path.string();
   try {
     io::AtomicFile file(path, true);
+    OutputStream stream{file.stream(), format == VectorFormat::svg ? svg_metadata(options.metadata) : "", ""};
     {
       SurfaceHandle surface{format == VectorFormat::pdf
-                                ? cairo_pdf_surface_create_for_stream(write_to_stream, &file.stream(), w_pt, h_pt)
-                                : cairo_svg_surface_create_for_stream(write_to_stream, &file.stream(), w_pt, h_pt)};
+                                ? cairo_pdf_surface_create_for_stream(write_to_stream, &stream, w_pt, h_pt)
+                                : cairo_svg_surface_create_for_stream(write_to_stream, &stream, w_pt, h_pt)};
       if (format == VectorFormat::pdf) {
-        cairo_pdf_surface_set_metadata(surface.s, CAIRO_PDF_METADATA_CREATOR, "cardan");
+        set_pdf_metadata(surface.s, options.metadata);
         set_pdf_date(surface.s);
       } else {
         cairo_svg_surface_set_document_unit(surface.s, CAIRO_SVG_UNIT_PT);
@@ -288,6 +345,7 @@ void write_vector_figure(const DrawList& list, double dpi, VectorFormat format, 
       if (!status) status = cairo_surface_status(surface.s);
       if (status) throw VectorError(cairo_status_to_string(status));
     }
+    if (!stream.insert.empty()) throw VectorError("cairo wrote no <svg> element to put the metadata in");
     file.commit();
   } catch (const std::runtime_error& e) {
     throw VectorError("cannot write " + what + ": " + e.what());

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 
 #include "plot/layout.hpp"
 
@@ -18,10 +19,22 @@ namespace cardan::plot {
 
 enum class VectorFormat { pdf, svg };
 
+// What the file says about itself (UTF-8 text; empty entries are left out).
+//   PDF: the Info dictionary: /Title, /Creator, /Subject, /Keywords (the record).
+//   SVG: <title> and <desc> (the subject), and <metadata id="cardan-record"> holding the record
+//        as text, right after the root element's start tag; cairo's SVG has no metadata of its own.
+struct VectorMetadata {
+  std::string title;
+  std::string creator = "cardan";
+  std::string subject;
+  std::string record;        // machine-readable text, e.g. the run's provenance lines
+};
+
 struct VectorOptions {
   // A MarkersCmd with more points than this is drawn into an image at the figure's dpi (inside
   // its clip rectangle) and placed in the file as that image; at most this many, as vector discs.
   std::size_t raster_threshold = 2000;
+  VectorMetadata metadata;
 };
 
 class VectorError : public std::runtime_error {

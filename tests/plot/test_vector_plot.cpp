@@ -393,6 +393,33 @@ TEST_CASE("an SVG figure is well-formed XML at the page size, with every glyph u
             .starts_with("matrix(0.24,0,0,0.24,"));
 }
 
+TEST_CASE("metadata: the PDF's Info dictionary as pdfinfo reads it, the SVG's title, desc and metadata as XML", "[plot][vector]") {
+  const fs::path dir = scratch();
+  Figure f = paper_figure(100);
+  FontCache fonts;
+  FigureLayout l = layout_figure(f, fonts);
+  VectorOptions o;
+  o.metadata.title = "swing/fig (\\phi)";
+  o.metadata.creator = "cardan 9.9";
+  o.metadata.subject = "scene a.toml, fingerprint 00ff";
+  // Lines, quotes, brackets, markup characters and a non-ASCII letter.
+  o.metadata.record = "cardan: 9.9\nresolved: output[0].title = \"<b> & (\\omega)\"\nresolved: t = \"\u00e9\"\n";
+  const fs::path pdf = dir / "meta.pdf", svg = dir / "meta.svg";
+  write_vector_figure(l.draw, f.dpi, VectorFormat::pdf, pdf, o);
+  write_vector_figure(l.draw, f.dpi, VectorFormat::svg, svg, o);
+  // pdfinfo prints each entry on one line, so the record's lines come back as they are.
+  const std::string info = run("pdfinfo " + quoted(pdf));
+  CHECK_THAT(info, Catch::Contains("Title:           swing/fig (\\phi)\n"));
+  CHECK_THAT(info, Catch::Contains("Creator:         cardan 9.9\n"));
+  CHECK_THAT(info, Catch::Contains("Subject:         scene a.toml, fingerprint 00ff\n"));
+  CHECK_THAT(info, Catch::Contains("Keywords:        " + o.metadata.record));
+  run("xmllint --noout " + quoted(svg));
+  auto xpath = [&](const std::string& expr) { return run("xmllint --xpath \"" + expr + "\" " + quoted(svg)); };
+  CHECK(xpath("string(/*/*[local-name()='title'])") == o.metadata.title + "\n");
+  CHECK(xpath("string(/*/*[local-name()='desc'])") == o.metadata.subject + "\n");
+  CHECK(xpath("string(/*/*[local-name()='metadata'][@id='cardan-record'])") == "\n" + o.metadata.record + "\n");
+}
+
 TEST_CASE("a scatter layer above the threshold is one image at the figure's dpi, below it vector discs", "[plot][vector]") {
   const fs::path dir = scratch();
   Figure f;
@@ -420,7 +447,7 @@ TEST_CASE("a scatter layer above the threshold is one image at the figure's dpi,
     const bool raster = threshold < n;
     INFO("threshold " << threshold);
     const fs::path pdf = dir / (raster ? "raster.pdf" : "discs.pdf");
-    write_vector_figure(l.draw, f.dpi, VectorFormat::pdf, pdf, {.raster_threshold = threshold});
+    write_vector_figure(l.draw, f.dpi, VectorFormat::pdf, pdf, {.raster_threshold = threshold, .metadata = {}});
     std::vector<std::vector<std::string>> images = pdf_images(pdf);
     if (raster) {
       REQUIRE(images.size() == 1);
