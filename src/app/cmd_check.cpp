@@ -113,6 +113,7 @@ void run_check(const CheckCommand& o) {
   const unsigned hw = std::thread::hardware_concurrency();
   ro.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 2);
   ro.sweep_threads = o.threads;
+  ro.png_only = true;   // libraries hold PNGs: no video, PDF or SVG is written to be thrown away
   const output::SceneRender r = output::render_scene(spec, out, ro);
   const hash::RenderStack stack = render_stack(r.gl);
   const std::vector<hash::RenderedHash> hashes = hash_rendered(r.files, out);
@@ -204,6 +205,8 @@ void run_check(const CheckCommand& o) {
       }
     }
   }
+  if (!o.quiet)
+    for (const std::string& why : r.skipped) std::printf("note: not checked, it writes no PNG: %s\n", why.c_str());
   const std::string pixel_note = by_pixels > 0 ? " (" + std::to_string(by_pixels) + " within the pixel tolerance)" : "";
   std::printf("check: %d passed%s, %d near, %d failed\n", passed, pixel_note.c_str(), near, failed);
   const bool ok = failed == 0 && !(o.strict && near > 0);
@@ -260,6 +263,7 @@ void add_check_command(CLI::App& app) {
       "or listed but not rendered, fail too. For a failure, <out>/check-failures/<file>.new.png is\n"
       "written and, with a baseline image, .baseline.png and .diff.png (new | baseline | difference).\n"
       "--report writes one HTML page with the numbers and the images. Exit status 0 when all pass.\n"
+      "Only PNGs are checked: videos, PDFs and SVGs are not rendered (an output with no PNG is noted).\n"
       "Libraries are written by `cardan render SCENE --write-hashes PATH` (--add-hashes for an\n"
       "alternate baseline; --baseline-dir DIR also copies the images). Use the same --set overrides.\n"
       "Example:\n"

@@ -1,5 +1,6 @@
 // `cardan figure`: the figure outputs of a scene (timeseries, phase, poincare, sheet, orbit,
 // figure), drawn to <out>/<scene>/<output>.png with the dpi in the file.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -28,8 +29,11 @@ void run_figure(const FigureCommand& o) {
   const output::SceneRender r = output::render_scene(spec, o.out, ro);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.scene.quiet) {
-    for (const auto& f : r.files) std::printf("%s\n", f.string().c_str());
-    std::fprintf(stderr, "cardan: %zu figure(s) in %.2f s\n", r.files.size(), s);
+    std::vector<std::filesystem::path> files = r.files;
+    files.insert(files.end(), r.others.begin(), r.others.end());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) std::printf("%s\n", f.string().c_str());
+    std::fprintf(stderr, "cardan: %zu figure file(s) in %.2f s\n", files.size(), s);
   }
 }
 
@@ -40,7 +44,8 @@ void add_figure_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("figure", "Draw the figure outputs of a scene (time histories, phase plots, Poincare maps, sheets, orbit diagrams)");
   cmd->footer(
       "Output i of kind timeseries, phase, poincare, sheet, orbit or figure goes to\n"
-      "<out>/<scene>/<name>.png, with its dpi in the PNG. The scene is simulated once for all.\n"
+      "<out>/<scene>/<name>.png, with its dpi in the PNG, and to .pdf and .svg with format = [\"png\",\n"
+      "\"pdf\", \"svg\"] (in the output or in [figure]). The scene is simulated once for all.\n"
       "Example:\n"
       "  cardan figure scenes/kseries.toml --only sheet --threads 2");
   add_scene_args(cmd, o->scene);

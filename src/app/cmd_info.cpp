@@ -7,6 +7,8 @@
 #include "hash/library.hpp"
 #include "image/png.hpp"
 #include "io/provenance.hpp"
+#include "output/figure_file.hpp"
+#include "output/video_sink.hpp"
 
 namespace cardan::app {
 
@@ -29,6 +31,8 @@ std::string head(const std::string& path, std::size_t n) {
 std::optional<io::Provenance> provenance_of(const std::string& path) {
   const std::string magic = head(path, 8);
   if (magic == "\x89PNG\r\n\x1a\n") return io::from_png_text_chunks(image::read_png_text(path));
+  if (output::looks_like_video(magic)) return output::video_provenance(path);
+  if (output::looks_like_pdf(magic) || output::looks_like_svg(magic)) return output::figure_provenance(path, magic);
   const auto first = magic.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && magic[first] == '{') return io::read_json_provenance(path);
   if (path.size() > 7 && path.compare(path.size() - 7, 7, ".hashes") == 0) return hash::load_library(path).provenance;
@@ -68,8 +72,11 @@ void add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Print where a file cardan wrote came from (version, scene, fingerprint)");
   cmd->footer(
       "Every file cardan writes records it: CSV files in # lines after the header, PNGs in text\n"
-      "chunks, JSON in a \"provenance\" field, hash libraries in a [provenance] table.\n"
-      "Example:\n  cardan info out/kseries/sweep.csv out/double_overlay/overlay/frame_000000.png --resolved");
+      "chunks, JSON in a \"provenance\" field, hash libraries in a [provenance] table, videos (mp4,\n"
+      "webm, gif) in their \"comment\" tag, PDFs in the Info dictionary's /Keywords, SVGs in a\n"
+      "<metadata> element. The kind of file is told from its first bytes, not its name.\n"
+      "Example:\n  cardan info out/kseries/sweep.csv out/double_overlay/overlay/frame_000000.png --resolved\n"
+      "  cardan info out/swing/swing.mp4 out/paper_fig2/fig2.pdf");
   cmd->add_option("FILE", a->files, "Files written by cardan")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--resolved", a->resolved, "Also print every value of the resolved scene");
   cmd->callback([a] { run_info(*a); });

@@ -29,6 +29,7 @@ struct RenderCommand {
 
 struct BenchLine {
   std::string name;
+  std::string sinks;          // "PNG", "mp4", "PNG + mp4", ...
   int width = 0, height = 0, samples = 0;
   render::AnimationStats s;
   double encode = 0;
@@ -40,14 +41,16 @@ void print_bench(const SceneSpec& spec, const BenchLine& b, double wall, double 
   const auto& s = b.s;
   const double n = static_cast<double>(std::max<std::int64_t>(s.frames, 1));
   std::printf(
-      "bench %s/%s: %dx%d, %dx MSAA, %lld frames, %d integration(s); %.3f s = %.1f fps end to end (load, simulate, render, PNG written)\n"
+      "bench %s/%s: %dx%d, %dx MSAA, %lld frames, %d integration(s); %.3f s = %.1f fps end to end (load, simulate, render, %s written)\n"
       "  GL thread per frame: draw+finish %.2f ms, read-back %.2f ms, overlays %.2f ms, wait for a free buffer %.2f ms\n"
-      "  PNG encode+write: %.2f ms per frame on one thread (%d encode threads)\n"
+      "  this animation: %.3f s = %.1f fps (render to files complete)\n"
+      "  %s encode+write: %.2f ms per frame on one thread (%d PNG encode threads)\n"
       "  CPU (all threads) %.2f ms per frame end to end; load average at the end %.2f\n"
       "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
       spec.name.c_str(), b.name.c_str(), b.width, b.height, b.samples, static_cast<long long>(s.frames), integrations,
-      wall, wall > 0 ? static_cast<double>(s.frames) / wall : 0.0, 1e3 * s.draw / n, 1e3 * s.readback / n,
-      1e3 * s.overlay / n, 1e3 * s.wait / n, 1e3 * b.encode / n, threads, 1e3 * cpu / n, io::load_average(),
+      wall, wall > 0 ? static_cast<double>(s.frames) / wall : 0.0, b.sinks.c_str(), 1e3 * s.draw / n,
+      1e3 * s.readback / n, 1e3 * s.overlay / n, 1e3 * s.wait / n, s.seconds,
+      s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0, b.sinks.c_str(), 1e3 * b.encode / n, threads, 1e3 * cpu / n, io::load_average(),
       static_cast<double>(b.bytes) / n / 1024.0, io::peak_rss_mib(), s.renderer.c_str());
 }
 
@@ -75,21 +78,29 @@ void run_render(const RenderCommand& o) {
   if (o.bench)
     ro.on_animation = [&](const render::AnimationPlan& plan, const render::AnimationStats& s, double encode,
                           std::uint64_t bytes) {
-      benches.push_back({plan.name, plan.spec->width, plan.spec->height, plan.spec->samples, s, encode, bytes});
+      std::string sinks = plan.spec->png_frames ? "PNG" : "";
+      for (VideoType v : plan.spec->videos) sinks += (sinks.empty() ? "" : " + ") + std::string(name_of(v, video_type_names));
+      benches.push_back({plan.name, sinks, plan.spec->width, plan.spec->height, plan.spec->samples, s, encode, bytes});
     };
   const output::SceneRender r = output::render_scene(spec, o.out, ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const BenchLine& b : benches)
     print_bench(spec, b, wall, io::process_cpu_seconds() - cpu0, r.integrations, ro.threads);
   if (!hashes) return;
-  // --write-hashes / --add-hashes: every animation and figure PNG rendered, hashed into a library.
+  // --write-hashes / --add-hashes: every animation and figure PNG rendered, hashed into a library
+  // (videos, PDFs and SVGs are not: check compares PNGs).
   const std::string& path = o.write_hashes.empty() ? o.add_hashes : o.write_hashes;
   hash::Library lib = o.write_hashes.empty() && std::filesystem::exists(path) ? hash::load_library(path) : hash::Library{};
   lib.stack = render_stack(r.gl);
   lib.provenance = scene_provenance(spec);
   for (const hash::RenderedHash& h : hash_rendered(r.files, o.out)) hash::add_baseline(lib, h, lib.stack.label());
   hash::save_library(path, lib);
-  if (!o.scene.quiet) std::fprintf(stderr, "cardan: %zu file(s) hashed into %s\n", r.files.size(), path.c_str());
+  if (!o.scene.quiet) {
+    std::fprintf(stderr, "cardan: %zu file(s) hashed into %s\n", r.files.size(), path.c_str());
+    if (!r.others.empty())
+      std::fprintf(stderr, "cardan: note: %zu video, PDF or SVG file(s) not hashed (hash libraries hold PNGs only), e.g. %s\n",
+                   r.others.size(), r.others.front().string().c_str());
+  }
   if (o.baseline_dir.empty()) return;
   // --add-hashes keeps the images there: the first machine's renders stay the pixel baselines.
   const std::size_t n = copy_baseline_images(r.files, o.out, o.baseline_dir, !o.add_hashes.empty());
@@ -100,19 +111,24 @@ void run_render(const RenderCommand& o) {
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommand>();
-  CLI::App* cmd = app.add_subcommand("render", "Render every output of a scene: animations to PNG frames, figures to PNGs (off-screen)");
+  CLI::App* cmd = app.add_subcommand("render", "Render every output of a scene: animations to PNG frames and videos, figures to PNG, PDF, SVG (off-screen)");
   cmd->footer(
       "Frame i of an output shows the state at exactly t_start + i / fps and goes to\n"
       "<out>/<scene>/<output>/frame_<i, 6 digits>.png; the bytes are the same for any --threads.\n"
+      "An animation with video = \"mp4\" (\"webm\", \"gif\", or a list) also writes <out>/<scene>/<output>.mp4\n"
+      "(frames = false: the video only); a figure with format = \"pdf\" (\"svg\", \"png\", or a list) writes\n"
+      "<out>/<scene>/<output>.pdf. --resume keeps PNG frames; a video is always written again, whole.\n"
       "Example:\n"
       "  cardan render scenes/double.toml --only swing --set 'output[0].fps=60'\n"
       "  cardan render scenes/double.toml --bench --quiet");
   add_scene_args(cmd, o->scene);
   cmd->add_option("--out", o->out, "Output root folder (default out)");
   cmd->add_option("--only", o->only, "Render only the output of this name");
-  add_threads(cmd, o->scene.threads, "PNG encoding threads (default: the number of cores), and sweep workers");
+  add_threads(cmd, o->scene.threads, "PNG encoding threads (default: the number of cores), and sweep workers "
+                                     "(a video encodes on one thread of its own and 2 encoder threads, whatever this says)");
   auto* wh = cmd->add_option("--write-hashes", o->write_hashes,
-                             "Also write every PNG's SHA-256 and phash to this hash library (for `cardan check`)");
+                             "Also write every PNG's SHA-256 and phash to this hash library (for `cardan check`; videos, "
+                             "PDFs and SVGs are not hashed)");
   cmd->add_option("--add-hashes", o->add_hashes, "As --write-hashes, adding alternate baselines to an existing library")
       ->excludes(wh);
   cmd->add_option("--baseline-dir", o->baseline_dir,
@@ -120,7 +136,8 @@ void add_render_command(CLI::App& app) {
                   "--baseline-dir` (with --add-hashes: only those it lacks)");
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted render: keep the complete frames of the same scene and cardan build, "
-                "render only the missing ones (same bytes as one uninterrupted run); frames of another scene stop it");
+                "render only the missing ones (same bytes as one uninterrupted run); frames of another scene stop it. "
+                "A video is always rendered and written again, whole");
   cmd->add_flag("--force", o->force, "With --resume: render frames of another scene or build again instead of stopping");
   cmd->add_flag("--bench", o->bench, "Print frames per second end to end and the split render / read-back / encode");
   cmd->callback([o] { run_render(*o); });

@@ -1,13 +1,18 @@
 # cardan_output: where runs and renders leave the program. Frame sinks (the PNG sequence, with
-# resume and provenance), figure files, CSV files of trajectories, maps and sweeps (and merging
-# sweep shards), and the whole scene end to end (scene_outputs.hpp).
+# resume and provenance; videos; a fan-out to several), figure sinks (PNG, PDF, SVG) and reading
+# their provenance back, CSV files of trajectories, maps and sweeps (and merging sweep shards),
+# and the whole scene end to end (scene_outputs.hpp).
+find_package(ZLIB REQUIRED)
 add_library(cardan_output
   trajectory_csv.cpp
   sweep_csv.cpp
   png_sequence.cpp
+  video_sink.cpp
+  frame_fan_out.cpp
   figure_file.cpp
+  pdf_info.cpp
   scene_outputs.cpp
 )
 target_include_directories(cardan_output PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_output PUBLIC cardan_render cardan_plot cardan_runs cardan_io cardan_image cardan_gl
-                      PRIVATE cardan_model cardan_options Threads::Threads)
+                      cardan_video PRIVATE cardan_model cardan_options Threads::Threads ZLIB::ZLIB)

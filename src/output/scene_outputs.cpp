@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "output/figure_file.hpp"
+#include "output/frame_fan_out.hpp"
 #include "output/png_sequence.hpp"
+#include "output/video_sink.hpp"
 #include "plot/figure_output.hpp"
 #include "plot/gl_plot.hpp"
 #include "plot/overlay.hpp"
@@ -16,6 +18,25 @@
 namespace cardan::output {
 
 namespace {
+
+video::VideoFormat video_format(VideoType type) {
+  switch (type) {
+    case VideoType::mp4: return video::VideoFormat::mp4;
+    case VideoType::webm: return video::VideoFormat::webm;
+    case VideoType::gif: return video::VideoFormat::gif;
+  }
+  return video::VideoFormat::mp4;
+}
+
+// "12.3 KiB", "1.2 MiB": a file's size for the log.
+std::string size_text(const std::filesystem::path& file) {
+  std::error_code ec;
+  const double bytes = static_cast<double>(std::filesystem::file_size(file, ec));
+  char s[32];
+  if (bytes < 1024.0 * 1024.0) std::snprintf(s, sizeof s, "%.1f KiB", bytes / 1024.0);
+  else std::snprintf(s, sizeof s, "%.1f MiB", bytes / (1024.0 * 1024.0));
+  return s;
+}
 
 bool selected(const OutputSpec& o, const SceneRenderOptions& options) {
   if (!options.only.empty() && o.name != options.only) return false;
@@ -86,50 +107,110 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   for (const OutputSpec* o : chosen) {
     io::Provenance p = provenance;
     p.set("output", o->name);
+    const std::filesystem::path base = out_root / spec.name;
     if (o->kind == OutputKind::figure) {
+      std::vector<FigureFormat> formats = o->figure.style.formats;
+      if (options.png_only) std::erase_if(formats, [](FigureFormat f) { return f != FigureFormat::png; });
+      if (formats.empty()) {
+        result.skipped.push_back(o->name + ": a figure without \"png\" in its format");
+        continue;
+      }
       context.make_current();
-      if (!plotter) plotter.emplace();
+      std::vector<std::unique_ptr<FigureSink>> sinks;
+      for (FigureFormat format : formats) {
+        const std::filesystem::path file = base / (o->name + "." + std::string(name_of(format, figure_format_names)));
+        if (format == FigureFormat::png) {
+          if (!plotter) plotter.emplace();
+          sinks.push_back(std::make_unique<PngFigure>(file, *plotter));
+        } else {
+          const plot::VectorFormat vf = format == FigureFormat::pdf ? plot::VectorFormat::pdf : plot::VectorFormat::svg;
+          sinks.push_back(std::make_unique<VectorFigure>(file, vf, spec.name + "/" + o->name));
+        }
+      }
+      std::vector<FigureSink*> raw;
+      for (const auto& sink : sinks) raw.push_back(sink.get());
       const plot::Figure f = plot::build_figure(spec, *o, plot::figure_data(spec, *o, results));
-      const std::filesystem::path png = out_root / spec.name / (o->name + ".png");
-      write_figure_png(f, png, *plotter, p);
-      result.files.push_back(png);
-      if (!options.quiet) std::fprintf(stderr, "cardan: %s\n", png.string().c_str());
+      write_figure(f, raw, p, [&](const FigureSink& sink, double seconds) {
+        (sink.path().extension() == ".png" ? result.files : result.others).push_back(sink.path());
+        if (!options.quiet) std::fprintf(stderr, "cardan: %s (%s, %.2f s)\n", sink.path().string().c_str(), size_text(sink.path()).c_str(), seconds);
+        if (options.on_figure_file) options.on_figure_file(sink.path(), seconds);
+      });
+      continue;
+    }
+    const AnimationSpec& a = o->animation;
+    const bool png_frames = a.png_frames;
+    if (options.png_only && !png_frames) {
+      result.skipped.push_back(o->name + ": an animation with frames = false (video only)");
       continue;
     }
     const runs::Record& record = results.scene_record();
-    const std::vector<double> times = render::animation_frame_times(o->animation);
+    const std::vector<double> times = render::animation_frame_times(a);
     const std::vector<std::size_t> rows = record.rows(times);
     const render::FrameStates states = [&](std::size_t i) { return record.state(rows[i]); };
     context.make_current();
     const render::AnimationPlan aplan = render::plan_animation(spec, *o, *record.model, states);
     std::unique_ptr<plot::AnimationOverlay> overlay;
-    if (!o->animation.overlays.empty()) overlay = std::make_unique<plot::AnimationOverlay>(spec, *o, record);
+    if (!a.overlays.empty()) overlay = std::make_unique<plot::AnimationOverlay>(spec, *o, record);
     context.make_current();
-    PngSequenceOptions so;
-    so.threads = options.threads;
-    so.compression = o->animation.compression;
-    so.resume = options.resume;
-    so.force = options.force;
-    const std::filesystem::path dir = out_root / spec.name / o->name;
-    PngSequence sink(dir, o->animation.width, o->animation.height, static_cast<std::int64_t>(times.size()), p, times, so);
+    // The sinks: every video (each takes every frame, so one of them leads a fan-out), then the frames.
+    std::vector<std::unique_ptr<VideoSink>> videos;
+    if (!options.png_only)
+      for (VideoType type : a.videos) {
+        VideoSinkOptions vo;
+        vo.format = video_format(type);
+        vo.quality = a.quality.value_or(-1);
+        const std::string ext(name_of(type, video_type_names));
+        videos.push_back(std::make_unique<VideoSink>(base / (o->name + "." + ext), a.width, a.height, a.fps, p,
+                                                     spec.name + "/" + o->name, vo));
+      }
+    std::optional<PngSequence> frames;
+    const std::filesystem::path dir = base / o->name;
+    if (png_frames) {
+      PngSequenceOptions so;
+      so.threads = options.threads;
+      so.compression = a.compression;
+      so.resume = options.resume;
+      so.force = options.force;
+      frames.emplace(dir, a.width, a.height, static_cast<std::int64_t>(times.size()), p, times, so);
+    }
+    std::vector<render::FrameSink*> sinks;
+    for (const auto& v : videos) sinks.push_back(v.get());
+    if (frames) sinks.push_back(&*frames);
+    std::optional<FrameFanOut> fan;
+    if (sinks.size() > 1) fan.emplace(sinks);
+    render::FrameSink& sink = fan ? static_cast<render::FrameSink&>(*fan) : *sinks.front();
+
     render::RenderOptions rop;
     rop.progress = options.progress;
     rop.context = &context;
     if (overlay) rop.overlay = [&](std::int64_t frame, double, image::Rgba8& pixels) { overlay->draw(frame, pixels); };
     render::AnimationStats s = render::render_animation(aplan, states, sink, rop);
     s.renderer = context.info().renderer;
-    const auto files = sink.files();
-    result.files.insert(result.files.end(), files.begin(), files.end());
+    double encode = 0;
+    std::uint64_t bytes = 0;
+    std::string where;
+    if (frames) {
+      const auto files = frames->files();
+      result.files.insert(result.files.end(), files.begin(), files.end());
+      encode += frames->encode_seconds();
+      bytes += frames->bytes();
+      where = dir.string();
+    }
+    for (const auto& v : videos) {
+      result.others.push_back(v->path());
+      encode += v->encode_seconds();
+      bytes += v->bytes();
+      where += (where.empty() ? "" : ", ") + v->summary();
+    }
     if (!options.quiet) {
-      if (options.resume)
-        std::fprintf(stderr, "cardan: %s/%s: resumed, %lld complete frame(s) kept\n", spec.name.c_str(), o->name.c_str(),
-                     static_cast<long long>(sink.kept()));
+      if (options.resume && frames)
+        std::fprintf(stderr, "cardan: %s/%s: resumed, %lld complete frame(s) kept%s\n", spec.name.c_str(), o->name.c_str(),
+                     static_cast<long long>(frames->kept()), videos.empty() ? "" : " (the video is written whole)");
       const double fps = s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0;
       std::fprintf(stderr, "cardan: %s/%s: %lld frames %dx%d -> %s (%.2f s, %.1f fps)\n", spec.name.c_str(),
-                   o->name.c_str(), static_cast<long long>(s.frames), o->animation.width, o->animation.height,
-                   dir.string().c_str(), s.seconds, fps);
+                   o->name.c_str(), static_cast<long long>(s.frames), a.width, a.height, where.c_str(), s.seconds, fps);
     }
-    if (options.on_animation) options.on_animation(aplan, s, sink.encode_seconds(), sink.bytes());
+    if (options.on_animation) options.on_animation(aplan, s, encode, bytes);
   }
   return result;
 }

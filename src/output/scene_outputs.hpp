@@ -3,7 +3,9 @@
 // once (src/runs), then animations render into their frame sinks and figures into their files,
 // all on one GL context. `cardan render`, `render --write-hashes` and `check` all come here.
 //
-//   out/<scene>/<animation>/frame_000000.png ...     out/<scene>/<figure>.png
+//   out/<scene>/<animation>/frame_000000.png ...     (frames = true, the default without video)
+//   out/<scene>/<animation>.mp4 / .webm / .gif        (video = ...)
+//   out/<scene>/<figure>.png / .pdf / .svg            (format = ..., default "png")
 #pragma once
 
 #include <filesystem>
@@ -28,13 +30,20 @@ struct SceneRenderOptions {
   bool progress = false;   // frame progress on stderr
   bool resume = false;     // keep the complete frames of an interrupted render of the same scene
   bool force = false;      // with resume: render frames of another scene or build again instead of refusing
+  bool png_only = false;   // `check`: only the PNG files (no video, PDF or SVG; an output without PNGs is skipped)
   // Called after each animation, e.g. for `render --bench`.
+  // encode_seconds and bytes are summed over the animation's sinks (PNG frames and videos).
   std::function<void(const render::AnimationPlan&, const render::AnimationStats&, double encode_seconds,
                      std::uint64_t bytes)> on_animation;
+  // Called after each figure file, with the seconds it took to write (layout shared, not counted).
+  std::function<void(const std::filesystem::path&, double seconds)> on_figure_file;
 };
 
 struct SceneRender {
-  std::vector<std::filesystem::path> files;  // every file written, in output order, frames in order
+  std::vector<std::filesystem::path> files;  // every PNG written (what hash libraries hold), in output
+                                             // order, frames in order
+  std::vector<std::filesystem::path> others; // every video, PDF and SVG written, in output order
+  std::vector<std::string> skipped;          // png_only: "<output>: why", outputs that write no PNG
   gl::ContextInfo gl;                        // the context the pixels came from
   int integrations = 0;                      // of the scene and its sweep
 };
