@@ -58,7 +58,7 @@ std::vector<std::string> lines_with(const SceneSpec& s, const std::string& part)
 
 }  // namespace
 
-TEST_CASE("video: a name or a list; frames default to true without a video, false with one", "[scene][formats]") {
+TEST_CASE("video: a name or a list, frames default to true without a video, false with one", "[scene][formats]") {
   const SceneSpec none = parse(scene(""));
   CHECK(none.outputs[0].animation.videos.empty());
   CHECK(none.outputs[0].animation.png_frames);
@@ -105,7 +105,7 @@ TEST_CASE("figure format: a name or a list, per figure or for all in [figure]", 
   CHECK_THAT(error_of(scene("format = \"pdf\"")), Contains("output[0].format: unknown key"));
 }
 
-TEST_CASE("the new keys add canonical lines only when used: old scenes keep their fingerprints", "[scene][formats]") {
+TEST_CASE("the new keys add canonical lines only when used, so old scenes keep their fingerprints", "[scene][formats]") {
   const SceneSpec plain = parse(scene(""));
   CHECK(lines_with(plain, ".video").empty());
   CHECK(lines_with(plain, ".frames").empty());

@@ -318,7 +318,7 @@ TEST_CASE("gif: a rerun writes the same bytes, with any thread count", "[video]"
   CHECK(check_reruns(VideoFormat::gif, work_dir("rerun_gif")));
 }
 
-TEST_CASE("tags: title and a long multi-line comment come back from every format; a GIF's pixels do not change", "[video]") {
+TEST_CASE("tags: title and a long multi-line comment come back from every format, a GIF's pixels do not change", "[video]") {
   const fs::path dir = work_dir("tags");
   // Longer than a GIF sub-block (255 bytes), with newlines, quotes and brackets.
   std::string comment = "cardan: 0.1.0+test\nscene: scenes/a b.toml\n";
