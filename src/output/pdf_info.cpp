@@ -253,8 +253,10 @@ std::optional<long long> entry(std::string_view dict, std::string_view key) {
   return std::nullopt;
 }
 
-// Object N's dictionary from the compressed object streams of the file.
-std::optional<PdfInfo> from_object_streams(std::string_view file, long long n) {
+// Object N's dictionary in the last compressed object stream of the file that holds it, and
+// where that stream starts; nullopt when none does.
+std::optional<std::pair<std::size_t, PdfInfo>> from_object_streams(std::string_view file, long long n) {
+  std::optional<std::pair<std::size_t, PdfInfo>> found;
   for (std::size_t at = file.find("/ObjStm"); at != std::string_view::npos; at = file.find("/ObjStm", at + 1)) {
     const std::size_t begin = file.rfind(" obj", at), stream = file.find("stream", at);
     if (begin == std::string_view::npos || stream == std::string_view::npos) continue;
@@ -273,10 +275,11 @@ std::optional<PdfInfo> from_object_streams(std::string_view file, long long n) {
       if (!offset) break;
       if (*number != n) continue;
       Parser object(*body, static_cast<std::size_t>(*first + *offset));
-      return object.dictionary();
+      if (auto d = object.dictionary()) found = std::pair{begin, std::move(*d)};
+      break;
     }
   }
-  return std::nullopt;
+  return found;
 }
 
 }  // namespace
@@ -285,12 +288,15 @@ std::optional<PdfInfo> read_pdf_info(const std::string& file, const std::string&
   const auto ref = info_reference(file);
   if (!ref) return std::nullopt;
   const std::string what = name + ": the PDF's Info dictionary (object " + std::to_string(ref->first) + ")";
-  if (const std::size_t body = plain_object(file, ref->first, ref->second); body != std::string::npos) {
+  // The definition nearest the end is the newest (updates are appended), plain or in a stream.
+  const std::size_t body = plain_object(file, ref->first, ref->second);
+  auto streamed = from_object_streams(file, ref->first);
+  if (streamed && (body == std::string::npos || streamed->first > body)) return std::move(streamed->second);
+  if (body != std::string::npos) {
     Parser p(file, body);
     if (auto d = p.dictionary()) return d;
     throw std::runtime_error(what + " is not a dictionary");
   }
-  if (auto d = from_object_streams(file, ref->first)) return d;
   throw std::runtime_error(what + " is not in the file, nor in an object stream it can read");
 }
 

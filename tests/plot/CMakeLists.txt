@@ -8,8 +8,11 @@ add_executable(cardan_tests_plot
   test_figure_output.cpp
   test_overlay.cpp
   test_vector_plot.cpp
+  test_figure_files.cpp
 )
-target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_output cardan_plot cardan_hash Catch2::Catch2 cardan_options)
+find_package(ZLIB REQUIRED)
+target_link_libraries(cardan_tests_plot PRIVATE cardan_test_main cardan_output cardan_plot cardan_hash cardan_scene cardan_runs
+                      Catch2::Catch2 cardan_options ZLIB::ZLIB)
 target_compile_definitions(cardan_tests_plot PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # With both GL backends compiled in: the two side by side, down to the bytes of frames and figures.
 if(CARDAN_HAVE_EGL AND CARDAN_HAVE_OSMESA)
