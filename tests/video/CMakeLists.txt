@@ -22,3 +22,11 @@ target_compile_definitions(cardan_tests_video_sink PRIVATE CARDAN_SOURCE_DIR="${
 include(${PROJECT_SOURCE_DIR}/cmake/gl_tests.cmake)
 cardan_discover_gl_tests(cardan_tests_video_sink)
 catch_discover_tests(cardan_tests_video_sink TEST_SPEC "~[gl]" TEST_PREFIX "video_sink/")
+
+# Videos and vector figures through the command line: render, info, --write-hashes, check,
+# an interrupted video, cardan figure (formats_cli_test.sh says what it checks).
+if(TARGET cardan)
+  add_test(NAME cardan_formats_cli
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/formats_cli_test.sh $<TARGET_FILE:cardan> ${CMAKE_CURRENT_BINARY_DIR}/formats_cli)
+  set_tests_properties(cardan_formats_cli PROPERTIES LABELS gl TIMEOUT 300)
+endif()
