@@ -1,5 +1,6 @@
 // `cardan figure`: the figure outputs of a scene (timeseries, phase, poincare, sheet, orbit,
-// figure), drawn to <out>/<scene>/<output>.png with the dpi in the file.
+// figure), drawn to <out>/<scene>/<output>.png with the dpi in the file, and .pdf / .svg as the
+// output's format asks.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

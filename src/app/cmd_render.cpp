@@ -1,5 +1,5 @@
-// `cardan render`: every output of a scene: animations as PNG frame sequences (with their
-// [[output.overlay]] panels), figure outputs as PNGs (output/scene_outputs.hpp).
+// `cardan render`: every output of a scene: animations as PNG frame sequences and videos (with
+// their [[output.overlay]] panels), figure outputs as PNG, PDF and SVG (output/scene_outputs.hpp).
 #include <signal.h>
 
 #include <chrono>
@@ -44,7 +44,7 @@ void print_bench(const SceneSpec& spec, const BenchLine& b, double wall, double 
       "bench %s/%s: %dx%d, %dx MSAA, %lld frames, %d integration(s); %.3f s = %.1f fps end to end (load, simulate, render, %s written)\n"
       "  GL thread per frame: draw+finish %.2f ms, read-back %.2f ms, overlays %.2f ms, wait for a free buffer %.2f ms\n"
       "  this animation: %.3f s = %.1f fps (render to files complete)\n"
-      "  %s encode+write: %.2f ms per frame on one thread (%d PNG encode threads)\n"
+      "  %s encode+write: %.2f ms per frame, summed over the sinks' workers (PNG on %d threads, a video on one)\n"
       "  CPU (all threads) %.2f ms per frame end to end; load average at the end %.2f\n"
       "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
       spec.name.c_str(), b.name.c_str(), b.width, b.height, b.samples, static_cast<long long>(s.frames), integrations,
