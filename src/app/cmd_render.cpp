@@ -82,10 +82,17 @@ void run_render(const RenderCommand& o) {
       for (VideoType v : plan.spec->videos) sinks += (sinks.empty() ? "" : " + ") + std::string(name_of(v, video_type_names));
       benches.push_back({plan.name, sinks, plan.spec->width, plan.spec->height, plan.spec->samples, s, encode, bytes});
     };
+  std::vector<std::pair<std::filesystem::path, double>> figure_files;
+  if (o.bench) ro.on_figure_file = [&](const std::filesystem::path& file, double s) { figure_files.emplace_back(file, s); };
   const output::SceneRender r = output::render_scene(spec, o.out, ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const BenchLine& b : benches)
     print_bench(spec, b, wall, io::process_cpu_seconds() - cpu0, r.integrations, ro.threads);
+  for (const auto& [file, s] : figure_files) {
+    std::error_code ec;
+    std::printf("bench figure %s: %.2f MiB written in %.3f s (the layout, shared by its formats, not counted)\n",
+                file.string().c_str(), static_cast<double>(std::filesystem::file_size(file, ec)) / (1024.0 * 1024.0), s);
+  }
   if (!hashes) return;
   // --write-hashes / --add-hashes: every animation and figure PNG rendered, hashed into a library
   // (videos, PDFs and SVGs are not: check compares PNGs).
