@@ -37,10 +37,9 @@ io::Provenance sweep_provenance(const SceneSpec& scene, const runs::Shard& shard
 void write_sweep_csv(std::ostream& out, const SceneSpec& scene, const io::Provenance& provenance,
                      const std::vector<runs::Record>& records);
 
-// One part as merge reads it (rows checked, values and shard lines parsed); throws
+// Reads one part as merge does (rows checked, values and shard lines parsed) and drops it; throws
 // std::runtime_error "merge: NAME:LINE: reason". The fuzz target reads parts from memory with it.
-struct SweepPart;
-SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& name);
+void check_sweep_part(std::istream& in, const std::filesystem::path& name);
 
 // Checks the parts and writes their merge to `out` (through a temporary name); throws
 // std::runtime_error "FILE:LINE: reason" on the first problem, writing nothing.

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #if CARDAN_FUZZ_TARGET == 1
   std::istringstream in(text);
   try {
-    (void)cardan::output::read_sweep_part(in, "part.csv");
+    cardan::output::check_sweep_part(in, "part.csv");
   } catch (const std::runtime_error& e) {
     if (std::string(e.what()).rfind("merge: part.csv", 0) != 0) unclear("merge", e.what());
   }
