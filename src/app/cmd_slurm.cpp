@@ -323,7 +323,7 @@ void add_slurm_command(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  cardan slurm scenes/kseries.toml --tasks 9 --time 2:00:00 --submit\n"
-      "  cardan slurm scenes/kseries.toml --tasks 3 --set poincare.periods=4000 --out /shared/k\n"
+      "  cardan slurm scenes/kseries.toml --tasks 3 --set poincare.periods=4000 --out /scratch/$USER/kseries\n"
       "Writes DIR/sweep.array.sbatch (task I runs --shard I/N into DIR/parts/), DIR/sweep.merge.sbatch\n"
       "(cardan merge of every part into DIR/sweep.csv) and DIR/logs/. --submit submits the array,\n"
       "then the merge with --dependency=afterok on it, after removing DIR's previous parts and\n"

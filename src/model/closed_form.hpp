@@ -1,4 +1,4 @@
-// One axisymmetric gimbal link: the corrected Eq. (5) of MODEL.md, from the Lagrangian
+// One axisymmetric gimbal link: the corrected Eq. (5) of docs/model.md, from the Lagrangian
 //   T = 1/2 J1 (phi'^2 + cos^2(phi) theta'^2) + 1/2 I3 (omega - theta' sin(phi))^2,  J1 = I1 + m e^2,
 //   V = m g e (-cos phi cos theta),  U = k/2 (phi^2 + theta^2),
 // with joint damping -c phi', -c theta':

@@ -83,7 +83,7 @@ class Dynamics {
   mutable std::array<detail::Composite<double>, detail::kMaxLinks> composites_;
 };
 
-// The corrected Eq. (5) of MODEL.md for one axisymmetric gimbal link, with joint damping.
+// The corrected Eq. (5) of docs/model.md for one axisymmetric gimbal link, with joint damping.
 void closed_form_accelerations(const Model& model, const double* q, const double* qd, double* qdd);
 
 }  // namespace cardan

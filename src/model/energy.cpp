@@ -1,4 +1,4 @@
-// Energies and invariants of a state (MODEL.md "Energies", "Checks" 2-3).
+// Energies and invariants of a state (docs/model.md "Energies", "Checks" 2-3).
 //
 // T is quadratic in the rates (q', psi'): T = T2 + T1 + T0 with T2 = 1/2 q'^T M q' and
 // T0 = 1/2 omega^2 M_psi,psi, so the Jacobi integral h = sum q' dL/dq' - L = T2 - T0 + V + U.

@@ -1,4 +1,4 @@
-// Energies, the Jacobi integral and the drive torque of a state (MODEL.md, "Energies").
+// Energies, the Jacobi integral and the drive torque of a state (docs/model.md, "Energies").
 #pragma once
 
 #include <span>

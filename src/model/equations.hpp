@@ -1,5 +1,5 @@
 // Dynamics of N links on universal joints, for any N, by projecting Newton-Euler onto the joint
-// axes (Kane's form of Lagrange's equations, MODEL.md Eq. 4):
+// axes (Kane's form of Lagrange's equations, docs/model.md Eq. 4):
 //
 //   sum_i J_i^T [ m_i (a_Ci + g X3) ] + J_wi^T [ I_i alpha_i + w_i x I_i w_i ] = -k q - c q'
 //
@@ -15,7 +15,7 @@
 // K_l = sum I_i + m (|d|^2 1 - d d^T), d = C_i - P_l, its inertia, and B_l the moment of the
 // bias wrenches m (a_C,bias + g X3), I alpha_bias + w x I w. All come from one backward pass
 // (composite-rigid-body style), so the cost is O(N) for f and O(N^2) for M.
-// The drive torque is the same projection on the drive axis psi_1 (MODEL.md).
+// The drive torque is the same projection on the drive axis psi_1 (docs/model.md).
 //
 // Written once for a scalar S: double (dynamics.cpp), or a dual number for exact tangents
 // (tangent.cpp). Internal to src/model.

@@ -1,4 +1,4 @@
-// The compiled model of an N-link chain on universal joints (MODEL.md).
+// The compiled model of an N-link chain on universal joints (docs/model.md).
 //
 // A Model is built once from a ModelSpec and never changes while stepping. State is passed
 // explicitly as x = (q, q'), q = (phi_1, theta_1, ..., phi_N, theta_N), so x has 4N entries.

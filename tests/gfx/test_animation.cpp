@@ -137,7 +137,7 @@ trail = 0
     for (int i = 0; i < frames; ++i) {
       const double t = t_start + i / fps;
       const double theta = kA * std::cos(2 * std::numbers::pi * t);
-      // P_2 = -L (cos phi sin theta, -sin phi, cos phi cos theta) with phi = 0 (MODEL.md).
+      // P_2 = -L (cos phi sin theta, -sin phi, cos phi cos theta) with phi = 0 (docs/model.md).
       const Eigen::Vector3d tip(-std::sin(theta), 0, -std::cos(theta));
       const Eigen::Vector3d mirrored(std::sin(theta), 0, -std::cos(theta));
       const image::Rgba8 img = image::read_png(pl.dir / frame_name(i));

@@ -1,5 +1,5 @@
 // The draw list on its own, without GL: what is in it and where, against the kinematics of
-// MODEL.md written out independently here.
+// docs/model.md written out independently here.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -77,7 +77,7 @@ TEST_CASE("draw list: one primitive set per link, the shaft and the tip") {
   }
 }
 
-TEST_CASE("draw list: one gimbal link lies along the third column of MODEL.md's Eq. (1)") {
+TEST_CASE("draw list: one gimbal link lies along the third column of docs/model.md's Eq. (1)") {
   const Model m = chain(Kinematics::gimbal, 1);
   Style style;
   resolve_style(m, style);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent reference trajectories for `cardan simulate`, from /work/shared/MODEL.md alone.
+"""Independent reference trajectories for `cardan simulate`, from the model's specification (docs/model.md) alone.
 
 Formulation (symbolic Lagrangian, no recursion shared with the C++ code):
   gimbal: R_i = R_{i-1} Ry(theta_i) Rx(phi_i) Rz(psi_i),  hooke: R_i = R_{i-1} Rz(psi_i) Rx(phi_i) Ry(theta_i),
@@ -387,7 +387,7 @@ def strobe_case(case, sym, report, periods=16):
 
 
 # ---------------------------------------------------------------------------------------------
-# Checks of MODEL.md on the symbolic model.
+# Checks of docs/model.md on the symbolic model.
 
 def check_closed_form(sym, report):
     """N = 1 gimbal with I1 = I2: M q'' = f equals the corrected Eq. (5) rows exactly."""
@@ -413,7 +413,7 @@ def check_closed_form(sym, report):
     print(line, flush=True)
     report.append(line)
     if any(x != 0 for x in dM + df + [dh]):
-        raise RuntimeError("symbolic model disagrees with MODEL.md Eq. (5)")
+        raise RuntimeError("symbolic model disagrees with docs/model.md Eq. (5)")
 
 
 def main():

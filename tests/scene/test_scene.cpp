@@ -290,7 +290,7 @@ TEST_CASE("poincare and outputs are validated", "[scene][errors]") {
 }
 
 TEST_CASE("inertia = \"cylinder\" is the solid cylinder about its centre", "[scene]") {
-  // MODEL.md: m = 1, r = 0.1, L = 20 gives I3 = m r^2 / 2 = 0.005 and I1 = I2 = m (3 r^2 + L^2) / 12 = 33.34.
+  // docs/model.md: m = 1, r = 0.1, L = 20 gives I3 = m r^2 / 2 = 0.005 and I1 = I2 = m (3 r^2 + L^2) / 12 = 33.34.
   const SceneSpec s = parse(with_line(6, "inertia = \"cylinder\"\nradius = 0.1"));
   const auto& I = s.model.links[0].inertia;
   CHECK(I[0] == Approx((3 * 0.01 + 400) / 12).epsilon(1e-14));

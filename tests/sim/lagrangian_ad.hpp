@@ -1,5 +1,5 @@
 // An independent formulation of the chain for tests: the Lagrangian L(q, q', psi, psi') written
-// straight from MODEL.md with rotation-matrix products, and Lagrange's equations from its exact
+// straight from docs/model.md with rotation-matrix products, and Lagrange's equations from its exact
 // derivatives by nested forward-mode dual numbers. It shares no code with src/model (which
 // projects Newton-Euler onto joint axes), so agreement between the two is a real check.
 #pragma once

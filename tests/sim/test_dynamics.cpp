@@ -1,4 +1,4 @@
-// The dynamics against independent formulations (MODEL.md checks 1 and 4, and the general
+// The dynamics against independent formulations (docs/model.md checks 1 and 4, and the general
 // N-link equations against a Lagrangian differentiated exactly).
 #include <catch2/catch.hpp>
 
@@ -87,7 +87,7 @@ TEST_CASE("energies, Jacobi integral, explicit dL/dt and drive torque equal the 
   }
 }
 
-TEST_CASE("the one-link Jacobi integral has the closed form of MODEL.md", "[dynamics][energy]") {
+TEST_CASE("the one-link Jacobi integral has the closed form of docs/model.md", "[dynamics][energy]") {
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 50; ++trial) {
     const Model model = random_model(rng, 1, Kinematics::gimbal, true);
@@ -151,7 +151,7 @@ TEST_CASE("small oscillations of one gimbal link have the two circular mode freq
   }
 }
 
-TEST_CASE("link poses follow MODEL.md: the third column of the paper's matrix (1)", "[kinematics]") {
+TEST_CASE("link poses follow docs/model.md: the third column of the paper's matrix (1)", "[kinematics]") {
   ModelSpec spec;
   spec.omega = 0.5;
   spec.links.push_back(LinkSpec{1.0, 2.0, 1.0, {0.1, 0.1, 0.2}, false, 0.0, 0.0, 0.1});

@@ -1,4 +1,4 @@
-// Integration: invariants along trajectories (MODEL.md checks 2, 3, 5), convergence orders
+// Integration: invariants along trajectories (docs/model.md checks 2, 3, 5), convergence orders
 // (check 6), exact sample times, and runs that must stop with a clear reason.
 #include <catch2/catch.hpp>
 
