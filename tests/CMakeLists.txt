@@ -3,6 +3,7 @@
 # Cluster tests (Slurm, GNU parallel) are labelled cluster: ctest -L cluster.
 add_library(cardan_test_main OBJECT test_main.cpp)
 target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
+target_include_directories(cardan_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # work_dir.hpp
 # Without GL (CARDAN_WITH_GL=OFF) the drawing areas are left out.
 set(CARDAN_DRAWING_TESTS gfx golden plot)
 foreach(area sim gfx hash golden plot scene rk video cluster fuzz)

@@ -29,25 +29,14 @@
 #include "scene/scene.hpp"
 #include "text/text.hpp"
 
+#include "work_dir.hpp"
+
 namespace fs = std::filesystem;
 using namespace cardan;
 
 namespace {
 
-fs::path work_dir(const std::string& name) {
-  struct Root {
-    fs::path path = fs::temp_directory_path() / ("cardan_figure_files_test_" + std::to_string(::getpid()));
-    ~Root() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Root root;
-  fs::path dir = root.path / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path work_dir(const std::string& name) { return cardan::testing::work_dir("cardan_figure_files_test", name); }
 
 std::string run(const std::string& command) {
   FILE* pipe = ::popen(command.c_str(), "r");

@@ -16,6 +16,8 @@
 #include "video/video_tags.hpp"
 #include "video/video_writer.hpp"
 
+#include "work_dir.hpp"
+
 namespace fs = std::filesystem;
 using namespace cardan;
 using video::VideoFormat;
@@ -26,21 +28,7 @@ namespace {
 
 constexpr int kFrames = 60;
 
-// A fresh folder under one folder of this process, which is removed at exit.
-fs::path work_dir(const std::string& name) {
-  struct Root {
-    fs::path path = fs::temp_directory_path() / ("cardan_video_test_" + std::to_string(::getpid()));
-    ~Root() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Root root;
-  fs::path dir = root.path / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path work_dir(const std::string& name) { return cardan::testing::work_dir("cardan_video_test", name); }
 
 // The source frames of one size, made once.
 const std::vector<image::Rgba8>& source(int width, int height) {

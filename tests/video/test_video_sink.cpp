@@ -19,25 +19,14 @@
 #include "scene/scene.hpp"
 #include "video/video_tags.hpp"
 
+#include "work_dir.hpp"
+
 namespace fs = std::filesystem;
 using namespace cardan;
 
 namespace {
 
-fs::path work_dir(const std::string& name) {
-  struct Root {
-    fs::path path = fs::temp_directory_path() / ("cardan_video_sink_test_" + std::to_string(::getpid()));
-    ~Root() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Root root;
-  fs::path dir = root.path / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path work_dir(const std::string& name) { return cardan::testing::work_dir("cardan_video_sink_test", name); }
 
 // scenes/swing.toml's first animation at width x height for `seconds`, with extra overrides.
 SceneSpec swing(int width, int height, double seconds, std::vector<std::string> more) {
