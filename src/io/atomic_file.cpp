@@ -75,8 +75,7 @@ AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::mov
   temp_ = path_;
   temp_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_counter.fetch_add(1));
   slot_ = register_temporary(temp_);
-  out_.open(temp_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-  if (!out_) {
+  if (!buf_.open(temp_, std::ios::out | (binary ? std::ios::binary | std::ios::trunc : std::ios::trunc))) {
     const int e = errno;
     unregister_temporary(slot_);
     slot_ = -1;
@@ -86,7 +85,7 @@ AtomicFile::AtomicFile(std::filesystem::path path, bool binary) : path_(std::mov
 
 AtomicFile::~AtomicFile() {
   if (!done_) {
-    out_.close();
+    buf_.close();
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
@@ -97,22 +96,42 @@ InterruptCleanup::InterruptCleanup(const std::filesystem::path& temporary) : slo
 
 InterruptCleanup::~InterruptCleanup() { unregister_temporary(slot_); }
 
-void AtomicFile::write(std::span<const std::uint8_t> bytes) {
+ErrnoFileBuf::int_type ErrnoFileBuf::overflow(int_type c) {
   errno = 0;
+  const int_type r = std::filebuf::overflow(c);
+  keep(traits_type::eq_int_type(r, traits_type::eof()) && !traits_type::eq_int_type(c, traits_type::eof()), errno);
+  return r;
+}
+
+std::streamsize ErrnoFileBuf::xsputn(const char* s, std::streamsize n) {
+  errno = 0;
+  const std::streamsize r = std::filebuf::xsputn(s, n);
+  keep(r < n, errno);
+  return r;
+}
+
+int ErrnoFileBuf::sync() {
+  errno = 0;
+  const int r = std::filebuf::sync();
+  keep(r != 0, errno);
+  return r;
+}
+
+void AtomicFile::write(std::span<const std::uint8_t> bytes) {
   out_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out_ && errno_ == 0) errno_ = errno;
 }
 
 void AtomicFile::commit() { commit(path_); }
 
 void AtomicFile::commit(const std::filesystem::path& as) {
-  errno = 0;
   out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  const int write_errno = errno_ ? errno_ : errno;
-  out_.close();
+  const bool flushed = static_cast<bool>(out_);
+  errno = 0;
+  const bool closed = buf_.close() != nullptr;
+  const int close_errno = errno;
+  const int write_errno = buf_.error() ? buf_.error() : close_errno;
   done_ = true;
-  if (!ok || out_.fail()) {
+  if (!flushed || !closed) {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
     unregister_temporary(slot_);
@@ -144,6 +163,7 @@ void install_interrupt_cleanup() {
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 }  // namespace cardan::io

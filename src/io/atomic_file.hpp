@@ -13,6 +13,24 @@
 
 namespace cardan::io {
 
+// A file buffer that keeps the errno of its first failed write, so that a full disk or a file
+// size limit is reported as such however the bytes were written (write() or stream() <<).
+class ErrnoFileBuf : public std::filebuf {
+ public:
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override;
+  std::streamsize xsputn(const char* s, std::streamsize n) override;
+  int sync() override;
+
+ private:
+  void keep(bool failed, int e) {
+    if (failed && error_ == 0) error_ = e;
+  }
+  int error_ = 0;
+};
+
 class AtomicFile {
  public:
   // Refuses (std::runtime_error naming the file) when `path` is a folder or an existing file that
@@ -33,9 +51,9 @@ class AtomicFile {
 
  private:
   std::filesystem::path path_, temp_;
-  std::ofstream out_;
+  ErrnoFileBuf buf_;
+  std::ostream out_{&buf_};
   int slot_ = -1;
-  int errno_ = 0;   // of the first failed write
   bool done_ = false;
 };
 
@@ -60,7 +78,9 @@ void write_file_atomically(const std::filesystem::path& path, std::span<const st
 void make_parent_dirs(const std::filesystem::path& path);
 
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporaries of every open
-// AtomicFile, then end the process as the signal would (exit status 128 + signal).
+// AtomicFile, then end the process as the signal would (exit status 128 + signal). SIGXFSZ is
+// ignored, so that a file size limit fails the write (EFBIG, "File too large"), which is then
+// reported and cleaned up like a full disk, instead of killing the process silently.
 void install_interrupt_cleanup();
 
 // Whether `name` looks like a temporary of AtomicFile (contains ".tmp-").

@@ -85,8 +85,13 @@ SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& path) {
   bool in_comments = true;
   std::vector<std::size_t> declared;
   std::optional<std::string> shard_text, shard_values;
+  // cardan ends every line with a line end: a last line without one was cut while written (a cut
+  // inside the last number would otherwise still read as a row, with a shorter number).
+  const auto cut = [&] { fail(path, lineno, "the line has no line end: the file was cut while it was written"); };
+  if (in.eof()) cut();
   while (std::getline(in, line)) {
     ++lineno;
+    if (in.eof()) cut();
     if (in_comments && io::read_csv_comment_line(line, part.provenance)) continue;
     if (in_comments) {
       in_comments = false;
@@ -185,10 +190,19 @@ void merge_sweep_parts(const std::filesystem::path& out, const std::vector<std::
     if (p.header != first.header) fail(p.path, 1, "its header differs from " + first.path.string() + "'s");
     for (const char* key : {"cardan", "fingerprint", "sweep.key", "sweep.values", "sweep.points"}) {
       const auto a = first.provenance.get(key), b = p.provenance.get(key);
-      if (a != b)
-        fail(p.path, 0, "comes from another run than " + first.path.string() + ": its `" + key + "` is " +
-                            b.value_or("(none)") + ", not " + a.value_or("(none)") +
-                            (std::string(key) == "cardan" ? " (another cardan build)" : ""));
+      if (a == b) continue;
+      std::string why = "comes from another run than " + first.path.string() + ": its `" + key + "` is " +
+                        b.value_or("(none)") + ", not " + a.value_or("(none)");
+      if (std::string_view(key) == "cardan") why += " (another cardan build)";
+      if (std::string_view(key) == "fingerprint") {
+        // Name the scene values that differ, as --resume does, rather than two hashes alone.
+        std::vector<std::string> diff;
+        for (std::string& d : io::differences(first.provenance, p.provenance))
+          if (d.rfind("shard", 0) != 0) diff.push_back(std::move(d));  // shards differ in these by design
+        for (std::size_t k = 0; k < diff.size() && k < 12; ++k) why += "\n  " + diff[k];
+        if (diff.size() > 12) why += "\n  ... and " + std::to_string(diff.size() - 12) + " more";
+      }
+      fail(p.path, 0, why);
     }
     if (p.shard.count != first.shard.count)
       fail(p.path, 0, "is shard " + p.shard.text() + ", the others are of " + std::to_string(first.shard.count));
@@ -204,7 +218,9 @@ void merge_sweep_parts(const std::filesystem::path& out, const std::vector<std::
     for (std::size_t idx : p.indices) {
       if (idx >= total) fail(p.path, 0, "value " + std::to_string(idx) + " is beyond the sweep's " + std::to_string(total));
       if (auto [it, fresh] = owner.emplace(idx, &p); !fresh)
-        fail(p.path, 0, "value " + std::to_string(idx) + " is in " + it->second->path.string() + " too");
+        fail(p.path, 0, it->second->path == p.path
+                            ? "given twice"
+                            : "value " + std::to_string(idx) + " is in " + it->second->path.string() + " too");
       const auto c = p.counts.find(idx);
       const std::int64_t got = c == p.counts.end() ? 0 : c->second;
       if (points && got != *points)

@@ -24,8 +24,11 @@ echo "merge refuses what does not belong:"
 "$cardan" sweep "$scene" "${k[@]}" --out whole.csv
 "$cardan" merge merged.csv s1.csv s2.csv && cmp merged.csv whole.csv || fail "a good merge"
 # A truncated shard: its last row loses a field.
-head -c -40 s2.csv > cut.csv
+{ head -c -40 s2.csv; echo; } > cut.csv  # with a line end, so the field count is what is wrong
 expect 1 "cut.csv:[0-9]+: the row has [0-9]+ fields, the header 12" "$cardan" merge m.csv s1.csv cut.csv
+# A cut inside the last number: the row keeps its fields, but its last line has no line end.
+head -c -8 s2.csv > cut8.csv
+expect 1 "cut8.csv:[0-9]+: the line has no line end: the file was cut while it was written" "$cardan" merge m.csv s1.csv cut8.csv
 # A value that keeps 2 of its 25 points.
 awk -F, '!/^1,/ || ++n <= 2' s2.csv > short.csv
 expect 1 "short.csv: value 1 has 2 points, the scene asks for 25" "$cardan" merge m.csv s1.csv short.csv
@@ -35,6 +38,7 @@ expect 1 "nan.csv:[0-9]+: field 4 .x. is not a number" "$cardan" merge m.csv s1.
 # Shards of another scene (other stiffness values) and of another omega and period count.
 "$cardan" sweep "$scene" "${k[@]}" --set 'sweep.values=[30,31,32,33,34,35,36,37,38]' --shard 2/2 --out other_k.csv
 expect 1 "other_k.csv: comes from another run than s1.csv: its .fingerprint." "$cardan" merge m.csv s1.csv other_k.csv
+grep -q "sweep.values = \[33, 33.5, .*\] -> \[30, 31, " err.txt || fail "merge does not name the scene key that differs: $(cat err.txt)"
 "$cardan" sweep "$scene" -q --set poincare.periods=40 --set poincare.transient=5 --set model.omega=0.6 --shard 2/2 --out other_w.csv
 expect 1 "other_w.csv: comes from another run" "$cardan" merge m.csv s1.csv other_w.csv
 # Shards made by another cardan build.
@@ -43,7 +47,7 @@ expect 1 "other_build.csv: comes from another run than s1.csv: its .cardan. is 0
   "$cardan" merge m.csv s1.csv other_build.csv
 # A missing shard, a shard given twice.
 expect 1 "values missing from the parts: 1 3 5 7 \(run shard 2/2\)" "$cardan" merge m.csv s1.csv
-expect 1 "value 0 is in s1.csv too" "$cardan" merge m.csv s1.csv s1.csv s2.csv
+expect 1 "s1.csv: given twice" "$cardan" merge m.csv s1.csv s1.csv s2.csv
 [ -e m.csv ] && fail "a refused merge wrote its output"
 ls | grep -q 'tmp-' && fail "a refused merge left a temporary: $(ls)"
 
@@ -85,6 +89,15 @@ echo "  ok  --csv - is the file; numpy.genfromtxt(names=True, comments='#') and 
 "$cardan" info stdout.csv > out.txt || fail "cardan info failed"
 grep -q "fingerprint: [0-9a-f]\{64\}" out.txt || fail "info prints no fingerprint: $(cat out.txt)"
 echo "  ok  cardan info: $(grep fingerprint out.txt)"
+
+# A file size limit (a full disk, as a quota shows it): the write fails with its errno text, the
+# process is not killed by SIGXFSZ, and no temporary stays.
+for cmd in "simulate $src/scenes/double.toml -q --set simulation.sample_dt=0.1 --csv big.csv" \
+           "sweep $scene ${k[*]} --out big_sweep.csv" "merge big_merge.csv s1.csv s2.csv"; do
+  expect 1 "writing big[a-z_]*.csv failed: File too large" bash -c "ulimit -f 8; exec $cardan $cmd"
+  ls | grep -q 'tmp-' && fail "$cmd under ulimit -f left a temporary: $(ls | grep tmp-)"
+  ls | grep -q '^big' && fail "$cmd under ulimit -f left an output: $(ls | grep ^big)"
+done
 
 echo "command line:"
 expect 2 "cardan: sweep: unknown option --thredas \(did you mean --threads\?\)" "$cardan" sweep "$scene" --thredas 2
