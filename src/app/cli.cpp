@@ -1,5 +1,6 @@
 #include "app/cli.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <thread>
 
@@ -18,7 +19,16 @@ void add_scene_args(CLI::App* cmd, SceneArgs& args) {
 }
 
 void add_threads(CLI::App* cmd, int& threads, const std::string& what) {
-  cmd->add_option("--threads", threads, what)->check(CLI::Range(1, 256));
+  const CLI::Validator count(
+      [](std::string& text) -> std::string {
+        int v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size()) return "`" + text + "` is not a whole number of threads";
+        if (v < 1 || v > 256) return "`" + text + "` threads: give 1 to 256";
+        return "";
+      },
+      "1..256");
+  cmd->add_option("--threads", threads, what)->check(count);
 }
 
 SceneSpec load(const SceneArgs& args) {

@@ -51,25 +51,32 @@ void run_sweep_command(const SweepOptions& o) {
   if (o.scene.verbose) std::fprintf(stderr, "cardan: debug: %s: integrations: %d\n", spec.name.c_str(), results.integrations);
 
   std::vector<std::size_t> indices;
-  for (const auto& r : results.sweep) indices.push_back(r.index);
-  output::write_sweep_csv(file.stream(), spec, output::sweep_provenance(spec, shard, indices), results.sweep);
-  int failed = 0;
-  for (const auto& r : results.sweep)
+  std::string stopped;
+  for (const auto& r : results.sweep) {
+    indices.push_back(r.index);
     if (r.failed()) {
-      ++failed;
       std::fprintf(stderr, "cardan: sweep: %s = %s: %s\n", spec.sweep->key.c_str(), format_number(r.value).c_str(),
                    r.error.c_str());
+      stopped += (stopped.empty() ? "" : ",") + std::to_string(r.index);
     }
-  file.commit();
+  }
+  io::Provenance provenance = output::sweep_provenance(spec, shard, indices);
+  // A sweep with values that stopped early is kept for a look, under "<path>.partial", and says so
+  // in its record: merge refuses it by that line, not by guessing from its row counts.
+  if (!stopped.empty()) provenance.set("incomplete", "values " + stopped + " stopped early");
+  output::write_sweep_csv(file.stream(), spec, provenance, results.sweep);
+  const std::filesystem::path written = stopped.empty() ? path : std::filesystem::path(path.string() + ".partial");
+  file.commit(written);
   if (!o.scene.quiet) {
     std::int64_t points = 0, evals = 0;
     for (const auto& r : results.sweep) points += r.map.count(), evals += r.stats.rhs_evals;
     std::fprintf(stderr, "cardan: %s: %zu values, %lld points, %lld rhs evaluations -> %s\n", spec.name.c_str(),
-                 results.sweep.size(), static_cast<long long>(points), static_cast<long long>(evals), path.string().c_str());
+                 results.sweep.size(), static_cast<long long>(points), static_cast<long long>(evals),
+                 written.string().c_str());
   }
-  if (failed)
-    throw std::runtime_error(std::to_string(failed) + " sweep value(s) stopped early; their points so far are in " +
-                             path.string() + ", which `cardan merge` refuses");
+  if (!stopped.empty())
+    throw std::runtime_error("sweep values " + stopped + " stopped early (above); every value's points up to its stop are in " +
+                             written.string() + ", marked incomplete; " + path.string() + " is not written");
 }
 
 struct MergeOptions {

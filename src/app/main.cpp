@@ -35,9 +35,28 @@ std::string suggestion(CLI::App* cmd, const std::string& word) {
   return near ? " (did you mean " + *near + "?)" : "";
 }
 
-int usage_error(CLI::App& app, const CLI::ParseError& e) {
+// The first word of the command line that is neither a global option (with its value) nor a
+// command: what CLI11 calls "a subcommand is required" when the command is misspelt.
+std::string unknown_word(CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = argv[i];
+    const std::string name = w.substr(0, w.find('='));
+    const CLI::Option* o = name.starts_with("-") ? app.get_option_no_throw(name) : nullptr;
+    if (!o) return w;
+    if (o->get_expected_min() > 0 && name == w) ++i;  // its value is the next word
+  }
+  return "";
+}
+
+int usage_error(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
   CLI::App* cmd = named_command(app);
   std::string message = e.what();
+  if (cmd == &app && dynamic_cast<const CLI::RequiredError*>(&e)) {
+    const std::string w = unknown_word(app, argc, argv);
+    if (w.starts_with("-")) message = "unknown option " + w + suggestion(&app, w);
+    else if (!w.empty()) message = "no command `" + w + "`" + suggestion(&app, w);
+    else message = "a command is required: simulate, sweep, render, figure, ... (cardan --help lists them)";
+  }
   if (const auto* extras = dynamic_cast<const CLI::ExtrasError*>(&e); extras) {
     // "The following argument was not expected: --thredas"
     // "The following arguments were not expected: 2 --thredas": name the first option among them.
@@ -105,7 +124,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return usage_error(app, e);
+    return usage_error(app, e, argc, argv);
   } catch (const cardan::app::Exit& e) {
     return e.code;
   } catch (const cardan::app::UsageError& e) {

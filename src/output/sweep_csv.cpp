@@ -95,6 +95,8 @@ SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& path) {
     if (in_comments && io::read_csv_comment_line(line, part.provenance)) continue;
     if (in_comments) {
       in_comments = false;
+      if (const auto incomplete = part.provenance.get("incomplete"))
+        fail(path, 0, "is incomplete: " + *incomplete + "; run it again (with a larger integrator.max_steps, if that was the cause)");
       shard_text = part.provenance.get("shard");
       shard_values = part.provenance.get("shard.values");
       if (!shard_text || !shard_values) fail(path, lineno, "not a shard: it records no `shard` and `shard.values`");

@@ -1,5 +1,6 @@
 #include "runs/runs.hpp"
 
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 
@@ -81,7 +82,10 @@ Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vecto
       r.stops = stops;
       r.states.reserve(stops.size() * static_cast<std::size_t>(r.width));
       std::size_t reached = 0;
+      // The strobe times' rows, located while every stop is there.
+      const std::vector<std::size_t> at = strobe ? r.rows(strobe_grid) : std::vector<std::size_t>{};
       ++r.integrations;
+      std::exception_ptr trouble;
       try {
         const RunStats st = integrate_at(*model, scene_.integrator, x0, 0.0, stops, [&](double, std::span<const double> x) {
           r.states.insert(r.states.end(), x.begin(), x.end());
@@ -90,18 +94,20 @@ Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vecto
         r.stats = st;
       } catch (...) {
         r.stops.resize(reached);   // what was recorded before the trouble stays
-        throw;
+        trouble = std::current_exception();
       }
       if (strobe) {
+        // The map's points up to the trouble, if any: a sweep that stopped early keeps them.
         r.map.width = 2 + r.width;
-        const std::vector<std::size_t> at = r.rows(strobe_grid);
         r.map.rows.reserve(static_cast<std::size_t>((map->periods - map->transient) * r.map.width));
         for (std::int64_t n = map->transient; n < map->periods; ++n) {
           const std::size_t i = at[static_cast<std::size_t>(n)];
+          if (i >= reached) break;
           r.map.add(n, strobe_grid[static_cast<std::size_t>(n)], r.state(i));
         }
         r.map.stats = r.stats;
       }
+      if (trouble) std::rethrow_exception(trouble);
     }
     if (section) {
       ++r.integrations;

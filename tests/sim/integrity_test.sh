@@ -48,6 +48,14 @@ expect 1 "other_build.csv: comes from another run than s1.csv: its .cardan. is 0
 # A missing shard, a shard given twice.
 expect 1 "values missing from the parts: 1 3 5 7 \(run shard 2/2\)" "$cardan" merge m.csv s1.csv
 expect 1 "s1.csv: given twice" "$cardan" merge m.csv s1.csv s1.csv s2.csv
+# A sweep whose values stop early keeps their points under .partial, marked incomplete; merge
+# refuses it by that mark.
+expect 1 "sweep values 0,1 stopped early .above.; every value's points up to its stop are in stopped.csv.partial, marked incomplete" \
+  "$cardan" sweep "$scene" -q --set 'sweep.values=[33,34]' --set poincare.periods=300 --set poincare.transient=0 \
+  --set integrator.max_steps=5000 --out stopped.csv
+[ -e stopped.csv ] && fail "a sweep that stopped early wrote its output under the final name"
+[ "$(grep -vc '^#' stopped.csv.partial)" -gt 10 ] || fail "the .partial sweep lost the points before the stop"
+expect 1 "stopped.csv.partial: is incomplete: values 0,1 stopped early" "$cardan" merge m.csv stopped.csv.partial
 [ -e m.csv ] && fail "a refused merge wrote its output"
 ls | grep -q 'tmp-' && fail "a refused merge left a temporary: $(ls)"
 
@@ -101,7 +109,10 @@ done
 
 echo "command line:"
 expect 2 "cardan: sweep: unknown option --thredas \(did you mean --threads\?\)" "$cardan" sweep "$scene" --thredas 2
-expect 2 "cardan: sweep: --threads: Value 0 not in range" "$cardan" sweep "$scene" --threads 0
+expect 2 "cardan: sweep: --threads: .0. threads: give 1 to 256" "$cardan" sweep "$scene" --threads 0
+expect 2 "cardan: sweep: --threads: .abc. is not a whole number of threads" "$cardan" sweep "$scene" --threads abc
+expect 2 "cardan: no command .simulat. \(did you mean simulate\?\)" "$cardan" simulat "$scene"
+expect 2 "cardan: unknown option --verison \(did you mean --version\?\)" "$cardan" --verison
 expect 2 "cardan: simulate: scene is required" "$cardan" simulate
 expect 2 "cardan: help: no command .simulte. \(did you mean simulate\?\)" "$cardan" help simulte
 "$cardan" help sweep | grep -q -- "--shard" || fail "cardan help sweep shows no sweep help"
