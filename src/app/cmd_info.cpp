@@ -35,7 +35,9 @@ std::optional<io::Provenance> provenance_of(const std::string& path) {
   if (output::looks_like_pdf(magic) || output::looks_like_svg(magic)) return output::figure_provenance(path, magic);
   const auto first = magic.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && magic[first] == '{') return io::read_json_provenance(path);
-  if (path.size() > 7 && path.compare(path.size() - 7, 7, ".hashes") == 0) return hash::load_library(path).provenance;
+  // A hash library by its name or by its first line, whatever it is called.
+  if ((path.size() > 7 && path.compare(path.size() - 7, 7, ".hashes") == 0) || head(path, 64).starts_with("# cardan hash library"))
+    return hash::load_library(path).provenance;
   return io::read_csv_provenance(path);
 }
 

@@ -66,24 +66,41 @@ void run_simulate(const SimulateOptions& o) {
 
   io::TrajectoryCsv rows(csv.stream(), *r.model, provenance);
   const std::vector<std::size_t> at = r.reached_rows(samples);
-  if (r.failed()) {
-    // Keep what was computed: the samples before the trouble, under a name that says so.
-    for (std::size_t i = 0; i < at.size(); ++i) rows.row(samples[i], r.state(at[i]));
-    const std::string partial = csv.commit_partial(path);
-    try {
-      r.rethrow();
-    } catch (const std::exception& e) {
-      throw std::runtime_error(std::string(e.what()) + (partial.empty() ? "" : "\n  the samples before it are in " + partial));
-    }
-  }
-  for (std::size_t i = 0; i < samples.size(); ++i) rows.row(samples[i], r.state(at[i]));
-  csv.commit();
-  if (map) {
+  for (std::size_t i = 0; i < at.size(); ++i) rows.row(samples[i], r.state(at[i]));
+  const auto write_map = [&] {
     io::TrajectoryCsv points(map->stream(), *r.model, provenance, "n,t", false);
     for (std::int64_t i = 0; i < r.map.count(); ++i) {
       const auto row = r.map.row(i);
       points.row(row[1], row.subspan(2), std::to_string(static_cast<std::int64_t>(row[0])) + ",");
     }
+  };
+  if (r.failed()) {
+    // Keep what was computed, under names that say what is complete. The map's strobe times go
+    // far beyond t_end, so the trouble may come after the last sample: the trajectory is then
+    // whole, and only the map stopped early.
+    const bool samples_whole = at.size() == samples.size();
+    std::string where;
+    if (samples_whole) {
+      csv.commit();
+      if (path != "-") where = "\n  the trajectory is complete in " + path;
+    } else if (const std::string partial = csv.commit_partial(path); !partial.empty()) {
+      where = "\n  the samples before it are in " + partial;
+    }
+    if (map) {
+      write_map();
+      const std::string partial = map->commit_partial(o.poincare);
+      where += (samples_whole ? "\n  the Poincare map's run stopped early: its " : "\n  the Poincare map's ") +
+               std::to_string(r.map.count()) + " points before it are" + (partial.empty() ? " above" : " in " + partial);
+    }
+    try {
+      r.rethrow();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()) + where);
+    }
+  }
+  csv.commit();
+  if (map) {
+    write_map();
     map->commit();
     if (!o.scene.quiet)
       std::fprintf(stderr, "cardan: %s: %lld Poincare points -> %s\n", spec.name.c_str(),

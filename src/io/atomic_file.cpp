@@ -39,8 +39,14 @@ void unregister_temporary(int slot) {
 }
 
 extern "C" void remove_temporaries_and_die(int sig) {
+  int removed = 0;
   for (int i = 0; i < kSlots; ++i)
-    if (g_used[i].load()) ::unlink(g_paths[i]);
+    if (g_used[i].load() && ::unlink(g_paths[i]) == 0) ++removed;
+  // One line, so that an interrupted run does not end in silence; write(2) is safe here, stdio is not.
+  const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+  const char* tail = removed ? ": its unfinished files are removed, finished ones stay\n" : "\n";
+  for (const char* part : {"\ncardan: interrupted by ", name, tail})
+    if (::write(STDERR_FILENO, part, std::strlen(part)) < 0) break;
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }

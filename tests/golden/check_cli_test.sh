@@ -15,6 +15,10 @@ small=(--set simulation.t_end=2 --set 'output[0].width=96' --set 'output[0].heig
 "$cardan" render "$scene" "${small[@]}" --out "$work/base" --quiet --write-hashes "$work/lib.toml" || fail "render"
 [ "$(grep -c '^file = ' "$work/lib.toml")" -eq 3 ] || fail "3 outputs expected in: $(cat "$work/lib.toml")"
 grep -q '^renderer = "' "$work/lib.toml" || fail "no renderer in the library"
+# cardan info reads the library's [provenance] table whatever the file is called.
+fp=$("$cardan" info "$work/lib.toml" | grep -o 'fingerprint: [0-9a-f]*') || fail "info finds no provenance in the library"
+frame_fp=$("$cardan" info "$(find "$work/base" -name 'frame_000000.png' | head -1)" | grep -o 'fingerprint: [0-9a-f]*')
+[ "$fp" = "$frame_fp" ] || fail "the library's fingerprint ($fp) is not its frames' ($frame_fp)"
 
 out=$("$cardan" check "$scene" "${small[@]}" --hashes "$work/lib.toml" --quiet); rc=$?
 [ $rc -eq 0 ] && [ "$out" = "check: 3 passed, 0 near, 0 failed" ] || fail "same render: rc $rc, $out"

@@ -107,6 +107,14 @@ for cmd in "simulate $src/scenes/double.toml -q --set simulation.sample_dt=0.1 -
   ls | grep -q '^big' && fail "$cmd under ulimit -f left an output: $(ls | grep ^big)"
 done
 
+# A map that runs out of steps after the last sample: the trajectory is whole, the map partial.
+expect 1 "the Poincare map's run stopped early: its [0-9]+ points before it are in map.csv.partial" \
+  "$cardan" simulate "$src/scenes/paper_fig2.toml" -q --set model.omega=1e-3 --set integrator.max_steps=100000 \
+  --set simulation.t_end=60 --set poincare.periods=12 --set poincare.transient=0 --csv traj.csv --poincare map.csv
+grep -q "the trajectory is complete in traj.csv" err.txt || fail "the whole trajectory is not said to be whole: $(cat err.txt)"
+[ "$(tail -1 traj.csv | cut -d, -f1)" = 60 ] || fail "the trajectory does not reach t_end: $(tail -1 traj.csv | cut -c1-40)"
+[ -e map.csv ] && fail "a map that stopped early was written under its final name"
+
 echo "command line:"
 expect 2 "cardan: sweep: unknown option --thredas \(did you mean --threads\?\)" "$cardan" sweep "$scene" --thredas 2
 expect 2 "cardan: sweep: --threads: .0. threads: give 1 to 256" "$cardan" sweep "$scene" --threads 0
