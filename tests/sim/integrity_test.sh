@@ -66,7 +66,7 @@ for cmd in "simulate $src/scenes/double.toml --set simulation.t_end=200000 --set
     # Background jobs of a script ignore SIGINT; --default-signal gives it back its default action.
     env --default-signal=INT $cardan $cmd -q > /dev/null 2>&1 &
     pid=$!
-    for _ in $(seq 200); do ls | grep -q 'tmp-' && break; sleep 0.05; done
+    for _ in $(seq 600); do ls | grep -q "tmp-" && break; sleep 0.05; done  # up to 30 s on a loaded machine
     ls | grep -q 'tmp-' || fail "$cmd: no temporary appeared to interrupt"
     kill -$sig $pid
     wait $pid; rc=$?
