@@ -2,13 +2,16 @@
 // version, the scene and its fingerprint, the resolved scene, a sweep's values and shard, ...).
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include "app/commands.hpp"
 #include "hash/library.hpp"
 #include "image/png.hpp"
 #include "io/provenance.hpp"
+#if CARDAN_WITH_GL
 #include "output/figure_file.hpp"
 #include "output/video_sink.hpp"
+#endif
 
 namespace cardan::app {
 
@@ -31,8 +34,14 @@ std::string head(const std::string& path, std::size_t n) {
 std::optional<io::Provenance> provenance_of(const std::string& path) {
   const std::string magic = head(path, 8);
   if (magic == "\x89PNG\r\n\x1a\n") return io::from_png_text_chunks(image::read_png_text(path));
+#if CARDAN_WITH_GL
   if (output::looks_like_video(magic)) return output::video_provenance(path);
   if (output::looks_like_pdf(magic) || output::looks_like_svg(magic)) return output::figure_provenance(path, magic);
+#else
+  if (magic.starts_with("%PDF") || magic.starts_with("<?xml") || magic.substr(4, 4) == "ftyp" ||
+      magic.starts_with("\x1a\x45\xdf\xa3") || magic.starts_with("GIF8"))
+    throw std::runtime_error(path + ": videos and vector figures are read by a cardan built with GL (this one is not)");
+#endif
   const auto first = magic.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && magic[first] == '{') return io::read_json_provenance(path);
   // A hash library by its name or by its first line, whatever it is called.

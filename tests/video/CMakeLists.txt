@@ -10,6 +10,11 @@ catch_discover_tests(cardan_tests_video TEST_PREFIX "video/" PROPERTIES TIMEOUT 
 add_executable(cardan_bench_video bench_video.cpp decode.cpp)
 target_link_libraries(cardan_bench_video PRIVATE cardan_video cardan_image PkgConfig::FFMPEG Threads::Threads cardan_options)
 
+# The rest draws (render_scene, GL): left out of a build without GL.
+if(NOT CARDAN_WITH_GL)
+  return()
+endif()
+
 # cardan_tests_video_sink: animations of a real scene through output::render_scene into videos
 # and PNG frames at once, decoded back and compared frame by frame ([gl]: once per GL backend).
 add_executable(cardan_tests_video_sink
