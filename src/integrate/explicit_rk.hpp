@@ -52,7 +52,9 @@ class EmbeddedRungeKutta {
   using order_type = unsigned short;
   using stepper_category = boost::numeric::odeint::controlled_stepper_tag;
   static constexpr int stages = Tableau::stages;
-  static constexpr std::size_t kMaxState = 32;  // 4 x 8 links
+  // x of 8 links (32) with 32 tangent vectors and three quadratures (src/chaos): the scratch of a
+  // step lives on the stack, sized by this.
+  static constexpr std::size_t kMaxState = 32 * 33 + 3;
 
   EmbeddedRungeKutta(double atol, double rtol, StepControl control = {})
       : atol_(atol), rtol_(rtol), control_(control) {}

@@ -99,6 +99,13 @@ class Loop {
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x[i])) {
         const int dofs = model_.dofs();
+        if (static_cast<int>(i) >= 2 * dofs) {
+          throw NumericalError(t, 0,
+                               "the extended state became non-finite (entry " + std::to_string(i) +
+                                   ", a tangent vector or quadrature beyond x, is " + std::to_string(x[i]) + ")",
+                               "the linearised flow outgrew the double range between renormalisations, or the "
+                               "step-size control lost it: tighten rtol");
+        }
         const int dof = static_cast<int>(i) % dofs;
         const std::string name = (static_cast<int>(i) >= dofs ? "d" : "") + dof_name(dof);
         throw NumericalError(t, dof / 2 + 1, "the state became non-finite (" + name + " is " + std::to_string(x[i]) + ")",
@@ -409,6 +416,18 @@ RunStats run(const Model& model, const IntegratorSpec& spec, Dyn dyn, std::vecto
   return loop.stats;
 }
 
+// An ExtendedSystem as the loop's Dyn: names its model, counts its evaluations.
+struct Extended {
+  const ExtendedSystem* system;
+  mutable std::int64_t evaluations = 0;
+  const Model& model() const { return system->model(); }
+  template <class S>
+  void operator()(const S& s, S& ds, double t) const {
+    system->rhs(&s[0], &ds[0], t);
+    ++evaluations;
+  }
+};
+
 }  // namespace
 
 Method resolve_method(const Model& model, Method method) {
@@ -445,6 +464,14 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
   if (x0.size() != static_cast<std::size_t>(model.state_size()))
     throw std::invalid_argument("integrate_at: the state has the wrong size");
   return run(model, spec, Dynamics(model), std::move(x0), t0, count, time, observe);
+}
+
+RunStats integrate_extended_at(const ExtendedSystem& system, const IntegratorSpec& spec, std::vector<double> s0,
+                               double t0, std::int64_t count, const std::function<double(std::int64_t)>& time,
+                               const Observer& observe) {
+  if (s0.size() != system.state_size() || system.state_size() < static_cast<std::size_t>(system.model().state_size()))
+    throw std::invalid_argument("integrate_extended_at: the state has the wrong size");
+  return run(system.model(), spec, Extended{&system}, std::move(s0), t0, count, time, observe);
 }
 
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,

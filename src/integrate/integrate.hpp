@@ -48,6 +48,24 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& integrator, std:
                       const Observer& observe);
 
 
+// A system whose state extends a Model's x = (q, q') (its first 4N entries) with more entries:
+// tangent vectors (model/variational.hpp), quadratures along the motion (src/chaos). The stepping
+// loop checks, counts and controls the whole state as it does x alone.
+class ExtendedSystem {
+ public:
+  virtual ~ExtendedSystem() = default;
+  virtual const Model& model() const = 0;
+  // Entries of the state, x first.
+  virtual std::size_t state_size() const = 0;
+  // ds/dt at (s, t): one evaluation. May throw SingularMassMatrix.
+  virtual void rhs(const double* s, double* ds, double t) const = 0;
+};
+
+// integrate_at for an extended system: from (t0, s0), observe gets the whole state at time(i).
+RunStats integrate_extended_at(const ExtendedSystem& system, const IntegratorSpec& integrator, std::vector<double> s0,
+                               double t0, std::int64_t count, const std::function<double(std::int64_t)>& time,
+                               const Observer& observe);
+
 // The method "auto" stands for on this model: rosenbrock4 when a joint is stiff (its spring
 // frequency sqrt(k / J) above 300 rad/s, J = I1 + m e^2 of the link below), else verner87, which
 // needs the fewest evaluations for errors of 1e-6 .. 1e-10 rad in `cardan bench` (README).
