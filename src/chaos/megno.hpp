@@ -1,0 +1,37 @@
+// MEGNO, the Mean Exponential Growth factor of Nearby Orbits (Cincotta & Simo 2000), in the form
+// REBOUND and ChaosTools compute: for one tangent vector v(t) of the orbit, counted from t0,
+//
+//   Y(t)   = 2 / (t - t0) int_t0^t (|v|'(s) / |v|(s)) (s - t0) ds,
+//   <Y>(t) = 1 / (t - t0) int_t0^t Y(s) ds.
+//
+// <Y> -> 2 on quasi-periodic orbits, -> 0 on stable periodic ones and on orbits damped to rest,
+// and grows like lambda (t - t0) / 2 on chaotic ones (lambda the largest Lyapunov exponent).
+// Dimensionless. docs/chaos.md gives the verdict threshold and how it was checked.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "chaos/tangent_flow.hpp"
+#include "integrate/integrate.hpp"
+#include "model/model.hpp"
+
+namespace cardan::chaos {
+
+struct Megno {
+  double mean = 0;                  // <Y> at the end
+  double largest = 0;               // 1/s: ln|v(t)| / (t - t0) of the same vector (Benettin with K = 1)
+  double time = 0;                  // s counted, t - t0
+  std::int64_t periods = 0;         // counted
+  std::int64_t evaluations = 0;     // of (F, J v), the transient's too
+  std::vector<double> running;      // <Y> at the end of each counted period
+};
+
+// MEGNO of the orbit from x0 at t = 0: `transient` drive periods first, in which the tangent vector
+// aligns and nothing is counted, then `periods` counted (t0 = transient T). The tangent vector is
+// renormalised at the end of every period. Throws NumericalError on numerical trouble and
+// std::invalid_argument for omega = 0 (no drive period), periods < 1 or transient < 0.
+Megno megno(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, std::int64_t periods,
+            std::int64_t transient, const Progress& progress = {});
+
+}  // namespace cardan::chaos

@@ -1,0 +1,93 @@
+// One orbit and K tangent vectors along it, advanced one drive period at a time: the driver the
+// Lyapunov spectrum (lyapunov.hpp) and MEGNO (megno.hpp) share. The state is
+//
+//   s = (x, v_1, ..., v_K, w, u, p),   x' = F(x, t),   v_j' = J(x, t) v_j   (J = dF/dx, exact),
+//
+// and w, u, p are MEGNO's quadratures of v_1, counted from a time t0 (zero before it), tau = t - t0:
+//
+//   w' = (v_1 . v_1') / (v_1 . v_1)  (= d ln|v_1| / dt),   u' = w,   p' = u / tau,
+//
+// so that, integrating Y's definition (megno.hpp) by parts,
+//
+//   Y(t) = 2 / tau int_0^tau s w'(s) ds = 2 (w - u / tau),    <Y>(t) = 2 (u - p) / tau.
+//
+// w' does not change when v_1 is scaled, so renormalising the tangent vectors between periods
+// leaves the quadratures exact. The state carries sigma (w, u, p), sigma = 2^-7 (exact in binary):
+// the quadratures are in the error norm with 128 times x's absolute tolerance (their relative one
+// unchanged), as CVODES leaves quadratures out of its error test by default, so they steer the
+// step size no more than x does. On the paper's double link at rtol 1e-10 the quadratures then cost
+// 3% more steps than the tangent vector alone, where unscaled they cost 11%, and REBOUND's pair
+// (y1' = 2 tau w', y2' = y1 / tau, with integrands growing like tau around values that cross zero) 20%.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "integrate/integrate.hpp"
+#include "model/dynamics.hpp"
+
+namespace cardan::chaos {
+
+// Told (periods done, periods in all) after each period; the long runs show progress with it.
+using Progress = std::function<void(std::int64_t done, std::int64_t total)>;
+
+// K orthonormal vectors of size n, the same on every machine (a fixed seed through mt19937_64's
+// specified output, orthonormalised by Householder QR): n x K, column-major.
+Eigen::MatrixXd initial_tangents(int n, int K);
+
+namespace detail {
+
+class TangentFlow {
+ public:
+  // From x0 at t = 0 with the tangent vectors initial_tangents(4N, K), K >= 1.
+  TangentFlow(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, int K);
+
+  // Integrates to the end of the next drive period. Throws NumericalError.
+  void advance();
+  // Re-orthonormalises the tangent vectors (V = Q R, Householder; V becomes Q with diag R > 0) and
+  // returns ln R_ii, i = 1..K: how much each direction grew, after the ones before it, since the last call.
+  std::vector<double> renormalise();
+  // Starts MEGNO's quadratures at the current time (y1 = y2 = 0 there).
+  void start_megno();
+  // <Y> since start_megno (0 until a period has passed).
+  double megno() const;
+
+  double period() const { return T_; }
+  double time() const { return t_; }
+  std::int64_t periods_done() const { return n_; }
+  std::int64_t evaluations() const { return evaluations_; }
+  std::span<const double> x() const { return {s_.data(), n4_}; }
+
+ private:
+  class System final : public ExtendedSystem {
+   public:
+    System(const Model& model, int K);
+    const Model& model() const override { return dyn_.model(); }
+    std::size_t state_size() const override;
+    void rhs(const double* s, double* ds, double t) const override;
+    int K;
+    bool counting = false;  // the quadratures run (from t0)
+    double t0 = 0;
+
+   private:
+    Dynamics dyn_;
+  };
+
+  System system_;
+  IntegratorSpec integrator_;
+  std::size_t n4_;
+  int K_;
+  double T_;
+  std::vector<double> s_;
+  double t_ = 0;
+  std::int64_t n_ = 0;
+  std::int64_t evaluations_ = 0;
+};
+
+}  // namespace detail
+
+}  // namespace cardan::chaos

@@ -1,0 +1,57 @@
+// The scenes the chaos tests run: the paper's links (m = 1, L = 20, e = 10, I = (0.005, 0.005, 33),
+// k = 35.005, omega = 0.5) from a few starts, as scene text.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace cardan::test {
+
+// One paper link (closed form): regular, quasi-periodic from (phi, theta) = (0.3, 0.2).
+inline std::string paper_single(double damping = 0.0) {
+  return R"(
+[model]
+omega = 0.5
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.005, 0.005, 33.0]
+stiffness = 35.005
+damping = )" + std::to_string(damping) + R"(
+[initial]
+phi = [0.3]
+theta = [0.2]
+[integrator]
+rtol = 1e-10
+atol = 1e-10
+)";
+}
+
+// The paper's double link from scenes/kseries.toml's start: chaotic.
+inline std::string paper_double(double damping = 0.0, const std::string& kinematics = "gimbal") {
+  std::string link = R"(
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.005, 0.005, 33.0]
+stiffness = 35.005
+damping = )" + std::to_string(damping) + "\n";
+  return "[model]\nomega = 0.5\nkinematics = \"" + kinematics + "\"\n" + link + link + R"(
+[initial]
+phi = [0.2, -0.1]
+theta = [0.1, 0.3]
+[integrator]
+rtol = 1e-10
+atol = 1e-10
+)";
+}
+
+inline SceneSpec scene_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return parse_scene(text, "test.toml", overrides);
+}
+
+}  // namespace cardan::test
