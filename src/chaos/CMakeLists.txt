@@ -4,6 +4,7 @@
 add_library(cardan_chaos
   tangent_flow.cpp
   megno.cpp
+  lyapunov.cpp
   indicator.cpp
 )
 target_include_directories(cardan_chaos PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -38,6 +38,17 @@ namespace {
 constexpr double kQuadratureScale = 0x1p-7;  // sigma of tangent_flow.hpp
 }  // namespace
 
+std::int64_t integrate_period(const ExtendedSystem& system, IntegratorSpec& integrator, std::vector<double>& s, double t,
+                              double t_next) {
+  const std::function<double(std::int64_t)> at = [&](std::int64_t) { return t_next; };
+  const RunStats st = integrate_extended_at(system, integrator, s, t, 1, at, [&](double, std::span<const double> end) {
+    std::copy(end.begin(), end.end(), s.begin());
+  });
+  const MethodKind kind = method_info(resolve_method(system.model(), integrator.method)).kind;
+  if (kind != MethodKind::fixed_step && st.steps > 0) integrator.dt = (t_next - t) / static_cast<double>(st.steps);
+  return st.rhs_evals;
+}
+
 TangentFlow::System::System(const Model& model, int K_) : K(K_), dyn_(model) {}
 
 std::size_t TangentFlow::System::state_size() const {
@@ -80,13 +91,7 @@ TangentFlow::TangentFlow(const Model& model, const IntegratorSpec& integrator, c
 
 void TangentFlow::advance() {
   const double t_next = static_cast<double>(n_ + 1) * T_;
-  const std::function<double(std::int64_t)> at = [&](std::int64_t) { return t_next; };
-  const RunStats st = integrate_extended_at(system_, integrator_, s_, t_, 1, at, [&](double, std::span<const double> s) {
-    std::copy(s.begin(), s.end(), s_.begin());
-  });
-  evaluations_ += st.rhs_evals;
-  const MethodKind kind = method_info(resolve_method(system_.model(), integrator_.method)).kind;
-  if (kind != MethodKind::fixed_step && st.steps > 0) integrator_.dt = (t_next - t_) / static_cast<double>(st.steps);
+  evaluations_ += integrate_period(system_, integrator_, s_, t_, t_next);
   t_ = t_next;
   ++n_;
 }

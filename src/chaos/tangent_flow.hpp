@@ -41,6 +41,11 @@ Eigen::MatrixXd initial_tangents(int n, int K);
 
 namespace detail {
 
+// Integrates `system` from (t, s) to t_next, s in place, and returns the evaluations. An adaptive
+// method's first trial step in the next call becomes this run's mean accepted step.
+std::int64_t integrate_period(const ExtendedSystem& system, IntegratorSpec& integrator, std::vector<double>& s, double t,
+                              double t_next);
+
 class TangentFlow {
  public:
   // From x0 at t = 0 with the tangent vectors initial_tangents(4N, K), K >= 1.
