@@ -3,6 +3,7 @@ add_executable(cardan
   cli.cpp
   cmd_simulate.cpp
   cmd_sweep.cpp
+  cmd_lyapunov.cpp
   cmd_hash.cpp
   cmd_info.cpp
   cmd_bench.cpp
@@ -11,7 +12,7 @@ add_executable(cardan
   bench_maps.cpp
   cmd_slurm.cpp
 )
-target_link_libraries(cardan PRIVATE cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
+target_link_libraries(cardan PRIVATE cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
                       cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 # The commands that draw (and --gl), only with GL.
 if(CARDAN_WITH_GL)
