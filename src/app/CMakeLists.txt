@@ -10,6 +10,7 @@ add_executable(cardan
   bench_rhs.cpp
   bench_workprecision.cpp
   bench_maps.cpp
+  bench_lyapunov.cpp
   cmd_slurm.cpp
 )
 target_link_libraries(cardan PRIVATE cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate

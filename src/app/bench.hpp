@@ -1,9 +1,12 @@
-// `cardan bench`, in three benchmarks (bench_rhs.cpp, bench_workprecision.cpp, bench_maps.cpp):
+// `cardan bench`, in four benchmarks (bench_rhs.cpp, bench_workprecision.cpp, bench_maps.cpp,
+// bench_lyapunov.cpp):
 //   cardan bench --rhs                 ns per right-hand-side evaluation, 1, 2 and 5 links
 //   cardan bench SCENE [--methods ...] work-precision: error, evaluations, steps, time per method
 //                                      and tolerance against a far tighter reference
 //   cardan bench SCENE --maps          the scene's Poincare maps at its tolerance against maps at a
 //                                      --tighten times tighter one: point by point, region, density
+//   cardan bench --lyapunov [SCENE]    the largest Lyapunov exponent and a MEGNO scan cell against
+//                                      the plain orbit at the same tolerance (bench_lyapunov.cpp)
 #pragma once
 
 #include <string>
@@ -26,11 +29,15 @@ struct BenchOptions {
   int replicas = 1;
   int bins = 16;
   std::string plane;
+  bool lyapunov = false;         // --lyapunov: the chaos indicators against the plain orbit
+  std::int64_t periods = 1000;   // --lyapunov: drive periods of the exponent runs
+  std::int64_t cell_periods = 200;
 };
 
 void run_rhs_bench(const BenchOptions& o);
 void run_workprecision_bench(const BenchOptions& o);
 void run_maps_bench(const BenchOptions& o);
+void run_lyapunov_bench(const BenchOptions& o);
 
 // The median of a sample (the middle value, or the mean of the two middle ones).
 double median(std::vector<double> v);

@@ -32,10 +32,11 @@ struct LyapunovOptions {
 };
 
 #if CARDAN_WITH_GL
-// The running exponents lambda_i(t) against t, one line each, and 0 dashed. The first tenth of
-// the run (where the averages still swing by far more than their final values) is drawn but left
-// out of the vertical limits.
-plot::Figure running_figure(const SceneSpec& spec, const chaos::Spectrum& s, std::int64_t transient) {
+// The running exponents lambda_i(t) against t, one line each, the two-trajectory lambda_1 dashed
+// over them, and 0. The first tenth of the run (where the averages still swing by far more than
+// their final values) is drawn but left out of the vertical limits.
+plot::Figure running_figure(const SceneSpec& spec, const chaos::Spectrum& s, const chaos::TwoTrajectory& two,
+                            std::int64_t transient) {
   plot::Figure f;
   f.width = 1800;
   f.height = 1100;
@@ -65,13 +66,25 @@ plot::Figure running_figure(const SceneSpec& spec, const chaos::Spectrum& s, std
     }
     panel.series.push_back(std::move(line));
   }
+  plot::Series pair;
+  pair.name = "\\lambda_1, two trajectories";
+  pair.auto_color = false;
+  pair.color = {0.35, 0.35, 0.35, 1};
+  pair.width = 0.8;
+  pair.dash = {4, 2};
+  for (std::size_t r = 0; r < two.running.size(); ++r) {
+    pair.x.push_back(s.running[r][0]);
+    pair.y.push_back(two.running[r]);
+    if (r >= first) lo = std::min(lo, two.running[r]), hi = std::max(hi, two.running[r]);
+  }
+  panel.series.push_back(std::move(pair));
   plot::Series zero;
   zero.x = {s.running.front()[0], s.running.back()[0]};
   zero.y = {0.0, 0.0};
   zero.auto_color = false;
-  zero.color = {0.5, 0.5, 0.5, 1};
+  zero.color = {0.6, 0.6, 0.6, 1};
   zero.width = 0.5;
-  zero.dash = {3, 2};
+  zero.dash = {1, 1.5};
   panel.series.push_back(std::move(zero));
   const double pad = 0.08 * std::max(hi - lo, 1e-12);
   panel.y.min = lo - pad;
@@ -167,7 +180,7 @@ void run_lyapunov(const LyapunovOptions& o) {
   json.commit();
 
 #if CARDAN_WITH_GL
-  if (!o.plot.empty()) write_running_plot(o.plot, running_figure(spec, s, o.transient), provenance, spec.name + "/lyapunov");
+  if (!o.plot.empty()) write_running_plot(o.plot, running_figure(spec, s, two, o.transient), provenance, spec.name + "/lyapunov");
 #endif
 
   if (o.scene.quiet) return;

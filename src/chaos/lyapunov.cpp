@@ -112,7 +112,10 @@ TwoTrajectory largest_two_trajectory(const Model& model, const IntegratorSpec& i
     for (std::size_t i = 0; i < n; ++i) dd += (s[n + i] - s[i]) * (s[n + i] - s[i]);
     const double d = std::sqrt(dd);
     if (!(d > 0)) throw std::runtime_error("Lyapunov exponents: the two trajectories met (distance 0) at t = " + std::to_string(t) + " s");
-    if (p >= transient) sum += std::log(d / d0);
+    if (p >= transient) {
+      sum += std::log(d / d0);
+      out.running.push_back(sum / (static_cast<double>(p + 1 - transient) * T));
+    }
     for (std::size_t i = 0; i < n; ++i) s[n + i] = s[i] + d0 / d * (s[n + i] - s[i]);
     if (progress) progress(p + 1, total);
   }

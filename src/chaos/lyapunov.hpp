@@ -45,6 +45,7 @@ Spectrum lyapunov_spectrum(const Model& model, const IntegratorSpec& integrator,
 
 struct TwoTrajectory {
   double largest = 0;                          // 1/s
+  std::vector<double> running;                 // lambda_1 over [t0, t] at the end of each counted period
   double time = 0;                             // s averaged over
   std::int64_t evaluations = 0;                // of the pair (two F each)
 };

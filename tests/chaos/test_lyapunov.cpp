@@ -236,6 +236,8 @@ TEST_CASE("two trajectories give the largest exponent Benettin's method does", "
   CHECK(s.exponents[0] > 0.005);
   CHECK(two.largest == Approx(s.exponents[0]).epsilon(1e-4));
   CHECK(two.time == s.time);
+  REQUIRE(two.running.size() == 60);
+  CHECK(two.running.back() == two.largest);
 }
 
 TEST_CASE("the spectrum's arguments are checked", "[chaos][lyapunov]") {
