@@ -122,6 +122,8 @@ void check_plot_path(const std::string& path) {
 }
 
 void run_lyapunov(const LyapunovOptions& o) {
+  if (o.periods < 1) throw UsageError("--periods " + std::to_string(o.periods) + ": count at least 1 drive period");
+  if (o.transient < 0) throw UsageError("--transient " + std::to_string(o.transient) + ": must be >= 0");
   const SceneSpec spec = load(o.scene);
   const Model model = Model::compile(spec.model);
   const int n = model.state_size();
@@ -214,9 +216,8 @@ void add_lyapunov_command(CLI::App& app) {
       "  cardan lyapunov scenes/double.toml --set 'model.link[*].stiffness=36' --json out/k36.json");
   add_scene_args(cmd, o->scene);
   cmd->add_option("--exponents", o->exponents, "K: how many exponents, 1 .. 4N (default 1, the largest)");
-  cmd->add_option("--periods", o->periods, "Drive periods averaged over (default 1000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--transient", o->transient, "Drive periods integrated first and not counted (default 0)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--periods", o->periods, "Drive periods averaged over (default 1000)");
+  cmd->add_option("--transient", o->transient, "Drive periods integrated first and not counted (default 0)");
   cmd->add_option("--json", o->json, "JSON output (default out/<scene>/lyapunov.json)");
   cmd->add_option("--plot", o->plot, "Draw the running exponents against time: PATH.png, .pdf or .svg");
   cmd->callback([o] { run_lyapunov(*o); });

@@ -115,7 +115,8 @@ TEST_CASE("cardan lyapunov refuses bad input, naming the option or the file", "[
   std::ofstream(folder() / "bad.toml") << test::paper_single() << "[simulation]\nt_ends = 3\n";
   for (const Case& c : {Case{"--exponents 0", 2, {"--exponents 0", "1 .. 4"}},
                         Case{"--exponents 5", 2, {"--exponents 5", "1 .. 4"}},
-                        Case{"--periods 0", 2, {"--periods"}},
+                        Case{"--periods 0", 2, {"--periods 0", "at least 1"}},
+                        Case{"--transient -1", 2, {"--transient -1"}},
                         Case{"--plot out/x.txt", 2, {"--plot", ".png"}},
                         Case{"--set model.link[0].stifness=3", 1, {"stifness", "did you mean `stiffness`"}},
                         Case{"--set model.omega=0.0", 1, {"single.toml", "model.omega is 0"}}}) {
