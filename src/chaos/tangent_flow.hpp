@@ -56,14 +56,13 @@ class TangentFlow {
   // Re-orthonormalises the tangent vectors (V = Q R, Householder; V becomes Q with diag R > 0) and
   // returns ln R_ii, i = 1..K: how much each direction grew, after the ones before it, since the last call.
   std::vector<double> renormalise();
-  // Starts MEGNO's quadratures at the current time (y1 = y2 = 0 there).
+  // Starts MEGNO's quadratures at the current time (w = u = p = 0 there).
   void start_megno();
   // <Y> since start_megno (0 until a period has passed).
   double megno() const;
 
   double period() const { return T_; }
   double time() const { return t_; }
-  std::int64_t periods_done() const { return n_; }
   std::int64_t evaluations() const { return evaluations_; }
   std::span<const double> x() const { return {s_.data(), n4_}; }
 
