@@ -1,7 +1,7 @@
 # cardan_gl: the only code that touches OpenGL's platform layer. The off-screen context (EGL or
 # OSMesa, whichever the top-level CMakeLists found), the function loader, programs and render
-# targets, and the embedded shaders. The 3D renderer (src/render) and the 2D plots (src/plot) both
-# draw through it.
+# targets, the embedded shaders, and text (src/text's layouts drawn from glyph atlas textures).
+# The 3D renderer (src/render) and the 2D plots (src/plot) both draw through it.
 
 # Every shaders/*.glsl goes into one generated source (cmake/embed_shaders.cmake). The glob
 # re-runs at build time, so a new shader file is picked up without re-running cmake by hand.
@@ -19,10 +19,11 @@ add_library(cardan_gl
   gl.cpp
   context.cpp
   objects.cpp
+  text.cpp
   ${CARDAN_SHADERS_CPP}
 )
 target_include_directories(cardan_gl PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_gl PRIVATE cardan_options)
+target_link_libraries(cardan_gl PUBLIC cardan_text PRIVATE cardan_options)
 # CARDAN_GL_EGL / CARDAN_GL_OSMESA: 1 when that backend is compiled in, else 0 (context.cpp).
 if(CARDAN_HAVE_EGL)
   target_sources(cardan_gl PRIVATE egl.cpp)

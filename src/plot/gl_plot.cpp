@@ -11,15 +11,15 @@
 #include <cstdlib>
 #include <ctime>
 #include <cstring>
-#include <map>
 #include <optional>
-#include <vector>
-
-#include "gl/gl.hpp"
-#include "gl/context.hpp"
-#include "gl/objects.hpp"
 #include <span>
 #include <string>
+#include <vector>
+
+#include "gl/context.hpp"
+#include "gl/gl.hpp"
+#include "gl/objects.hpp"
+#include "gl/text.hpp"
 
 namespace cardan::plot {
 
@@ -119,22 +119,15 @@ void instance_attrib(GLuint loc, int size, int stride, int offset) {
   gl::VertexAttribDivisor(loc, 1);
 }
 
-struct AtlasTexture {
-  GLuint id = 0;
-  std::uint64_t revision = ~0ull;
-  int width = 0, height = 0;
-};
-
 }  // namespace
 
 struct GlPlotter::Impl {
   gl::Program line{"plot_line.vert", "plot_line.frag"};
   gl::Program point{"plot_point.vert", "plot_point.frag"};
-  gl::Program text{"plot_text.vert", "plot_text.frag"};
   gl::Program fill{"plot_fill.vert", "plot_fill.frag"};
-  InstanceBuffer lines, points, glyphs;
+  gl::TextPainter text;
+  InstanceBuffer lines, points;
   GLuint empty_vao = 0;
-  std::map<const GlyphAtlas*, AtlasTexture> textures;
   std::vector<float> scratch;
   std::unique_ptr<PlotTarget> target;   // kept while figures keep their size
   float viewport[2] = {0, 0};
@@ -147,17 +140,9 @@ struct GlPlotter::Impl {
     points.upload(nullptr, 0);
     gl::EnableVertexAttribArray(0);
     gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    glyphs.upload(nullptr, 0);
-    instance_attrib(0, 2, 10, 0);
-    instance_attrib(1, 2, 10, 2);
-    instance_attrib(2, 2, 10, 4);
-    instance_attrib(3, 4, 10, 6);
     gl::check_error("setting up the plot buffers");
   }
-  ~Impl() {
-    for (auto& [a, t] : textures) gl::DeleteTextures(1, &t.id);
-    gl::DeleteVertexArrays(1, &empty_vao);
-  }
+  ~Impl() { gl::DeleteVertexArrays(1, &empty_vao); }
 
   static void set_color(const gl::Program& p, const Color& c) {
     gl::Uniform4f(p.uniform("u_color"), c.r, c.g, c.b, c.a);
@@ -231,54 +216,8 @@ struct GlPlotter::Impl {
     gl::DrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.xy.size() / 2));
   }
 
-  // The atlas's texture, uploaded again when glyphs were added.
-  GLuint texture(const GlyphAtlas* a) {
-    AtlasTexture& t = textures[a];
-    if (t.id == 0) gl::GenTextures(1, &t.id);
-    gl::BindTexture(GL_TEXTURE_2D, t.id);
-    if (t.revision != a->revision || t.width != a->width || t.height != a->height) {
-      gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      gl::TexImage2D(GL_TEXTURE_2D, 0, GL_R8, a->width, a->height, 0, GL_RED, GL_UNSIGNED_BYTE, a->coverage.data());
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      t.revision = a->revision;
-      t.width = a->width;
-      t.height = a->height;
-    }
-    return t.id;
-  }
-
   void draw_text(const TextCmd& t) {
-    // One draw per atlas (a label with subscripts uses two sizes).
-    std::map<const GlyphAtlas*, std::vector<float>> per_atlas;
-    for (const PlacedGlyph& g : t.layout.glyphs) {
-      auto& v = per_atlas[g.atlas];
-      float w = static_cast<float>(g.glyph->width), h = static_cast<float>(g.glyph->height);
-      float px, py, ex_x, ex_y, ey_x, ey_y;
-      if (!t.vertical) {
-        px = static_cast<float>(t.x + g.x);
-        py = static_cast<float>(t.y + g.y);
-        ex_x = w, ex_y = 0, ey_x = 0, ey_y = h;
-      } else {
-        px = static_cast<float>(t.x + g.y);
-        py = static_cast<float>(t.y - g.x);
-        ex_x = 0, ex_y = -w, ey_x = h, ey_y = 0;
-      }
-      v.insert(v.end(), {px, py, ex_x, ex_y, ey_x, ey_y, static_cast<float>(g.glyph->atlas_x),
-                         static_cast<float>(g.glyph->atlas_y), w, h});
-    }
-    text.use();
-    gl::Uniform2f(text.uniform("u_viewport"), viewport[0], viewport[1]);
-    gl::Uniform1i(text.uniform("u_atlas"), 0);
-    set_color(text, t.color);
-    gl::ActiveTexture(GL_TEXTURE0);
-    for (auto& [atlas, v] : per_atlas) {
-      texture(atlas);
-      glyphs.upload(v.data(), v.size() * sizeof(float));
-      gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(v.size() / 10));
-    }
+    text.draw(t.layout, {t.x, t.y}, t.vertical, {t.color.r, t.color.g, t.color.b, t.color.a}, {viewport[0], viewport[1]});
   }
 };
 

@@ -1,8 +1,9 @@
 // The GL backend of the 2D plots: the only plot code that touches OpenGL. It draws a DrawList
 // (layout.hpp) on the current context (gl/context.hpp) into an RGBA8 image:
 // segments and points as instanced quads with analytic smooth edges, glyphs texel for texel
-// from per-size atlases. Drawing does not multisample: every edge is antialiased in its shader. Set
-// CARDAN_PLOT_PROFILE=1 to print the time of each stage (with glFinish between them) to stderr.
+// from per-size atlases (gl/text.hpp, shared with the 3D labels). Drawing does not multisample:
+// every edge is antialiased in its shader. Set CARDAN_PLOT_PROFILE=1 to print the time of each
+// stage (with glFinish between them) to stderr.
 #pragma once
 
 #include <memory>

@@ -8,6 +8,7 @@
 #include "text/text.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -357,7 +358,9 @@ struct FontCache::Impl {
     auto it = atlases.find(key);
     if (it != atlases.end()) return it->second;
     FT_Face ft = sized(f, px);
+    static std::atomic<std::uint64_t> next_id{1};
     GlyphAtlas& a = atlases[key];
+    a.id = next_id++;
     a.face = f;
     a.pixel_size = px;
     a.width = std::clamp(px * 24, 256, 2048);
@@ -441,9 +444,16 @@ std::vector<const GlyphAtlas*> FontCache::atlases() const {
 }
 
 TextLayout FontCache::layout(std::string_view label, FontFace face, int pixel_size) {
+  return layout_runs(parse_markup(label), face, pixel_size);
+}
+
+TextLayout FontCache::layout_plain(std::string_view text, FontFace face, int pixel_size) {
+  return layout_runs({TextRun{decode_utf8(text), {}}}, face, pixel_size);
+}
+
+TextLayout FontCache::layout_runs(const std::vector<TextRun>& runs, FontFace face, int pixel_size) {
   if (pixel_size < 1) throw TextError("font size must be at least 1 px");
   TextLayout out;
-  std::vector<TextRun> runs = parse_markup(label);
   double pen = 0;
   bool any_ink = false;
   GlyphAtlas& base = impl_->atlas(face, pixel_size);

@@ -71,6 +71,7 @@ struct Glyph {
 
 // A single-channel coverage atlas of the glyphs of one face at one pixel size, filled on demand.
 struct GlyphAtlas {
+  std::uint64_t id = 0;                   // unique in the process (GL textures key on it, not the address)
   FontFace face = FontFace::sans;         // its glyphs come from font_file(face)
   int pixel_size = 0;
   int width = 0, height = 0;              // atlas size, px
@@ -111,6 +112,9 @@ class FontCache {
   // Lays out a markup label at a base pixel size (rasterising glyphs not yet in the atlas).
   TextLayout layout(std::string_view label, FontFace face, int pixel_size);
 
+  // Lays out UTF-8 text as it is, without markup (names: "paper_fig2" keeps its underscore).
+  TextLayout layout_plain(std::string_view text, FontFace face, int pixel_size);
+
   // The atlas of a face at an exact pixel size (created on first use).
   GlyphAtlas& atlas(FontFace face, int pixel_size);
 
@@ -118,6 +122,8 @@ class FontCache {
   std::vector<const GlyphAtlas*> atlases() const;
 
  private:
+  TextLayout layout_runs(const std::vector<TextRun>& runs, FontFace face, int pixel_size);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

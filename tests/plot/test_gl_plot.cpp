@@ -200,3 +200,97 @@ TEST_CASE("the same figure gives the same bytes", "[plot][gl]") {
   image::Rgba8 b = render_figure(f, &context());
   CHECK(a.pixels == b.pixels);
 }
+
+namespace {
+// 255 x what shows through black text laid out at `origin` (horizontal, or vertical when asked)
+// over white: each glyph's coverage from its atlas, in its layout's place.
+std::vector<double> expected_text(const TextLayout& l, int x0, int y0, bool vertical, int w, int h) {
+  std::vector<double> through(static_cast<std::size_t>(w) * h, 1.0);
+  for (const PlacedGlyph& g : l.glyphs)
+    for (int j = 0; j < g.glyph->height; ++j)
+      for (int i = 0; i < g.glyph->width; ++i) {
+        // Vertical: the bitmap's rows run up the image, its columns to the right.
+        const int x = vertical ? x0 + g.y + j : x0 + g.x + i;
+        const int y = vertical ? y0 - g.x - i - 1 : y0 + g.y + j;
+        if (x < 0 || x >= w || y < 0 || y >= h) continue;
+        const int c = g.atlas->coverage[static_cast<std::size_t>(g.glyph->atlas_y + j) * g.atlas->width + g.glyph->atlas_x + i];
+        through[static_cast<std::size_t>(y) * w + x] *= 1.0 - c / 255.0;
+      }
+  for (double& v : through) v *= 255.0;
+  return through;
+}
+
+// The largest difference of the red channel from `want`.
+int worst_difference(const image::Rgba8& im, const std::vector<double>& want) {
+  int worst = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const double v = im.pixels[(static_cast<std::size_t>(y) * im.width + x) * 4];
+      worst = std::max(worst, static_cast<int>(std::ceil(std::fabs(v - want[static_cast<std::size_t>(y) * im.width + x]))));
+    }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("figure text lands texel for texel where its layout says", "[plot][gl]") {
+  context().make_current();
+  GlPlotter plotter;
+  constexpr int W = 200, H = 120;
+  // Two font caches in turn on one plotter, as figures are written.
+  for (const char* label : {"abc x_1", "xyz \\theta_2"}) {
+    FontCache fonts;
+    DrawList d;
+    d.width = W;
+    d.height = H;
+    d.background = {1, 1, 1, 1};
+    TextCmd t;
+    t.layout = fonts.layout(label, FontFace::sans, 20);
+    t.x = 20;
+    t.y = 40;
+    t.color = {0, 0, 0, 1};
+    TextCmd v = t;
+    v.vertical = true;
+    v.x = 150;
+    v.y = 110;
+    d.commands.push_back(t);
+    d.commands.push_back(v);
+    const image::Rgba8 im = plotter.draw(d);
+    std::vector<double> want = expected_text(t.layout, t.x, t.y, false, W, H);
+    const std::vector<double> turned = expected_text(v.layout, v.x, v.y, true, W, H);
+    for (std::size_t k = 0; k < want.size(); ++k) want[k] *= turned[k] / 255.0;
+    INFO(label);
+    CHECK(worst_difference(im, want) <= 2);
+    int ink = 0;
+    for (double x : want) ink += x < 128;
+    CHECK(ink > 80);
+  }
+}
+
+TEST_CASE("a glyph texture follows its atlas, not the atlas's address", "[plot][gl]") {
+  context().make_current();
+  GlPlotter plotter;
+  constexpr int W = 120, H = 60;
+  // Figures are written one font cache after another on one plotter: a new cache's atlas may sit
+  // where an old one was, with the same size and revision. Here it does, by construction.
+  GlyphAtlas slot;
+  for (const char* label : {"abc", "xyz"}) {
+    FontCache fonts;
+    DrawList d;
+    d.width = W;
+    d.height = H;
+    d.background = {1, 1, 1, 1};
+    TextCmd t;
+    t.layout = fonts.layout(label, FontFace::sans, 20);
+    slot = *t.layout.glyphs[0].atlas;
+    for (PlacedGlyph& g : t.layout.glyphs) {
+      g.atlas = &slot;
+      g.glyph = &slot.glyphs.at(g.glyph->code);
+    }
+    t.x = 10;
+    t.y = 30;
+    t.color = {0, 0, 0, 1};
+    d.commands.push_back(t);
+    INFO(label << ", atlas revision " << slot.revision);
+    CHECK(worst_difference(plotter.draw(d), expected_text(t.layout, t.x, t.y, false, W, H)) <= 2);
+  }
+}
