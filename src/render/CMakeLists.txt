@@ -7,5 +7,5 @@ add_library(cardan_render
 )
 target_include_directories(cardan_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_render
-  PUBLIC cardan_gl cardan_model cardan_scene Eigen3::Eigen
-  PRIVATE cardan_integrate cardan_image cardan_io Freetype::Freetype Threads::Threads cardan_options)
+  PUBLIC cardan_gl cardan_text cardan_model cardan_scene Eigen3::Eigen
+  PRIVATE cardan_integrate cardan_image cardan_io Threads::Threads cardan_options)

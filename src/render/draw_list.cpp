@@ -161,7 +161,8 @@ void build_draw_list(const Model& model, const std::vector<LinkPose>& poses, dou
     char text[64];
     std::snprintf(text, sizeof text, "t = %.2f s", t);
     out.labels.push_back(Label{text, 0.025, 0.035, 26, kLabel});
-    if (!style.title.empty()) out.labels.push_back(Label{style.title, 0.025, 0.035 + 0.045, 18, kLabel});
+    // The scene's name is a folder name, not markup: its underscores stay.
+    if (!style.title.empty()) out.labels.push_back(Label{style.title, 0.025, 0.035 + 0.045, 18, kLabel, false});
   }
 }
 

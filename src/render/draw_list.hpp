@@ -74,12 +74,15 @@ struct Point {
   float size_px = 6;               // at 720 lines
 };
 
-// Text in image space: (x, y) as fractions of the width and height from the top-left corner.
+// Text in image space: (x, y) as fractions of the width and height from the top-left corner of
+// the text's box, whose baseline is size_px below it. `text` is label markup (text/text.hpp:
+// \omega = 0.5, phi_1) unless `markup` is false, when it is drawn as is (names: "paper_fig2").
 struct Label {
   std::string text;
   double x = 0.02, y = 0.04;
   float size_px = 20;              // at 720 lines
   Color color;
+  bool markup = true;
 };
 
 // A horizontal floor with a grid, fading out towards its edge.

@@ -3,7 +3,8 @@
 //   camera and floor stay the same) -> soft contact shadows (one
 //   instanced quad per caster, blended with GL_MIN) -> opaque meshes (instanced unit cylinder
 //   and unit sphere, back faces culled) -> trails (alpha, depth-tested, no depth write) ->
-//   points -> labels (screen space).
+//   points -> labels (screen space: text::FontCache layouts drawn by gl::TextPainter, the same
+//   text engine as the figures').
 // Shadows are analytic (distance to the caster seen from above) on small quads: on llvmpipe a
 // flattened-geometry shadow pass cost ~8 ms per 720p frame and a per-floor-pixel loop over
 // the casters ~5 ms; the quads cost little and give soft edges.
@@ -17,9 +18,6 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
-
-#include <ft2build.h>
-#include FT_FREETYPE_H
 
 namespace cardan::render {
 
@@ -63,21 +61,11 @@ void to_floats(const Eigen::Matrix4d& m, float out[16]) {
 }
 }  // namespace
 
-struct Renderer::FontLibrary {
-  FT_Library lib = nullptr;
-  FT_Face face = nullptr;
-  ~FontLibrary() {
-    if (face) FT_Done_Face(face);
-    if (lib) FT_Done_FreeType(lib);
-  }
-};
-
 Renderer::Renderer(int width, int height, int samples)
     : target_(width, height, samples),
       mesh_program_("mesh.vert", "mesh.frag"),
       floor_program_("floor.vert", "floor.frag"),
       line_program_("line.vert", "line.frag"),
-      text_program_("text.vert", "text.frag"),
       shadow_program_("shadow.vert", "shadow.frag") {
   using namespace gl;
   // Unit cylinder: radius 1, z in [0, 1]; side with radial normals, two flat caps.
@@ -160,8 +148,6 @@ Renderer::Renderer(int width, int height, int samples)
 
   GenVertexArrays(1, &line_vao_);
   GenBuffers(1, &line_vbo_);
-  GenVertexArrays(1, &text_vao_);
-  GenBuffers(1, &text_vbo_);
   BindVertexArray(0);
   check_error("creating the renderer's buffers");
 }
@@ -173,11 +159,10 @@ Renderer::~Renderer() {
     DeleteBuffers(1, &m->vbo);
     DeleteBuffers(1, &m->ibo);
   }
-  const GLuint vaos[] = {floor_vao_, shadow_vao_, line_vao_, text_vao_};
-  const GLuint bufs[] = {instance_vbo_, floor_vbo_, shadow_vbo_, line_vbo_, text_vbo_};
-  DeleteVertexArrays(4, vaos);
-  DeleteBuffers(5, bufs);
-  for (auto& [size, a] : atlases_) DeleteTextures(1, &a.texture);
+  const GLuint vaos[] = {floor_vao_, shadow_vao_, line_vao_};
+  const GLuint bufs[] = {instance_vbo_, floor_vbo_, shadow_vbo_, line_vbo_};
+  DeleteVertexArrays(3, vaos);
+  DeleteBuffers(4, bufs);
 }
 
 void Renderer::make_mesh(Mesh& mesh, const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices) {
@@ -418,97 +403,28 @@ void Renderer::draw_shadows(const DrawList& list, const float* vp) {
   BlendEquation(GL_FUNC_ADD);
 }
 
-const Renderer::Atlas& Renderer::atlas(int pixel_size) {
-  auto it = atlases_.find(pixel_size);
-  if (it != atlases_.end()) return it->second;
-  if (!font_) {
-    font_ = std::make_unique<FontLibrary>();
-    if (FT_Init_FreeType(&font_->lib) != 0) throw std::runtime_error("FreeType could not start");
-    if (FT_New_Face(font_->lib, label_font_path, 0, &font_->face) != 0)
-      throw std::runtime_error(std::string("cannot load the label font ") + label_font_path +
-                               " (install fonts-dejavu-core, or set labels = false)");
-  }
-  FT_Face face = font_->face;
-  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size));
-  // Shelf-pack the 95 printable ASCII glyphs into a square texture.
-  const int cell = pixel_size * 2;
-  const int per_row = 16;
-  const int tex_w = per_row * cell, tex_h = ((95 + per_row - 1) / per_row) * cell;
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(tex_w) * tex_h, 0);
-  Atlas a;
-  a.line_height = static_cast<int>(face->size->metrics.height >> 6);
-  for (int c = 32; c < 127; ++c) {
-    Glyph& g = a.glyph[c - 32];
-    g = Glyph{0, 0, 0, 0, 0, 0, 0, 0, 0};
-    if (FT_Load_Char(face, static_cast<FT_ULong>(c), FT_LOAD_RENDER) != 0) continue;
-    const FT_Bitmap& bm = face->glyph->bitmap;
-    const int cx = ((c - 32) % per_row) * cell, cy = ((c - 32) / per_row) * cell;
-    const int w = std::min<int>(static_cast<int>(bm.width), cell), h = std::min<int>(static_cast<int>(bm.rows), cell);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        pixels[static_cast<std::size_t>(cy + y) * tex_w + cx + x] = bm.buffer[y * bm.pitch + x];
-    g = Glyph{static_cast<float>(cx) / tex_w, static_cast<float>(cy) / tex_h, static_cast<float>(cx + w) / tex_w,
-              static_cast<float>(cy + h) / tex_h, w, h, face->glyph->bitmap_left, face->glyph->bitmap_top,
-              static_cast<float>(face->glyph->advance.x) / 64.0f};
-  }
-  using namespace gl;
-  GenTextures(1, &a.texture);
-  BindTexture(GL_TEXTURE_2D, a.texture);
-  PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  TexImage2D(GL_TEXTURE_2D, 0, GL_R8, tex_w, tex_h, 0, GL_RED, GL_UNSIGNED_BYTE, pixels.data());
-  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  check_error("creating a glyph atlas");
-  return atlases_.emplace(pixel_size, a).first->second;
-}
-
 void Renderer::draw_labels(const DrawList& list) {
   using namespace gl;
   const float scale_px = static_cast<float>(height()) / 720.0f;
-  text_program_.use();
-  Uniform2f(text_program_.uniform("u_viewport"), static_cast<float>(width()), static_cast<float>(height()));
-  Uniform1i(text_program_.uniform("u_atlas"), 0);
-  ActiveTexture(GL_TEXTURE0);
   Enable(GL_BLEND);
   BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   Disable(GL_DEPTH_TEST);
-  BindVertexArray(text_vao_);
-  BindBuffer(GL_ARRAY_BUFFER, text_vbo_);
   for (const Label& label : list.labels) {
     const int size = std::max(6, static_cast<int>(std::lround(label.size_px * scale_px)));
-    const Atlas& a = atlas(size);
-    text_vertices_.clear();
-    // Pen on the baseline, one line height below the label's top edge; whole pixels keep the
-    // glyphs sharp (the atlas is sampled texel for pixel).
-    float pen_x = std::round(static_cast<float>(label.x * width()));
-    const float base_y = std::round(static_cast<float>(label.y * height())) + static_cast<float>(size);
-    for (char ch : label.text) {
-      const int c = static_cast<unsigned char>(ch);
-      if (c < 32 || c > 126) continue;
-      const Glyph& g = a.glyph[c - 32];
-      if (g.w > 0 && g.h > 0) {
-        const float x0 = pen_x + static_cast<float>(g.left), y0 = base_y - static_cast<float>(g.top);
-        const float x1 = x0 + static_cast<float>(g.w), y1 = y0 + static_cast<float>(g.h);
-        text_vertices_.insert(text_vertices_.end(), {x0, y0, g.u0, g.v0, x1, y0, g.u1, g.v0, x1, y1, g.u1, g.v1,
-                                                     x0, y0, g.u0, g.v0, x1, y1, g.u1, g.v1, x0, y1, g.u0, g.v1});
-      }
-      pen_x += std::round(g.advance);
+    text::TextLayout layout;
+    try {
+      layout = label.markup ? fonts_.layout(label.text, text::FontFace::sans, size)
+                            : fonts_.layout_plain(label.text, text::FontFace::sans, size);
+    } catch (const text::TextError& e) {
+      throw std::runtime_error(std::string("frame label: ") + e.what() + "; labels = false draws none");
     }
-    if (text_vertices_.empty()) continue;
-    if (text_vertices_.size() > text_capacity_) {
-      text_capacity_ = text_vertices_.size() * 2;
-      BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(text_capacity_ * sizeof(float)), nullptr, GL_STREAM_DRAW);
-      VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-      VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
-      EnableVertexAttribArray(0);
-      EnableVertexAttribArray(1);
-    }
-    BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(text_vertices_.size() * sizeof(float)), text_vertices_.data());
-    BindTexture(GL_TEXTURE_2D, a.texture);
-    Uniform3f(text_program_.uniform("u_color"), label.color.r, label.color.g, label.color.b);
-    DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(text_vertices_.size() / 4));
+    // Pen on the baseline, one pixel size below the label's top edge, on whole pixels (the atlas
+    // is sampled texel for pixel).
+    const int x = static_cast<int>(std::round(static_cast<float>(label.x * width())));
+    const int y = static_cast<int>(std::round(static_cast<float>(label.y * height()))) + size;
+    const Color c = encode_srgb(label.color);
+    text_.draw(layout, {x, y}, false, {c.r, c.g, c.b, 1.0f},
+               {static_cast<float>(width()), static_cast<float>(height())});
   }
   Disable(GL_BLEND);
   Enable(GL_DEPTH_TEST);

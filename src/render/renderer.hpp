@@ -8,14 +8,14 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
-#include <memory>
 #include <span>
 #include <vector>
 
+#include "gl/objects.hpp"
+#include "gl/text.hpp"
 #include "render/camera.hpp"
 #include "render/draw_list.hpp"
-#include "gl/objects.hpp"
+#include "text/text.hpp"
 
 namespace cardan::render {
 
@@ -40,24 +40,15 @@ class Renderer {
     GLuint vao = 0, vbo = 0, ibo = 0;
     GLsizei count = 0;
   };
-  struct Glyph {
-    float u0, v0, u1, v1;   // atlas coordinates
-    int w, h, left, top;    // bitmap size and bearing, pixels
-    float advance;          // pixels
-  };
-  struct Atlas {
-    GLuint texture = 0;
-    Glyph glyph[95];        // ASCII 32..126
-    int line_height = 0;
-  };
   void make_mesh(Mesh& mesh, const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices);
   void pack_instances(const DrawList& list);
-  const Atlas& atlas(int pixel_size);
   void draw_labels(const DrawList& list);
   void draw_shadows(const DrawList& list, const float* view_proj);
 
   gl::RenderTarget target_;
-  gl::Program mesh_program_, floor_program_, line_program_, text_program_, shadow_program_;
+  gl::Program mesh_program_, floor_program_, line_program_, shadow_program_;
+  gl::TextPainter text_;               // labels, from the figures' text engine
+  text::FontCache fonts_;
   Mesh cylinder_, sphere_;
   GLuint instance_vbo_ = 0;
   std::size_t instance_capacity_ = 0;    // floats
@@ -66,21 +57,12 @@ class Renderer {
   std::size_t shadow_capacity_ = 0;      // floats
   GLuint line_vao_ = 0, line_vbo_ = 0;
   std::size_t line_capacity_ = 0;        // floats
-  GLuint text_vao_ = 0, text_vbo_ = 0;
-  std::size_t text_capacity_ = 0;        // floats
   // Scratch reused frame to frame (no allocation once warm).
   std::vector<float> instances_;         // cylinders, then spheres
   std::size_t cylinder_instances_ = 0, sphere_instances_ = 0;
   std::vector<float> static_key_;        // camera and floor of the saved background
   std::vector<float> casters_;           // shadow casters: a.xyz, radius, b.xyz
   std::vector<float> line_vertices_;
-  std::vector<float> text_vertices_;
-  std::map<int, Atlas> atlases_;
-  struct FontLibrary;
-  std::unique_ptr<FontLibrary> font_;
 };
-
-// The TrueType font labels are drawn with (DejaVu Sans from fonts-dejavu-core).
-inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 }  // namespace cardan::render

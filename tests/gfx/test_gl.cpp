@@ -1,6 +1,7 @@
 // The GL side: context, embedded shaders, render target and what a drawn chain looks like.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include "gl/objects.hpp"
 #include "render/renderer.hpp"
 #include "gl/shaders.hpp"
+#include "text/text.hpp"
 
 using namespace cardan;
 using namespace cardan::render;
@@ -176,4 +178,79 @@ TEST_CASE("the saved floor gives the bytes a fresh drawing gives", "[gl]") {
   moved.eye += Eigen::Vector3d(0.3, 0.0, 0.2);
   Renderer fresh2(320, 240, 4);
   CHECK(frame(warm, db, moved) == frame(fresh2, db, moved));
+}
+
+TEST_CASE("a frame label is drawn by the figures' text engine: markup, where its layout says", "[gl]") {
+  gl::Context ctx;
+  constexpr int W = 320, H = 180;
+  Renderer r(W, H, 4);
+  DrawList d;
+  d.floor.enabled = false;
+  d.background = srgb(240, 240, 240);
+  Label label{"\\omega_1 = 0.5 rad/s", 0.1, 0.2, 96, srgb(0, 0, 0)};   // 96 px at 720 rows: 24 px here
+  d.labels.push_back(label);
+  Camera cam;
+  cam.eye = {0, -5, 0};
+  cam.target = {0, 0, 0};
+  cam.up = {0, 0, 1};
+  r.draw(d, cam);
+  Image img{W, H, std::vector<std::uint8_t>(W * H * 4)};
+  r.read(img.px);
+
+  // The label's contract: 24 px text, pen at (round(0.1 W), round(0.2 H) + 24) on the baseline.
+  text::FontCache fonts;
+  const text::TextLayout l = fonts.layout(label.text, text::FontFace::sans, 24);
+  const int ox = 32, oy = 36 + 24;
+  bool omega = false, subscript = false;
+  std::vector<double> through(W * H, 1.0);   // how much background shows through, glyph over glyph
+  for (const text::PlacedGlyph& g : l.glyphs) {
+    omega |= g.glyph->code == U'\u03C9';
+    subscript |= g.atlas->pixel_size == text::script_pixel_size(24, 1);
+    for (int j = 0; j < g.glyph->height; ++j)
+      for (int i = 0; i < g.glyph->width; ++i) {
+        const int x = ox + g.x + i, y = oy + g.y + j;
+        REQUIRE((x >= 0 && x < W && y >= 0 && y < H));
+        const int c = g.atlas->coverage[std::size_t(g.glyph->atlas_y + j) * g.atlas->width + g.glyph->atlas_x + i];
+        through[std::size_t(y) * W + x] *= 1.0 - c / 255.0;
+      }
+  }
+  CHECK(omega);       // \omega is the Greek letter, not the word
+  CHECK(subscript);   // _1 a smaller size
+  // Black text over 240: every pixel of the frame is 240 x what shows through, to rounding.
+  int worst = 0, ink = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const double want = 240.0 * through[std::size_t(y) * W + x];
+      const auto c = img.at(x, y);
+      worst = std::max(worst, static_cast<int>(std::ceil(std::fabs(c[0] - want))));
+      ink += c[0] < 120;
+    }
+  CHECK(worst <= 2);
+  CHECK(ink > 100);
+}
+
+TEST_CASE("a label that is not markup keeps its underscores") {
+  text::FontCache fonts;
+  const text::TextLayout plain = fonts.layout_plain("paper_fig2", text::FontFace::sans, 20);
+  const text::TextLayout markup = fonts.layout("paper_fig2", text::FontFace::sans, 20);
+  std::u32string drawn;
+  for (const text::PlacedGlyph& g : plain.glyphs) drawn.push_back(g.glyph->code);
+  CHECK(drawn == U"paper_fig2");
+  CHECK(markup.glyphs.size() == 9);   // the subscript swallowed the underscore
+  // The scene name under the time is drawn as is.
+  Style style;
+  style.title = "paper_fig2";
+  ModelSpec s;
+  s.links = {LinkSpec{}};
+  const Model m = Model::compile(s);
+  resolve_style(m, style);
+  std::vector<LinkPose> poses;
+  const double q[2] = {0.1, 0.2};
+  link_poses(m, q, 0.0, poses);
+  DrawList d;
+  build_draw_list(m, poses, 0.0, style, Floor{}, nullptr, d);
+  REQUIRE(d.labels.size() == 2);
+  CHECK(d.labels[0].markup);
+  CHECK(!d.labels[1].markup);
+  CHECK(d.labels[1].text == "paper_fig2");
 }
