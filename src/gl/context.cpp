@@ -3,6 +3,8 @@
 // whose renderer is llvmpipe is kept. The reasons of the others make up the error when none is.
 #include "gl/context.hpp"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <mutex>
@@ -49,6 +51,17 @@ ContextInfo query_info(const char* backend) {
   info.max_viewport_width = dims[0];
   info.max_viewport_height = dims[1];
   return info;
+}
+
+// llvmpipe bins each scene into 64 KiB blocks and frees them once the scene is rasterised, and
+// every draw with new uniforms copies its whole fragment state (tens of KiB) into them. glibc
+// hands the top of the heap back to the kernel whenever 128 KiB of it are free, so each frame
+// faulted the same memory in again, zeroed: on the 720p animation with four inset panels
+// (scenes/double_overlay.toml) 9 ms of CPU a frame, most of the panels' cost. Up to 256 MiB
+// free at the top of the heap are kept instead (the process's own memory, not its peak).
+void keep_heap() {
+  static std::once_flag once;
+  std::call_once(once, [] { mallopt(M_TRIM_THRESHOLD, 256 << 20); });
 }
 
 // A context of backend `b`, accepted by `accept`; throws detail::Unavailable.
@@ -149,6 +162,7 @@ Context::Context(Backend request) {
   check_error("querying the new OpenGL context");
   ++l.count;
   l.backend = chosen;
+  keep_heap();
 }
 
 Context::~Context() {
