@@ -18,6 +18,7 @@ namespace cardan::gl {
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                     \
   X(PFNGLGETERRORPROC, GetError)                                           \
   X(PFNGLVIEWPORTPROC, Viewport)                                           \
+  X(PFNGLSCISSORPROC, Scissor)                                             \
   X(PFNGLCLEARPROC, Clear)                                                 \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                       \
   X(PFNGLCLEARDEPTHPROC, ClearDepth)                                       \

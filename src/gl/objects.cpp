@@ -160,6 +160,11 @@ void RenderTarget::resolve() const {
   BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void RenderTarget::bind_resolved() const {
+  BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+  Viewport(0, 0, width_, height_);
+}
+
 void RenderTarget::read(std::span<std::uint8_t> out) const {
   if (out.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)
     throw GlError("RenderTarget::read: buffer size does not match the image");

@@ -51,6 +51,9 @@ class RenderTarget {
   void restore_color() const;
   // Resolves the samples into the single-sample framebuffer.
   void resolve() const;
+  // Binds the single-sample framebuffer for drawing over the resolved frame (inset panels, drawn
+  // once per pixel), and sets the viewport to the whole frame.
+  void bind_resolved() const;
   // Reads the resolved image as RGBA8, bottom row first; out.size() must be width*height*4.
   void read(std::span<std::uint8_t> out) const;
 

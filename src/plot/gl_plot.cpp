@@ -2,15 +2,18 @@
 // x_ndc = 2 x / W - 1, y_ndc = 1 - 2 y / H; the read-back (bottom row first) is flipped so the
 // image is top row first and pixel (i, j) of the image is the DrawList's [i, i+1) x [j, j+1).
 // Colours are sRGB values and are blended as such (as FreeType coverage and print expect; the
-// same as Agg/matplotlib), in an RGBA8 framebuffer of this file's own.
+// same as Agg/matplotlib), in an RGBA8 framebuffer of this file's own, or (draw_onto) in a
+// viewport and scissor rectangle of the caller's framebuffer, W x H being the list's size.
 #include "plot/gl_plot.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -119,6 +122,16 @@ void instance_attrib(GLuint loc, int size, int stride, int offset) {
   gl::VertexAttribDivisor(loc, 1);
 }
 
+// Two strokes drawn alike (width, colour, clip; solid): one instanced draw can do both.
+bool same_style(const StrokeCmd& a, const StrokeCmd& b) {
+  const auto same_rect = [](const std::optional<Rect>& p, const std::optional<Rect>& q) {
+    return p.has_value() == q.has_value() &&
+           (!p || (p->x0 == q->x0 && p->y0 == q->y0 && p->x1 == q->x1 && p->y1 == q->y1));
+  };
+  return a.dash.empty() && b.dash.empty() && a.width == b.width && a.color.r == b.color.r && a.color.g == b.color.g &&
+         a.color.b == b.color.b && a.color.a == b.color.a && same_rect(a.clip, b.clip);
+}
+
 }  // namespace
 
 struct GlPlotter::Impl {
@@ -131,6 +144,9 @@ struct GlPlotter::Impl {
   std::vector<float> scratch;
   std::unique_ptr<PlotTarget> target;   // kept while figures keep their size
   float viewport[2] = {0, 0};
+  // The shaders clip on gl_FragCoord, which counts from the framebuffer's corner, not the
+  // viewport's: a list drawn at an offset (draw_onto) shifts its clip rectangles with it.
+  float clip_shift[2] = {0, 0};
 
   Impl() {
     gl::GenVertexArrays(1, &empty_vao);
@@ -151,7 +167,8 @@ struct GlPlotter::Impl {
 
   void set_clip(const gl::Program& p, const std::optional<Rect>& clip) {
     Rect r = clip.value_or(Rect{-1e9f, -1e9f, 1e9f, 1e9f});
-    gl::Uniform4f(p.uniform("u_clip"), r.x0, r.y0, r.x1, r.y1);
+    gl::Uniform4f(p.uniform("u_clip"), r.x0 + clip_shift[0], r.y0 + clip_shift[1], r.x1 + clip_shift[0],
+                  r.y1 + clip_shift[1]);
   }
 
   void draw_fill(const FillCmd& f) {
@@ -219,6 +236,24 @@ struct GlPlotter::Impl {
   void draw_text(const TextCmd& t) {
     text.draw(t.layout, {t.x, t.y}, t.vertical, {t.color.r, t.color.g, t.color.b, t.color.a}, {viewport[0], viewport[1]});
   }
+
+  void draw_command(const DrawCmd& c) {
+    if (auto* f = std::get_if<FillCmd>(&c)) draw_fill(*f);
+    else if (auto* s = std::get_if<StrokeCmd>(&c)) draw_stroke(*s);
+    else if (auto* p = std::get_if<MarkersCmd>(&c)) draw_markers(*p);
+    else if (auto* t = std::get_if<TextCmd>(&c)) draw_text(*t);
+  }
+
+  // The blending every list is drawn with: colours over what is there by their alpha; alpha
+  // composited as premultiplied (an opaque framebuffer stays opaque).
+  static void set_state() {
+    gl::Disable(GL_DEPTH_TEST);
+    gl::Disable(GL_CULL_FACE);
+    gl::Enable(GL_PROGRAM_POINT_SIZE);
+    gl::Enable(GL_BLEND);
+    gl::BlendEquation(GL_FUNC_ADD);
+    gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
 };
 
 GlPlotter::GlPlotter() : impl_(std::make_unique<Impl>()) {}
@@ -249,20 +284,13 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   target.bind();
   m.viewport[0] = static_cast<float>(list.width);
   m.viewport[1] = static_cast<float>(list.height);
-  gl::Disable(GL_DEPTH_TEST);
-  gl::Disable(GL_CULL_FACE);
-  gl::Enable(GL_PROGRAM_POINT_SIZE);
-  gl::Enable(GL_BLEND);
-  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  Impl::set_state();
   const Color& bg = list.background;
   gl::ClearColor(bg.r, bg.g, bg.b, bg.a);
   gl::Clear(GL_COLOR_BUFFER_BIT);
   lap("clear");
   for (const DrawCmd& c : list.commands) {
-    if (auto* f = std::get_if<FillCmd>(&c)) m.draw_fill(*f);
-    else if (auto* s = std::get_if<StrokeCmd>(&c)) m.draw_stroke(*s);
-    else if (auto* p = std::get_if<MarkersCmd>(&c)) m.draw_markers(*p);
-    else if (auto* t = std::get_if<TextCmd>(&c)) m.draw_text(*t);
+    m.draw_command(c);
     if (prof && std::holds_alternative<MarkersCmd>(c)) lap("markers");
   }
   lap("rest");
@@ -279,6 +307,69 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   for (int y = 0; y < list.height; ++y)
     std::memcpy(&out.pixels[static_cast<std::size_t>(y) * row],
                 &bottom_up[static_cast<std::size_t>(list.height - 1 - y) * row], row);
+  return out;
+}
+
+void GlPlotter::draw_onto(const DrawList& list, int x0, int y0, int frame_height) {
+  Impl& m = *impl_;
+  // The list's rectangle in GL's window coordinates (rows bottom up); the scissor keeps every
+  // fragment in it (points and line caps reach past the viewport).
+  const int gl_y = frame_height - y0 - list.height;
+  gl::Viewport(x0, gl_y, list.width, list.height);
+  gl::Enable(GL_SCISSOR_TEST);
+  gl::Scissor(x0, gl_y, list.width, list.height);
+  m.viewport[0] = static_cast<float>(list.width);
+  m.viewport[1] = static_cast<float>(list.height);
+  m.clip_shift[0] = static_cast<float>(x0);
+  m.clip_shift[1] = static_cast<float>(-gl_y);
+  Impl::set_state();
+  if (list.background.a > 0)
+    m.draw_fill(FillCmd{{0, 0, static_cast<float>(list.width), static_cast<float>(list.height)}, list.background});
+  for (const DrawCmd& c : list.commands) m.draw_command(c);
+  m.clip_shift[0] = m.clip_shift[1] = 0;
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::Disable(GL_PROGRAM_POINT_SIZE);
+  gl::Disable(GL_BLEND);
+  gl::BindVertexArray(0);
+  gl::check_error("drawing onto the frame");
+}
+
+DrawList batch_draws(DrawList in) {
+  DrawList out;
+  out.width = in.width;
+  out.height = in.height;
+  out.background = in.background;
+  std::vector<TextCmd> texts;
+  for (DrawCmd& c : in.commands) {
+    if (auto* t = std::get_if<TextCmd>(&c)) {
+      auto into = std::find_if(texts.begin(), texts.end(), [&](const TextCmd& u) {
+        return u.vertical == t->vertical && u.color.r == t->color.r && u.color.g == t->color.g &&
+               u.color.b == t->color.b && u.color.a == t->color.a;
+      });
+      if (into == texts.end()) {
+        texts.push_back(std::move(*t));
+        continue;
+      }
+      // Re-anchor the glyphs on the first text's origin (vertical: glyph (gx, gy) sits at
+      // (x + gy, y - gx)).
+      const int dx = t->x - into->x, dy = t->y - into->y;
+      for (PlacedGlyph g : t->layout.glyphs) {
+        g.x += t->vertical ? -dy : dx;
+        g.y += t->vertical ? dx : dy;
+        into->layout.glyphs.push_back(g);
+      }
+      continue;
+    }
+    if (auto* s = std::get_if<StrokeCmd>(&c); s && !out.commands.empty())
+      if (auto* last = std::get_if<StrokeCmd>(&out.commands.back()); last && same_style(*last, *s)) {
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        last->xy.insert(last->xy.end(), {nan, nan});
+        last->xy.insert(last->xy.end(), s->xy.begin(), s->xy.end());
+        continue;
+      }
+    out.commands.push_back(std::move(c));
+  }
+  for (TextCmd& t : texts) out.commands.emplace_back(std::move(t));
   return out;
 }
 

@@ -29,10 +29,25 @@ class GlPlotter {
   // Draws the list and reads it back, top row first. The FontCache that laid it out must be alive.
   image::Rgba8 draw(const DrawList& list);
 
+  // Draws the list onto the bound framebuffer, frame_height rows high, with the list's top-left
+  // corner at (x0, y0) px from the frame's top-left: its background, then its commands, each
+  // blended over what is there. Nothing outside the list's width x height changes. Leaves the
+  // viewport on the list and blending off.
+  void draw_onto(const DrawList& list, int x0, int y0, int frame_height);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The same list in fewer GL draws: each run of consecutive solid strokes drawn alike (width,
+// colour, clip) becomes one stroke of NaN-separated pieces (one instanced draw, its segments in
+// the same order), and every text moves to the end, those of one colour and direction merged
+// into one layout (one draw per glyph atlas instead of one per label and atlas). The pixels are
+// the same wherever no text overlaps a command drawn after it, as in a layout_figure panel: tick
+// labels, axis labels and titles lie outside the plot area, legend names on their box. On
+// llvmpipe every draw with new uniforms copies the whole fragment state (tens of KiB).
+DrawList batch_draws(DrawList list);
 
 // Lays out and draws a figure. Uses `context` if given, else creates one for the call.
 image::Rgba8 render_figure(const Figure& figure, gl::Context* context = nullptr);

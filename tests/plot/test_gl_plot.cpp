@@ -294,3 +294,50 @@ TEST_CASE("a glyph texture follows its atlas, not the atlas's address", "[plot][
     CHECK(worst_difference(plotter.draw(d), expected_text(t.layout, t.x, t.y, false, W, H)) <= 2);
   }
 }
+
+TEST_CASE("batched draws give a panel's pixels exactly, in a fraction of the draws", "[plot][gl]") {
+  context().make_current();
+  // A panel like the animations' insets: a title with a subscript, axis labels on both axes, a
+  // dense trace, a marker, and a legend with two named lines over the data.
+  Figure f = bare_figure(420, 300);
+  f.dpi = 96;
+  Panel& p = f.panels[0];
+  p.title = "\\varphi_2(\\theta_2), last 60 s";
+  p.x.label = "\\theta_2";
+  p.x.unit = "rad";
+  p.y.label = "\\varphi_2";
+  p.y.unit = "rad";
+  p.legend.show = true;
+  p.legend.automatic = false;
+  p.legend.corner = Corner::upper_left;
+  for (int c = 0; c < 2; ++c) {
+    Series s;
+    s.name = c ? "\\varphi_2" : "\\varphi_1";
+    for (int k = 0; k <= 400; ++k) {
+      s.x.push_back(5 + 4.5 * std::sin(0.05 * k + c));
+      s.y.push_back(5 + 4.5 * std::cos(0.071 * k));
+    }
+    p.series.push_back(s);
+  }
+  Series marker;
+  marker.kind = SeriesKind::scatter;
+  marker.x = {5};
+  marker.y = {5};
+  p.series.push_back(marker);
+  FontCache fonts;
+  DrawList list = layout_figure(f, fonts).draw;
+  // A second rotated label, in the right margin, to be merged with the y-axis label.
+  for (const DrawCmd& c : list.commands)
+    if (const auto* t = std::get_if<TextCmd>(&c); t && t->vertical) {
+      TextCmd right = *t;
+      right.x = list.width - 4;
+      right.y = t->y - 20;
+      list.commands.push_back(right);
+      break;
+    }
+  const DrawList batched = batch_draws(list);
+  CHECK(batched.commands.size() * 2 < list.commands.size());
+  GlPlotter plotter;
+  const image::Rgba8 a = plotter.draw(list), b = plotter.draw(batched);
+  CHECK(a.pixels == b.pixels);
+}
