@@ -114,8 +114,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
     PngSequence sink(dir, o->animation.width, o->animation.height, static_cast<std::int64_t>(times.size()), p, times, so);
     render::RenderOptions rop;
     rop.progress = options.progress;
-    rop.context = &context;
-    if (overlay) rop.overlay = [&](std::int64_t frame, double, image::Rgba8& pixels) { overlay->draw(frame, pixels); };
+    if (overlay) rop.overlay = [&](std::int64_t frame, double) { overlay->draw(frame); };
     render::AnimationStats s = render::render_animation(aplan, states, sink, rop);
     s.renderer = context.info().renderer;
     const auto files = sink.files();

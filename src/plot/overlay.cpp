@@ -1,7 +1,9 @@
 // Overlay panels (overlay.hpp): the animation's record -> samples (t, x) in time order, and the
 // strobe points -> per frame, the samples with t <= t_frame (binary search) -> a small
-// Figure (or a text DrawList) -> GlPlotter on the overlay's context -> RGBA8 panel -> blended
-// over the frame: out = (p a + f (255 - a) + 127) / 255 per channel, a the panel's alpha.
+// Figure (or a text DrawList) -> GlPlotter::draw_onto the frame's own framebuffer, in the
+// panel's rectangle: the panel's background and then each of its strokes, points and glyphs
+// blended over the frame by the GL (out = src a + dst (1 - a) per channel, in llvmpipe's 8-bit
+// fixed point), the same bytes on every run.
 #include "plot/overlay.hpp"
 
 #include <algorithm>
@@ -11,10 +13,12 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "gl/gl.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
 #include "model/energy.hpp"
@@ -24,7 +28,6 @@
 #include "plot/gl_plot.hpp"
 #include "plot/layout.hpp"
 #include "text/text.hpp"
-#include "gl/context.hpp"
 
 namespace cardan::plot {
 
@@ -93,27 +96,56 @@ std::pair<double, double> padded_range(const std::vector<double>& v) {
   return {lo - pad, hi + pad};
 }
 
-// Blends a panel (top row first; colour over its own translucent background, alpha the
-// coverage) into the frame (bottom row first) with its top-left corner at (x0, y0) from the top.
-// `premultiplied`: the panel was drawn on a clear (0, 0, 0, 0) background, its colour already
-// carries its alpha.
-void blend(const image::Rgba8& panel, int x0, int y0, image::Rgba8& frame, bool premultiplied) {
-  for (int y = 0; y < panel.height; ++y) {
-    const int fy = frame.height - 1 - (y0 + y);   // the frame is bottom row first
-    if (fy < 0 || fy >= frame.height) continue;
-    for (int x = 0; x < panel.width; ++x) {
-      const int fx = x0 + x;
-      if (fx < 0 || fx >= frame.width) continue;
-      const std::uint8_t* p = &panel.pixels[(static_cast<std::size_t>(y) * panel.width + x) * 4];
-      std::uint8_t* f = &frame.pixels[(static_cast<std::size_t>(fy) * frame.width + fx) * 4];
-      const unsigned a = p[3];
-      if (a == 0) continue;
-      for (int c = 0; c < 3; ++c)
-        f[c] = static_cast<std::uint8_t>(premultiplied ? std::min(255u, p[c] + (f[c] * (255 - a) + 127) / 255)
-                                                       : (p[c] * a + f[c] * (255 - a) + 127) / 255);
+// A frame-sized framebuffer an image is uploaded into, drawn on and read back from (rows bottom
+// up, as the renderer reads frames back), for draw(frame, pixels).
+class ImageTarget {
+ public:
+  ImageTarget(int width, int height) : width_(width), height_(height) {
+    gl::GenTextures(1, &texture_);
+    gl::BindTexture(GL_TEXTURE_2D, texture_);
+    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl::GenFramebuffers(1, &fbo_);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+    const GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release();
+      throw gl::GlError("overlay image framebuffer is incomplete (status " + std::to_string(status) + ")");
     }
+    gl::check_error("allocating the overlay image framebuffer");
   }
-}
+  ~ImageTarget() { release(); }
+  ImageTarget(const ImageTarget&) = delete;
+  ImageTarget& operator=(const ImageTarget&) = delete;
+
+  // Copies `im` in and binds the framebuffer for drawing, viewport the whole image.
+  void upload(const image::Rgba8& im) const {
+    gl::BindTexture(GL_TEXTURE_2D, texture_);
+    gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, im.pixels.data());
+    gl::BindTexture(GL_TEXTURE_2D, 0);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::Viewport(0, 0, width_, height_);
+  }
+  void read(image::Rgba8& im) const {
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl::ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, im.pixels.data());
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::check_error("reading the overlay image back");
+  }
+
+ private:
+  void release() {
+    if (fbo_) gl::DeleteFramebuffers(1, &fbo_);
+    if (texture_) gl::DeleteTextures(1, &texture_);
+    fbo_ = texture_ = 0;
+  }
+  int width_, height_;
+  GLuint fbo_ = 0, texture_ = 0;
+};
 
 std::string fixed(double v, int digits) {
   char b[64];
@@ -140,9 +172,9 @@ struct AnimationOverlay::Impl {
   // Limits over the whole animation, per panel (fixed unless the scene sets them).
   std::vector<std::array<double, 4>> limits;
 
-  std::unique_ptr<gl::Context> context;
   FontCache fonts;
-  std::vector<std::unique_ptr<GlPlotter>> plotters;   // one per panel (its target keeps its size)
+  std::unique_ptr<GlPlotter> plotter;
+  std::unique_ptr<ImageTarget> image_target;   // draw(frame, pixels) only
 
   // Values of column `c` (or t) over samples [i0, i1).
   std::vector<double> slice(const std::string& c, std::size_t i0, std::size_t i1, bool wrap) const {
@@ -421,8 +453,7 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
     m.limits.push_back(lim);
   }
 
-  m.context = std::make_unique<gl::Context>();
-  for (std::size_t k = 0; k < m.specs.size(); ++k) m.plotters.push_back(std::make_unique<GlPlotter>());
+  m.plotter = std::make_unique<GlPlotter>();
 }
 
 AnimationOverlay::~AnimationOverlay() = default;
@@ -434,36 +465,46 @@ std::array<int, 4> AnimationOverlay::panel_rect(std::size_t k) const {
   return {p.x0, p.y0, p.width, p.height};
 }
 
-void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
+void AnimationOverlay::draw(std::int64_t frame) {
   Impl& m = *impl_;
   const auto i = static_cast<std::size_t>(frame);
   if (i >= m.frame_sample.size()) throw std::out_of_range("AnimationOverlay::draw: no frame " + std::to_string(frame));
   using Clock = std::chrono::steady_clock;
   static const bool prof = std::getenv("CARDAN_OVERLAY_PROFILE") != nullptr;
-  auto t0 = Clock::now();
-  m.context->make_current();
-  if (prof) std::fprintf(stderr, "overlay frame %lld: make current %.2f ms", static_cast<long long>(frame),
-                         1e3 * std::chrono::duration<double>(Clock::now() - t0).count());
-  // Each panel is drawn on its own small target (a frame-sized one costs llvmpipe several times
-  // more to clear and read back) over a clear background with its own background as the first
-  // fill: with the plotter's blending the colours come back premultiplied by their alpha.
+  // Profiling waits for the GL before and after each panel, so "draw" is its rasterisation too.
+  if (prof) {
+    gl::Finish();
+    std::fprintf(stderr, "overlay frame %lld:", static_cast<long long>(frame));
+  }
   for (std::size_t k = 0; k < m.specs.size(); ++k) {
     const PanelSpec& p = m.specs[k];
-    DrawList one = p.kind == OverlayKind::text ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw;
-    one.commands.insert(one.commands.begin(),
-                        FillCmd{{0, 0, static_cast<float>(one.width), static_cast<float>(one.height)}, one.background});
-    one.background = {0, 0, 0, 0};
+    const auto t0 = Clock::now();
+    // Batched: on llvmpipe a panel's 30 to 40 separate draws cost more than its pixels.
+    const DrawList one =
+        batch_draws(p.kind == OverlayKind::text ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw);
     const auto t1 = Clock::now();
-    const image::Rgba8 drawn = m.plotters[k]->draw(one);
-    const auto t2 = Clock::now();
-    blend(drawn, p.x0, p.y0, pixels, true);
-    if (prof)
-      std::fprintf(stderr, ", %s: layout %.2f draw %.2f blend %.2f", std::string(name_of(p.kind, overlay_kind_names)).c_str(),
-                   1e3 * std::chrono::duration<double>(t1 - t0).count(), 1e3 * std::chrono::duration<double>(t2 - t1).count(),
-                   1e3 * std::chrono::duration<double>(Clock::now() - t2).count());
-    t0 = Clock::now();
+    m.plotter->draw_onto(one, p.x0, p.y0, m.frame_height);
+    if (prof) {
+      gl::Finish();
+      std::fprintf(stderr, "%s %s: layout %.2f draw %.2f ms", k ? "," : "",
+                   std::string(name_of(p.kind, overlay_kind_names)).c_str(),
+                   1e3 * std::chrono::duration<double>(t1 - t0).count(),
+                   1e3 * std::chrono::duration<double>(Clock::now() - t1).count());
+    }
   }
   if (prof) std::fputc('\n', stderr);
+}
+
+void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
+  Impl& m = *impl_;
+  if (pixels.width != m.frame_width || pixels.height != m.frame_height)
+    throw std::invalid_argument("AnimationOverlay::draw: the image is " + std::to_string(pixels.width) + "x" +
+                                std::to_string(pixels.height) + ", the animation " + std::to_string(m.frame_width) +
+                                "x" + std::to_string(m.frame_height));
+  if (!m.image_target) m.image_target = std::make_unique<ImageTarget>(m.frame_width, m.frame_height);
+  m.image_target->upload(pixels);
+  draw(frame);
+  m.image_target->read(pixels);
 }
 
 }  // namespace cardan::plot

@@ -26,9 +26,11 @@
 //
 // The data come from the animation's own run (src/runs): it stops on the frame times, on the
 // trace grid before the first frame and on the strobe times, so the marker and h are the state
-// the 3D frame shows, by construction. The panels are drawn by GlPlotter on a context of the
-// overlay's own (no renderer state is touched), read back and blended over the frame on the CPU
-// (integer arithmetic: the same bytes on every run). CARDAN_OVERLAY_PROFILE=1 prints each frame's times.
+// the 3D frame shows, by construction. The panels are drawn by GlPlotter::draw_onto straight
+// onto the frame's resolved framebuffer, before it is read back, on the renderer's context:
+// the GL blends each stroke, point and glyph over the frame (llvmpipe's fixed-point arithmetic:
+// the same bytes on every run and for any number of encoding threads). CARDAN_OVERLAY_PROFILE=1
+// prints each frame's times per panel (waiting for the GL around each, so slower).
 #pragma once
 
 #include <array>
@@ -49,13 +51,19 @@ class AnimationOverlay {
   static std::vector<runs::Grid> grids(const SceneSpec& scene, const OutputSpec& output);
 
   // Takes the panels' data from the animation's record (which stopped on the frame times and
-  // on grids()), and creates the GL context the panels are drawn on (it is current on return).
+  // on grids()). Its GL objects live on the context current now (the renderer's), which must be
+  // current whenever it draws or is destroyed.
   AnimationOverlay(const SceneSpec& scene, const OutputSpec& output, const runs::Record& record);
   ~AnimationOverlay();
   AnimationOverlay(const AnimationOverlay&) = delete;
   AnimationOverlay& operator=(const AnimationOverlay&) = delete;
 
-  // Draws every panel for frame i (at frame_times[i]) onto `frame` (width x height, top row first).
+  // Draws every panel for frame i (at frame_times[i]) onto the bound framebuffer, the animation's
+  // width x height (render::FrameOverlay). Leaves blending off and the viewport on the last panel.
+  void draw(std::int64_t frame);
+
+  // The same onto an image (width x height, bottom row first as frames are read back): uploaded,
+  // drawn on and read back through a framebuffer of the overlay's own.
   void draw(std::int64_t frame, image::Rgba8& pixels);
 
   // Where panel k lands in the frame, px: x0, y0 (top-left), width, height.

@@ -1,5 +1,5 @@
-// Animation outputs: (at each frame time) poses -> draw list -> GL -> read-back -> overlays ->
-// the frame sink, which writes on threads of its own while the next frames render.
+// Animation outputs: (at each frame time) poses -> draw list -> GL -> overlays (on the GL) ->
+// read-back -> the frame sink, which writes on threads of its own while the next frames render.
 #include "render/animation.hpp"
 
 #include <algorithm>
@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "gl/context.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
 #include "io/system.hpp"
@@ -117,20 +116,25 @@ AnimationStats render_animation(const AnimationPlan& plan, const FrameStates& st
     }
     build_draw_list(model, poses, t, plan.style, plan.floor, a.trail > 0 ? &trails : nullptr, list);
     renderer.draw(list, plan.camera);
+    // The panels go onto the resolved frame in the same GL pass: llvmpipe rasterises the 3D
+    // frame while they are laid out, and they are read back with it.
+    double overlay = 0;
+    if (options.overlay) {
+      const auto to = Clock::now();
+      renderer.bind_resolved();
+      options.overlay(frame, t);
+      overlay = seconds_since(to);
+    }
     renderer.finish();
     const auto t1 = Clock::now();
     image::Rgba8* buffer = sink.acquire();
     const auto t2 = Clock::now();
     renderer.read(buffer->pixels);
     const auto t3 = Clock::now();
-    if (options.overlay) {
-      options.overlay(frame, t, *buffer);
-      if (options.context) options.context->make_current();
-      stats.overlay += seconds_since(t3);
-    }
     sink.submit(frame, buffer);
     ++stats.frames;
-    stats.draw += std::chrono::duration<double>(t1 - t0).count();
+    stats.overlay += overlay;
+    stats.draw += std::chrono::duration<double>(t1 - t0).count() - overlay;
     stats.wait += std::chrono::duration<double>(t2 - t1).count();
     stats.readback += std::chrono::duration<double>(t3 - t2).count();
     if (options.progress && (std::chrono::duration<double>(t3 - last_print).count() > 0.25 || frame + 1 == count)) {

@@ -19,10 +19,6 @@
 #include "render/frame_sink.hpp"
 #include "scene/spec.hpp"
 
-namespace cardan::gl {
-class Context;
-}
-
 namespace cardan::render {
 
 // The state of frame i (x = (q, q')).
@@ -55,14 +51,14 @@ void check_animation_size(const OutputSpec& output, int max_renderbuffer, int ma
 AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, const Model& model,
                              const FrameStates& states);
 
-// Drawn onto frame i (time t; pixels bottom row first, as read back) before it goes to the sink:
-// the plot layer's inset panels (plot/overlay.hpp).
-using FrameOverlay = std::function<void(std::int64_t frame, double t, image::Rgba8& pixels)>;
+// Draws onto frame i (time t) on the GL, after the 3D frame is resolved and before it is read
+// back: the bound framebuffer is the resolved frame (plan width x height px, GL's rows bottom up),
+// the viewport the whole frame. The plot layer's inset panels (plot/overlay.hpp).
+using FrameOverlay = std::function<void(std::int64_t frame, double t)>;
 
 struct RenderOptions {
   bool progress = false;            // a progress line on stderr
   FrameOverlay overlay;             // empty: none
-  const gl::Context* context = nullptr;  // made current again after the overlay (which may use its own)
 };
 
 struct AnimationStats {
@@ -72,7 +68,8 @@ struct AnimationStats {
   double draw = 0;                  // s building draw lists and issuing GL commands, to GL finish
   double readback = 0;              // s in glReadPixels
   double wait = 0;                  // s the renderer waited for a free frame buffer
-  double overlay = 0;               // s drawing and blending the overlay panels
+  double overlay = 0;               // s laying out the overlay panels and issuing their GL commands
+                                    // (llvmpipe rasterises them with the frame: that is in draw)
   double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
   std::string renderer;             // GL_RENDERER
 };

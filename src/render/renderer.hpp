@@ -30,6 +30,8 @@ class Renderer {
   int height() const { return target_.height(); }
   // Draws `list` seen by `camera` and resolves the samples (GL work may still be running).
   void draw(const DrawList& list, const Camera& camera);
+  // Binds the resolved frame for drawing over it (after draw, before read), viewport the frame.
+  void bind_resolved() const { target_.bind_resolved(); }
   // Waits until the GL has finished drawing (to time drawing apart from read-back).
   void finish() const;
   // The last frame as RGBA8, bottom row first; out.size() == width * height * 4.

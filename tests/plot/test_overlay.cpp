@@ -3,12 +3,17 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "gl/context.hpp"
+#include "image/png.hpp"
+#include "output/png_sequence.hpp"
 #include "output/scene_outputs.hpp"
 #include "plot/overlay.hpp"
+#include "render/animation.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
 #include "paper_chain.hpp"
@@ -50,8 +55,10 @@ const std::uint8_t* at(const image::Rgba8& f, int x, int y) {
 
 bool is_grey(const std::uint8_t* p) { return p[0] == grey[0] && p[1] == grey[1] && p[2] == grey[2]; }
 
-// The overlay of the scene's first output, on the run `cardan render` makes of the scene.
+// The overlay of the scene's first output, on the run `cardan render` makes of the scene, on a
+// GL context of its own.
 struct Overlay {
+  gl::Context context;
   runs::Results results;
   std::unique_ptr<AnimationOverlay> o;
   explicit Overlay(const SceneSpec& spec) : results(runs::SceneRuns(spec).run(output::scene_run_plan(spec))) {
@@ -157,4 +164,89 @@ TEST_CASE("the Poincare overlay gathers the strobe points up to the frame's time
   o->draw(20, early);
   o->draw(80, late);
   CHECK(dark(late) > dark(early) + 6);   // three more points of at least 2.5 px
+}
+
+namespace {
+// Keeps copies of the frames it is given (bottom row first, as read back).
+struct KeepFrames : render::FrameSink {
+  image::Rgba8 buffer;
+  std::vector<image::Rgba8> frames;
+  KeepFrames(int w, int h) {
+    buffer.width = w;
+    buffer.height = h;
+    buffer.pixels.resize(static_cast<std::size_t>(w) * h * 4);
+  }
+  image::Rgba8* acquire() override { return &buffer; }
+  void submit(std::int64_t, image::Rgba8* p) override { frames.push_back(*p); }
+  void finish() override {}
+  std::string summary() const override { return ""; }
+};
+
+const std::string four_panels = R"(
+[[output.overlay]]
+kind = "phase"
+x = "theta2"
+y = "phi2"
+corner = "upper_right"
+size = [0.3, 0.4]
+window = 10.0
+[[output.overlay]]
+kind = "poincare"
+corner = "lower_right"
+size = [0.3, 0.4]
+[[output.overlay]]
+kind = "timeseries"
+corner = "lower_left"
+size = [0.4, 0.3]
+window = 10.0
+[[output.overlay]]
+kind = "text"
+corner = "upper_left"
+size = [0.6, 0.06]
+)";
+}  // namespace
+
+TEST_CASE("the panels drawn in the frame's own GL pass are the frame read back with the panels drawn over it",
+          "[gl][overlay]") {
+  SceneSpec spec = parse_scene(scene_text + four_panels, "inline.toml");
+  spec.outputs[0].animation.t_end = 6;   // 13 frames
+  Overlay o(spec);
+  const runs::Record& record = *o.results.scene;
+  const OutputSpec& out = spec.outputs[0];
+  const std::vector<std::size_t> rows = record.rows(render::animation_frame_times(out.animation));
+  const render::FrameStates states = [&](std::size_t i) { return record.state(rows[i]); };
+  const render::AnimationPlan plan = render::plan_animation(spec, out, *record.model, states);
+  KeepFrames with(W, H), without(W, H);
+  render::RenderOptions rop;
+  rop.overlay = [&](std::int64_t frame, double) { o->draw(frame); };
+  render::render_animation(plan, states, with, rop);
+  render::render_animation(plan, states, without, render::RenderOptions{});
+  REQUIRE(with.frames.size() == 13);
+  REQUIRE(without.frames.size() == 13);
+  for (std::size_t i = 0; i < 13; ++i) {
+    image::Rgba8 drawn = without.frames[i];
+    o->draw(static_cast<std::int64_t>(i), drawn);
+    CHECK(drawn.pixels == with.frames[i].pixels);
+    CHECK(drawn.pixels != without.frames[i].pixels);
+  }
+}
+
+TEST_CASE("frames with panels are the same bytes for any number of encoding threads", "[gl][overlay]") {
+  SceneSpec spec = parse_scene(scene_text + four_panels, "inline.toml");
+  spec.outputs[0].animation.t_end = 3;   // 7 frames
+  const std::filesystem::path root = std::filesystem::temp_directory_path() / "cardan_test_overlay_threads";
+  std::vector<std::vector<std::uint8_t>> first;
+  for (int threads : {1, 3}) {
+    std::filesystem::remove_all(root);
+    output::SceneRenderOptions options;
+    options.threads = threads;
+    options.quiet = true;
+    output::render_scene(spec, root, options);
+    for (std::int64_t i = 0; i < 7; ++i) {
+      const image::Rgba8 f = image::read_png(root / spec.name / "clip" / output::frame_name(i));
+      if (threads == 1) first.push_back(f.pixels);
+      else CHECK(f.pixels == first[static_cast<std::size_t>(i)]);
+    }
+  }
+  std::filesystem::remove_all(root);
 }
