@@ -57,8 +57,8 @@ ContextInfo query_info(const char* backend) {
 // every draw with new uniforms copies its whole fragment state (tens of KiB) into them. glibc
 // hands the top of the heap back to the kernel whenever 128 KiB of it are free, so each frame
 // faulted the same memory in again, zeroed: on the 720p animation with four inset panels
-// (scenes/double_overlay.toml) 9 ms of CPU a frame, most of the panels' cost. Up to 256 MiB
-// free at the top of the heap are kept instead (the process's own memory, not its peak).
+// (scenes/double_overlay.toml) 14 ms of CPU a frame (the GL work 44 against 30 ms), most of
+// the panels' cost. Up to 256 MiB free at the top of the heap are kept instead.
 void keep_heap() {
   static std::once_flag once;
   std::call_once(once, [] { mallopt(M_TRIM_THRESHOLD, 256 << 20); });
