@@ -138,6 +138,7 @@ struct GlPlotter::Impl {
   gl::Program line{"plot_line.vert", "plot_line.frag"};
   gl::Program point{"plot_point.vert", "plot_point.frag"};
   gl::Program fill{"plot_fill.vert", "plot_fill.frag"};
+  gl::Program layer{"plot_layer.vert", "plot_layer.frag"};
   gl::TextPainter text;
   InstanceBuffer lines, points;
   GLuint empty_vao = 0;
@@ -332,6 +333,86 @@ void GlPlotter::draw_onto(const DrawList& list, int x0, int y0, int frame_height
   gl::Disable(GL_BLEND);
   gl::BindVertexArray(0);
   gl::check_error("drawing onto the frame");
+}
+
+PlotLayer::PlotLayer(int width, int height) : width_(width), height_(height) {
+  gl::GenTextures(1, &texture_);
+  gl::BindTexture(GL_TEXTURE_2D, texture_);
+  gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl::BindTexture(GL_TEXTURE_2D, 0);
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::GenFramebuffers(1, &fbo_);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  const GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    gl::DeleteFramebuffers(1, &fbo_);
+    gl::DeleteTextures(1, &texture_);
+    throw gl::GlError("plot layer framebuffer is incomplete (status " + std::to_string(status) + ")");
+  }
+  clear();
+  gl::check_error("allocating a plot layer");
+}
+
+PlotLayer::~PlotLayer() {
+  gl::DeleteFramebuffers(1, &fbo_);
+  gl::DeleteTextures(1, &texture_);
+}
+
+void PlotLayer::clear() {
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl::ClearColor(0, 0, 0, 0);
+  gl::Clear(GL_COLOR_BUFFER_BIT);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+}
+
+void GlPlotter::draw_into(PlotLayer& layer, const DrawList& list) {
+  Impl& m = *impl_;
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, layer.fbo_);
+  gl::Viewport(0, 0, layer.width_, layer.height_);
+  gl::Disable(GL_SCISSOR_TEST);
+  m.viewport[0] = static_cast<float>(list.width);
+  m.viewport[1] = static_cast<float>(list.height);
+  Impl::set_state();
+  if (list.background.a > 0)
+    m.draw_fill(FillCmd{{0, 0, static_cast<float>(list.width), static_cast<float>(list.height)}, list.background});
+  for (const DrawCmd& c : list.commands) m.draw_command(c);
+  gl::Disable(GL_PROGRAM_POINT_SIZE);
+  gl::Disable(GL_BLEND);
+  gl::BindVertexArray(0);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+  gl::check_error("drawing into a plot layer");
+}
+
+void GlPlotter::draw_layer_onto(const PlotLayer& layer, int x0, int y0, int frame_height) {
+  Impl& m = *impl_;
+  const int gl_y = frame_height - y0 - layer.height_;
+  gl::Viewport(x0, gl_y, layer.width_, layer.height_);
+  gl::Enable(GL_SCISSOR_TEST);
+  gl::Scissor(x0, gl_y, layer.width_, layer.height_);
+  gl::Enable(GL_BLEND);
+  gl::BlendEquation(GL_FUNC_ADD);
+  gl::BlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  m.layer.use();
+  gl::Uniform1i(m.layer.uniform("u_layer"), 0);
+  gl::Uniform2f(m.layer.uniform("u_origin"), static_cast<float>(x0), static_cast<float>(gl_y));
+  gl::ActiveTexture(GL_TEXTURE0);
+  gl::BindTexture(GL_TEXTURE_2D, layer.texture_);
+  gl::BindVertexArray(m.empty_vao);
+  gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  gl::BindVertexArray(0);
+  gl::BindTexture(GL_TEXTURE_2D, 0);
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::Disable(GL_BLEND);
+  gl::check_error("compositing a plot layer");
 }
 
 DrawList batch_draws(DrawList in) {

@@ -18,6 +18,28 @@ class Context;
 
 namespace cardan::plot {
 
+// A list-sized image kept on the GL between draws (a texture): what is drawn into it adds up,
+// its colours premultiplied by their alpha as over a transparent background, and composited
+// onto a framebuffer it gives what drawing the same commands there gives, to rounding. A GL
+// context must be current, also when it is destroyed.
+class PlotLayer {
+ public:
+  PlotLayer(int width, int height);   // transparent
+  ~PlotLayer();
+  PlotLayer(const PlotLayer&) = delete;
+  PlotLayer& operator=(const PlotLayer&) = delete;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Transparent again.
+  void clear();
+
+ private:
+  friend class GlPlotter;
+  int width_, height_;
+  unsigned fbo_ = 0, texture_ = 0;   // GL names
+};
+
 class GlPlotter {
  public:
   // Compiles the plot_* shaders; a GL context must be current (throws gl::GlError otherwise).
@@ -34,6 +56,14 @@ class GlPlotter {
   // blended over what is there. Nothing outside the list's width x height changes. Leaves the
   // viewport on the list and blending off.
   void draw_onto(const DrawList& list, int x0, int y0, int frame_height);
+
+  // Draws the list (its background if not transparent, then its commands) into `layer`, over
+  // what it holds; the list is the layer's size. The bound framebuffer stays bound.
+  void draw_into(PlotLayer& layer, const DrawList& list);
+
+  // Composites `layer` onto the bound framebuffer, frame_height rows high, with its top-left
+  // corner at (x0, y0) px from the frame's top-left (source over). Leaves blending off.
+  void draw_layer_onto(const PlotLayer& layer, int x0, int y0, int frame_height);
 
  private:
   struct Impl;

@@ -3,7 +3,12 @@
 // Figure (or a text DrawList) -> GlPlotter::draw_onto the frame's own framebuffer, in the
 // panel's rectangle: the panel's background and then each of its strokes, points and glyphs
 // blended over the frame by the GL (out = src a + dst (1 - a) per channel, in llvmpipe's 8-bit
-// fixed point), the same bytes on every run.
+// fixed point), the same bytes on every run. A growing series (phase with no window: the thinned
+// trace, whose points but the last are final; the strobe points) goes into a panel-sized layer
+// as it grows (background, then each new piece of the series, premultiplied), composited over the
+// frame (out = layer + dst (1 - layer alpha)) before the rest of the panel: the trace's last
+// segment, the marker, axes and text. Drawing the pieces in turn gives the layer's bytes drawing
+// them at once gives, so the frames do not depend on the order they are drawn in.
 #include "plot/overlay.hpp"
 
 #include <algorithm>
@@ -175,6 +180,53 @@ struct AnimationOverlay::Impl {
   FontCache fonts;
   std::unique_ptr<GlPlotter> plotter;
   std::unique_ptr<ImageTarget> image_target;   // draw(frame, pixels) only
+  // A panel whose series only grows (a phase trace since t = 0, the strobe points) keeps its
+  // background and the final part of the series in a layer, and draws only what is new.
+  struct Kept {
+    std::unique_ptr<PlotLayer> layer;
+    std::size_t frame = SIZE_MAX;   // the frame the layer was brought up to
+    std::size_t points = 0;         // points of the growing series in it
+  };
+  std::vector<Kept> kept;           // one per panel
+
+  static bool grows(const PanelSpec& p) {
+    return p.kind == OverlayKind::poincare || (p.kind == OverlayKind::phase && p.window <= 0);
+  }
+
+  // Brings panel k's layer up to frame i (from scratch when going back) and returns what is
+  // drawn over it: the trace's last segment and the marker, the axes and the text.
+  DrawList over_layer(std::size_t k, std::size_t i) {
+    const PanelSpec& p = specs[k];
+    Kept& c = kept[k];
+    const Points all = growing(k, i);
+    const std::size_t n = all.x.size();
+    // The trace's last point is the current state, the strobe points are all final.
+    const std::size_t final_points = p.kind == OverlayKind::phase ? (n > 0 ? n - 1 : 0) : n;
+    if (!c.layer) c.layer = std::make_unique<PlotLayer>(p.width, p.height);
+    const bool fresh = c.frame == SIZE_MAX || i < c.frame;
+    if (fresh) {
+      c.layer->clear();
+      c.points = 0;
+    }
+    if (fresh || final_points > c.points) {
+      // A trace piece starts at the last point already drawn, so it joins as the whole would.
+      const std::size_t from = p.kind == OverlayKind::phase && c.points > 0 ? c.points - 1 : c.points;
+      DrawList add = layout_figure(figure(k, i, all, from, final_points, false), fonts).draw;
+      // The series is the first command (no figure title, no grid): keep it alone.
+      if (add.commands.empty() || std::holds_alternative<TextCmd>(add.commands.front()) ||
+          std::holds_alternative<FillCmd>(add.commands.front()))
+        throw std::logic_error("overlay: the panel's series is not its first draw command");
+      add.commands.resize(1);
+      if (!fresh) add.background.a = 0;
+      plotter->draw_into(*c.layer, add);
+      c.points = final_points;
+    }
+    c.frame = i;
+    const std::size_t rest = p.kind == OverlayKind::phase ? (n >= 2 ? n - 2 : 0) : n;
+    DrawList over = layout_figure(figure(k, i, all, rest, n, true), fonts).draw;
+    over.background.a = 0;
+    return over;
+  }
 
   // Values of column `c` (or t) over samples [i0, i1).
   std::vector<double> slice(const std::string& c, std::size_t i0, std::size_t i1, bool wrap) const {
@@ -258,8 +310,41 @@ struct AnimationOverlay::Impl {
     return s;
   }
 
-  // The figure of panel k at frame i.
+  // The growing series of panel k (phase, poincare) at frame i: the thinned trace, its last point
+  // the current state and the others final (thinning keeps a point by the last kept one before
+  // it); or the strobe points gathered so far, the last the latest.
+  struct Points {
+    std::vector<double> x, y;
+  };
+  Points growing(std::size_t k, std::size_t i) const {
+    const PanelSpec& p = specs[k];
+    const auto& lim = limits[k];
+    Points pts;
+    if (p.kind == OverlayKind::phase) {
+      const std::size_t s = frame_sample[i], i0 = window_start(p, s);
+      pts.x = slice(p.x, i0, s + 1, p.wrap);
+      pts.y = slice(p.y, i0, s + 1, p.wrap);
+      thin(pts.x, pts.y, 0.5 * (lim[1] - lim[0]) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
+    } else if (p.kind == OverlayKind::poincare) {
+      const double tf = frame_times[i];
+      const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
+      pts.x = strobe_slice(p.x, n, p.wrap);
+      pts.y = strobe_slice(p.y, n, p.wrap);
+    }
+    return pts;
+  }
+
+  // The figure of panel k at frame i, whole.
   Figure figure(std::size_t k, std::size_t i) const {
+    const PanelSpec& p = specs[k];
+    if (p.kind == OverlayKind::timeseries) return figure(k, i, {}, 0, 0, true);
+    const Points pts = growing(k, i);
+    return figure(k, i, pts, 0, pts.x.size(), true);
+  }
+
+  // The figure of panel k at frame i with points [from, to) of its growing series `all` (phase,
+  // poincare: growing(k, i)), and the current point marked when `mark`.
+  Figure figure(std::size_t k, std::size_t i, const Points& all, std::size_t from, std::size_t to, bool mark) const {
     const PanelSpec& p = specs[k];
     const std::size_t s = frame_sample[i];
     Figure f = base(p);
@@ -275,29 +360,26 @@ struct AnimationOverlay::Impl {
       panel.y.label = column_label(p.y);
       panel.y.unit = column_unit(p.y);
     }
+    const auto part = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(std::min(from, v.size())),
+                                 v.begin() + static_cast<std::ptrdiff_t>(std::min(to, v.size())));
+    };
+    const bool any = !all.x.empty();
     if (p.kind == OverlayKind::phase) {
-      const std::size_t i0 = window_start(p, s);
-      auto xs = slice(p.x, i0, s + 1, p.wrap), ys = slice(p.y, i0, s + 1, p.wrap);
-      const double cx = xs.back(), cy = ys.back();
-      thin(xs, ys, 0.5 * (lim[1] - lim[0]) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
-      panel.series.push_back(line(std::move(xs), std::move(ys), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
+      panel.series.push_back(line(part(all.x), part(all.y), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
       panel.series.back().auto_color = false;
       panel.series.back().color = {0.0f, 0.45f, 0.70f, 1};
-      panel.series.push_back(marker(cx, cy, red, std::max(4.0, 5.0 * 72.0 / dpi)));
+      if (mark && any) panel.series.push_back(marker(all.x.back(), all.y.back(), red, std::max(4.0, 5.0 * 72.0 / dpi)));
     } else if (p.kind == OverlayKind::poincare) {
-      const double tf = frame_times[i];
-      const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
       Series pts;
       pts.kind = SeriesKind::scatter;
-      pts.x = strobe_slice(p.x, n, p.wrap);
-      pts.y = strobe_slice(p.y, n, p.wrap);
+      pts.x = part(all.x);
+      pts.y = part(all.y);
       pts.auto_color = false;
       pts.color = {0, 0, 0, 1};
       pts.point_size = std::max(1.8, 2.5 * 72.0 / dpi);   // at least 2.5 px
-      const bool any = n > 0;
-      const double lx = any ? pts.x.back() : 0, ly = any ? pts.y.back() : 0;
       panel.series.push_back(std::move(pts));
-      if (any) panel.series.push_back(marker(lx, ly, red, std::max(3.5, 4.5 * 72.0 / dpi)));
+      if (mark && any) panel.series.push_back(marker(all.x.back(), all.y.back(), red, std::max(3.5, 4.5 * 72.0 / dpi)));
     } else {  // timeseries
       const std::size_t i0 = window_start(p, s);
       panel.x.label = "t";
@@ -454,6 +536,7 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
   }
 
   m.plotter = std::make_unique<GlPlotter>();
+  m.kept.resize(m.specs.size());
 }
 
 AnimationOverlay::~AnimationOverlay() = default;
@@ -479,10 +562,13 @@ void AnimationOverlay::draw(std::int64_t frame) {
   for (std::size_t k = 0; k < m.specs.size(); ++k) {
     const PanelSpec& p = m.specs[k];
     const auto t0 = Clock::now();
+    const bool layered = Impl::grows(p);
     // Batched: on llvmpipe a panel's 30 to 40 separate draws cost more than its pixels.
-    const DrawList one =
-        batch_draws(p.kind == OverlayKind::text ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw);
+    const DrawList one = batch_draws(p.kind == OverlayKind::text ? m.text_list(p, i)
+                                     : layered                  ? m.over_layer(k, i)
+                                                                : layout_figure(m.figure(k, i), m.fonts).draw);
     const auto t1 = Clock::now();
+    if (layered) m.plotter->draw_layer_onto(*m.kept[k].layer, p.x0, p.y0, m.frame_height);
     m.plotter->draw_onto(one, p.x0, p.y0, m.frame_height);
     if (prof) {
       gl::Finish();

@@ -29,8 +29,12 @@
 // the 3D frame shows, by construction. The panels are drawn by GlPlotter::draw_onto straight
 // onto the frame's resolved framebuffer, before it is read back, on the renderer's context:
 // the GL blends each stroke, point and glyph over the frame (llvmpipe's fixed-point arithmetic:
-// the same bytes on every run and for any number of encoding threads). CARDAN_OVERLAY_PROFILE=1
-// prints each frame's times per panel (waiting for the GL around each, so slower).
+// the same bytes on every run and for any number of encoding threads). A panel whose series only
+// grows (a phase trace with no window, the strobe points) keeps its background and the final
+// part of the series in a layer on the GL and draws only what is new over it, so its cost does
+// not grow with the run; the layer is rebuilt when an earlier frame is asked for, and a frame's
+// bytes do not depend on which frames came before. CARDAN_OVERLAY_PROFILE=1 prints each frame's
+// times per panel (waiting for the GL around each, so slower).
 #pragma once
 
 #include <array>

@@ -250,3 +250,43 @@ TEST_CASE("frames with panels are the same bytes for any number of encoding thre
   }
   std::filesystem::remove_all(root);
 }
+
+TEST_CASE("a trace kept in a layer gives the bytes of its frame whatever frames came before", "[gl][overlay]") {
+  // window unset: the trace since t = 0 only grows, and its final part is kept between frames.
+  const std::string panel = "[[output.overlay]]\nkind = \"phase\"\nx = \"theta2\"\ny = \"phi2\"\nsize = [0.6, 0.6]\n"
+                            "[[output.overlay]]\nkind = \"poincare\"\ncorner = \"lower_right\"\nsize = [0.4, 0.4]\n";
+  const SceneSpec spec = parse_scene(scene_text + panel, "inline.toml");
+  Overlay stepped(spec), direct(spec);
+  image::Rgba8 f = grey_frame();
+  for (std::int64_t i = 0; i <= 60; ++i) {
+    f = grey_frame();
+    stepped->draw(i, f);
+  }
+  image::Rgba8 g = grey_frame();
+  direct->draw(60, g);
+  CHECK(f.pixels == g.pixels);
+}
+
+TEST_CASE("a trace kept in a layer looks as the trace drawn whole, to rounding", "[gl][overlay]") {
+  const std::string layered = "[[output.overlay]]\nkind = \"phase\"\nx = \"theta2\"\ny = \"phi2\"\nsize = [0.6, 0.6]\n";
+  // A window longer than the run: the same trace, drawn whole every frame.
+  const SceneSpec a = parse_scene(scene_text + layered, "inline.toml");
+  const SceneSpec b = parse_scene(scene_text + layered + "window = 1e6\n", "inline.toml");
+  Overlay oa(a), ob(b);
+  for (std::int64_t i : {5, 25, 80}) {
+    image::Rgba8 fa = grey_frame(), fb = grey_frame();
+    for (std::int64_t k = 0; k <= i; ++k) {   // the layer grows frame by frame, as in a render
+      fa = grey_frame();
+      oa->draw(k, fa);
+    }
+    ob->draw(i, fb);
+    int worst = 0, ink = 0;
+    for (std::size_t k = 0; k < fa.pixels.size(); ++k) worst = std::max(worst, std::abs(int(fa.pixels[k]) - int(fb.pixels[k])));
+    const auto r = oa->panel_rect(0);
+    for (int y = r[1]; y < r[1] + r[3]; ++y)
+      for (int x = r[0]; x < r[0] + r[2]; ++x) ink += at(fb, x, y)[2] > at(fb, x, y)[0] + 40;   // the trace's blue
+    INFO("frame " << i);
+    CHECK(worst <= 2);
+    CHECK(ink > 20);
+  }
+}
