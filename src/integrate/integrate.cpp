@@ -22,6 +22,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "integrate/dop853.hpp"
+#include "integrate/methods.hpp"
 #include "integrate/poincare.hpp"
 #include "integrate/verner.hpp"
 #include "integrate/rosenbrock.hpp"
@@ -81,11 +82,12 @@ class Loop {
        const std::function<double(std::int64_t)>& time, const Observer& observe)
       : model_(model), spec_(spec), dyn_(std::move(dyn)), count_(count), time_(time), observe_(observe) {
     // A link with no inertia about its own axis (I3 = 0) makes M singular where the joint's
-    // other angle turns it about that axis: phi = +-90 deg (gimbal) or theta = +-90 deg (hooke).
-    // Steps may jump over the exact point, so watch cos of that angle change sign.
+    // other angle turns it about that axis: the kinematics' locking angle at +-90 deg (phi for
+    // gimbal, theta for hooke). Steps may jump over the exact point, so watch cos of that angle
+    // change sign.
     for (int i = 0; i < model.links(); ++i) {
       if (model.link[i].inertia.z() == 0.0 && model.link[i].com > 0.0) {
-        watch_.push_back(model.kinematics == Kinematics::gimbal ? 2 * i : 2 * i + 1);
+        watch_.push_back(dof_of(model.joint->locking, i));
       }
     }
     watch_cos_.assign(watch_.size(), 0.0);
@@ -448,7 +450,7 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,
                            double t_end, int column, double value, int direction, std::int64_t max_points,
                            const PointObserver& observe) {
-  if (spec.method != Method::dopri5 && spec.method != Method::automatic) {
+  if (method_info(spec.method).kind != MethodKind::dense_output && spec.method != Method::automatic) {
     throw std::invalid_argument("poincare: section maps are located on a dense-output interpolant; use "
                                 "integrator.method = \"dopri5\" (got \"" +
                                 std::string(name_of(spec.method, method_names)) + "\")");

@@ -1,6 +1,7 @@
 #include "io/provenance.hpp"
 
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 
@@ -73,6 +74,30 @@ bool read_csv_comment_line(std::string_view line, Provenance& p) {
   return true;
 }
 
+std::string record_text(const Provenance& p) {
+  std::string out;
+  const std::string lines = csv_comment_lines(p);
+  for (std::size_t at = 0; at < lines.size();) {
+    const std::size_t nl = lines.find('\n', at);
+    out.append(lines, at + 2, nl + 1 - (at + 2));
+    at = nl + 1;
+  }
+  return out;
+}
+
+std::optional<Provenance> from_record_text(std::string_view text) {
+  Provenance p;
+  bool any = false;
+  for (std::size_t at = 0; at < text.size();) {
+    std::size_t nl = text.find('\n', at);
+    if (nl == std::string_view::npos) nl = text.size();
+    if (read_csv_comment_line("# " + std::string(text.substr(at, nl - at)), p)) any = true;
+    at = nl + 1;
+  }
+  if (!any) return std::nullopt;
+  return p;
+}
+
 std::vector<std::pair<std::string, std::string>> png_text_chunks(const Provenance& p) {
   std::vector<std::pair<std::string, std::string>> out{
       {std::string(kVersion), p.version}, {std::string(kScene), p.scene}, {std::string(kFingerprint), p.fingerprint}};
@@ -132,6 +157,10 @@ Provenance from_json(const Json& j) {
 std::optional<Provenance> read_csv_provenance(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
+  return read_csv_provenance(in);
+}
+
+std::optional<Provenance> read_csv_provenance(std::istream& in) {
   Provenance p;
   bool any = false;
   std::string line;
@@ -147,17 +176,23 @@ std::optional<Provenance> read_csv_provenance(const std::filesystem::path& path)
 std::optional<Provenance> read_json_provenance(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return json_text_provenance(text, path.string());
+}
+
+std::optional<Provenance> json_text_provenance(std::string_view text, const std::string& name) {
+  const std::string path = name;
   Json doc;
   try {
-    doc = Json::parse(in);
+    doc = Json::parse(text);
   } catch (const Json::parse_error& e) {
-    throw std::runtime_error(path.string() + ": not JSON: " + e.what());
+    throw std::runtime_error(path + ": not JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("provenance")) return std::nullopt;
   try {
     return from_json(doc["provenance"]);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
+    throw std::runtime_error(path + ": " + e.what());
   }
 }
 

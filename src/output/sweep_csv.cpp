@@ -16,13 +16,19 @@ namespace {
 
 std::string join_indices(const std::vector<std::size_t>& v) {
   std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ',';
+    s += std::to_string(v[i]);
+  }
   return s;
 }
 
 std::string join_values(const std::vector<double>& v) {
   std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + format_double(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ',';
+    s += format_double(v[i]);
+  }
   return s;
 }
 
@@ -50,7 +56,8 @@ bool is_number(std::string_view field) {
   return ec == std::errc() && p == field.data() + field.size();
 }
 
-struct Part {
+// One part as merge reads it: rows checked, values and shard lines parsed.
+struct SweepPart {
   std::filesystem::path path;
   std::string header;
   io::Provenance provenance;
@@ -59,16 +66,15 @@ struct Part {
   std::map<std::size_t, std::string> rows;   // value index -> its rows
   std::map<std::size_t, std::int64_t> counts;
 };
+using Part = SweepPart;
 
 [[noreturn]] void fail(const std::filesystem::path& f, std::size_t line, const std::string& why) {
   throw std::runtime_error("merge: " + f.string() + (line ? ":" + std::to_string(line) : "") + ": " + why);
 }
 
-Part read_part(const std::filesystem::path& path) {
+SweepPart read_sweep_part(std::istream& in, const std::filesystem::path& path) {
   Part part;
   part.path = path;
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot read it");
   std::string line;
   if (!std::getline(in, line) || line.rfind("index,value,n,t", 0) != 0)
     fail(path, 1, "not a sweep file of cardan (its first line is not the header index,value,n,t,...)");
@@ -124,7 +130,15 @@ Part read_part(const std::filesystem::path& path) {
   return part;
 }
 
+Part read_part(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, 0, "cannot read it");
+  return read_sweep_part(in, path);
+}
+
 }  // namespace
+
+void check_sweep_part(std::istream& in, const std::filesystem::path& name) { (void)read_sweep_part(in, name); }
 
 io::Provenance sweep_provenance(const SceneSpec& scene, const runs::Shard& shard, const std::vector<std::size_t>& indices) {
   io::Provenance p = scene_provenance(scene);

@@ -32,6 +32,12 @@ class Lines {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
     out.push_back(s + "]");
   }
+  template <class E, std::size_t N>
+  void words(const std::string& key, const std::vector<E>& v, const std::array<std::string_view, N>& names) {
+    std::string s = key + " = [";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + std::string(name_of(v[i], names)) + "\"";
+    out.push_back(s + "]");
+  }
   void color(const std::string& key, const Color& c) {
     nums(key, std::array<double, 4>{c.r, c.g, c.b, c.a});
   }
@@ -90,8 +96,14 @@ void animation(Lines& L, const std::string& k, const AnimationSpec& a) {
   L.flag(k + ".floor", a.floor);
   L.flag(k + ".shadows", a.shadows);
   L.flag(k + ".labels", a.labels);
-  L.word(k + ".background", name_of(a.background, background_names));
   camera(L, k + ".camera", a.camera);
+  // Only with a video (without one, frames is true and quality absent), so that the scenes
+  // written before these keys keep their fingerprints.
+  if (!a.videos.empty()) {
+    L.words(k + ".video", a.videos, video_type_names);
+    L.flag(k + ".frames", a.png_frames);
+    if (a.quality) L.integer(k + ".quality", *a.quality);
+  }
   for (std::size_t i = 0; i < a.overlays.size(); ++i) {
     const OverlaySpec& o = a.overlays[i];
     const std::string p = k + ".overlay[" + std::to_string(i) + "]";
@@ -133,6 +145,8 @@ void figure(Lines& L, const std::string& k, const FigureSpec& f) {
   L.flag(k + ".grid", s.grid);
   L.flag(k + ".wrap_all", s.wrap_all);
   if (!s.wrap.empty()) L.strs(k + ".wrap", s.wrap);
+  // Only when not the default PNG alone, so that older scenes keep their fingerprints.
+  if (s.formats != std::vector<FigureFormat>{FigureFormat::png}) L.words(k + ".format", s.formats, figure_format_names);
   for (std::size_t i = 0; i < f.panels.size(); ++i) panel(L, k + ".panel[" + std::to_string(i) + "]", f.panels[i]);
   L.integer(k + ".columns", f.columns);
   L.word(k + ".share", name_of(f.share, share_names));
@@ -161,6 +175,7 @@ std::vector<std::string> canonical_lines(const SceneSpec& s) {
     L.num(k + ".com", l.com);
     L.nums(k + ".inertia", l.inertia);
     L.flag(k + ".inertia_from_cylinder", l.inertia_from_cylinder);
+    L.flag(k + ".point_mass", l.point_mass);
     L.num(k + ".stiffness", l.stiffness);
     L.num(k + ".damping", l.damping);
     L.num(k + ".radius", l.radius);
@@ -192,6 +207,16 @@ std::vector<std::string> canonical_lines(const SceneSpec& s) {
   if (const auto& w = s.sweep) {
     L.str("sweep.key", w->key);
     L.nums("sweep.values", w->values);
+  }
+  if (const auto& c = s.scan) {
+    L.word("scan.indicator", name_of(c->indicator, indicator_names));
+    L.integer("scan.periods", c->periods);
+    L.integer("scan.transient", c->transient);
+    if (c->threshold) L.num("scan.threshold", *c->threshold);
+    L.str("scan.x.key", c->x.key);
+    L.nums("scan.x.values", c->x.values);
+    L.str("scan.y.key", c->y.key);
+    L.nums("scan.y.values", c->y.values);
   }
   camera(L, "camera", s.camera);
   for (std::size_t i = 0; i < s.outputs.size(); ++i) {

@@ -51,6 +51,8 @@ struct LinkSpec {
   double stiffness = 0.0;                       // k of the joint above this link, N m/rad
   double damping = 0.0;                         // c of the joint above this link, N m s/rad
   double radius = 0.05;                         // m; drawing, and inertia = "cylinder"
+  bool point_mass = false;                      // no rotational kinetic energy: inertia 0 (the paper's
+                                                // double-link simplification of link 2)
 };
 
 // Solid cylinder of mass m, radius r and length L about its centre, axis 3 along the link:
@@ -106,6 +108,24 @@ struct SweepSpec {
   std::vector<double> values;
 };
 
+// [scan]: a chaos indicator over a plane of two scene keys (docs/scenes.md).
+enum class Indicator { megno, lyapunov };
+inline constexpr std::array<std::string_view, 2> indicator_names{"megno", "lyapunov"};
+
+struct ScanAxis {
+  std::string key;                              // a key sweeps can set (scene/parameters.hpp)
+  std::vector<double> values;
+};
+
+struct ScanSpec {
+  Indicator indicator = Indicator::megno;
+  std::int64_t periods = 200;                   // drive periods per cell
+  std::int64_t transient = 0;                   // periods before the indicator starts counting
+  ScanAxis x, y;                                // cell (ix, iy) sets x.values[ix] and y.values[iy]
+  std::optional<double> threshold;              // the verdict's: <Y> (megno) or 1/s (lyapunov); default per indicator
+  std::size_t cells() const { return x.values.size() * y.values.size(); }
+};
+
 // ---- outputs ------------------------------------------------------------------------------
 
 enum class Framing { run, reach, fixed };
@@ -149,8 +169,9 @@ struct OverlaySpec {
   double font_size = 7;                         // pt
 };
 
-enum class Background { opaque, transparent };
-inline constexpr std::array<std::string_view, 2> background_names{"opaque", "transparent"};
+// The video files an animation can write (src/video: H.264, VP9, GIF).
+enum class VideoType { mp4, webm, gif };
+inline constexpr std::array<std::string_view, 3> video_type_names{"mp4", "webm", "gif"};
 
 struct AnimationSpec {
   int width = 1280, height = 720;               // px
@@ -160,9 +181,11 @@ struct AnimationSpec {
   int compression = 1;                          // PNG compression level, 0..9
   double trail = 1.5;                           // s of fading trail behind each link end
   bool triads = true, cross = true, floor = true, shadows = true, labels = true;
-  Background background = Background::opaque;   // transparent: alpha from the 3D coverage
   CameraSpec camera;                            // the output's own, else the scene's [camera]
   std::vector<OverlaySpec> overlays;
+  std::vector<VideoType> videos;                // video = "mp4" or a list: out/<scene>/<name>.<ext> each
+  bool png_frames = true;                       // frames: the PNG sequence (default: true without video)
+  std::optional<int> quality;                   // the videos' CRF (mp4 0..51, webm 0..63); none: theirs
   // The number of frames: floor((t_end - t_start) fps) + 1 (t_end is the last when on the grid).
   std::int64_t frames() const;
   // The time of frame i: t_start + i / fps.
@@ -182,6 +205,10 @@ inline constexpr std::array<std::string_view, 4> share_names{"all", "none", "row
 enum class WorkAxis { both, seconds, evaluations };
 inline constexpr std::array<std::string_view, 3> work_axis_names{"both", "seconds", "evaluations"};
 
+// The files a figure can be written as: PNG (GL), PDF and SVG (cairo).
+enum class FigureFormat { png, pdf, svg };
+inline constexpr std::array<std::string_view, 3> figure_format_names{"png", "pdf", "svg"};
+
 // Style keys of a figure (the top-level [figure] table sets them for every figure).
 struct FigureStyle {
   int width = 1800, height = 1200;              // px
@@ -195,6 +222,8 @@ struct FigureStyle {
   bool grid = false;
   bool wrap_all = false;                        // every angle column wrapped to (-pi, pi]
   std::vector<std::string> wrap;                // or these columns
+  std::vector<FigureFormat> formats{FigureFormat::png};   // format = "png", "pdf", "svg" or a list:
+                                                // out/<scene>/<name>.<ext> each
 };
 
 enum class PanelKind { timeseries, phase, poincare };
@@ -246,6 +275,7 @@ struct SceneSpec {
   SimulationSpec simulation;
   std::optional<PoincareSpec> poincare;
   std::optional<SweepSpec> sweep;
+  std::optional<ScanSpec> scan;
   CameraSpec camera;                            // [camera]
   std::vector<OutputSpec> outputs;
   std::vector<std::string> warnings;            // non-fatal findings, one line each
