@@ -64,9 +64,17 @@ TextPainter::~TextPainter() {
 void TextPainter::draw(const text::TextLayout& layout, std::array<int, 2> origin, bool vertical,
                        const std::array<float, 4>& rgba, std::array<float, 2> viewport) {
   if (layout.glyphs.empty()) return;
-  for (auto& [atlas, v] : batches_) v.clear();
+  std::size_t used = 0;
   for (const text::PlacedGlyph& g : layout.glyphs) {
-    std::vector<float>& v = batches_[g.atlas];
+    std::size_t b = 0;
+    while (b < used && batches_[b].atlas != g.atlas) ++b;
+    if (b == used) {
+      if (used == batches_.size()) batches_.emplace_back();
+      batches_[b].atlas = g.atlas;
+      batches_[b].floats.clear();
+      ++used;
+    }
+    std::vector<float>& v = batches_[b].floats;
     const float w = static_cast<float>(g.glyph->width), h = static_cast<float>(g.glyph->height);
     float px, py, ex_x, ex_y, ey_x, ey_y;
     if (!vertical) {
@@ -88,9 +96,9 @@ void TextPainter::draw(const text::TextLayout& layout, std::array<int, 2> origin
   ActiveTexture(GL_TEXTURE0);
   BindVertexArray(vao_);
   BindBuffer(GL_ARRAY_BUFFER, vbo_);
-  for (auto& [atlas, v] : batches_) {
-    if (v.empty()) continue;
-    textures_.bind(*atlas);
+  for (std::size_t b = 0; b < used; ++b) {
+    const std::vector<float>& v = batches_[b].floats;
+    textures_.bind(*batches_[b].atlas);
     const std::size_t bytes = v.size() * sizeof(float);
     if (bytes > capacity_) {
       capacity_ = std::max(bytes, capacity_ * 2);

@@ -55,8 +55,9 @@ class TextPainter {
   // viewport, `viewport` px large, origin top-left and y down. Glyph (gx, gy) of the layout has
   // its bitmap's top-left corner at origin + (gx, gy); vertical text (a y-axis label, read bottom
   // to top) at origin + (gy, -gx). `rgba`: sRGB-encoded colour, straight alpha (times the glyph's
-  // coverage). One draw per atlas, in the atlases' address order; blending and the framebuffer
-  // are the caller's.
+  // coverage). One draw per atlas, in the order the atlases first appear in the layout (not
+  // their addresses, which change from run to run: glyphs of two atlases may overlap, and the
+  // blending order decides their pixels); blending and the framebuffer are the caller's.
   void draw(const text::TextLayout& layout, std::array<int, 2> origin, bool vertical, const std::array<float, 4>& rgba,
             std::array<float, 2> viewport);
 
@@ -65,7 +66,11 @@ class TextPainter {
   GLuint vao_ = 0, vbo_ = 0;
   std::size_t capacity_ = 0;   // bytes
   GlyphTextures textures_;
-  std::map<const text::GlyphAtlas*, std::vector<float>> batches_;   // per draw, storage kept
+  struct Batch {
+    const text::GlyphAtlas* atlas = nullptr;
+    std::vector<float> floats;
+  };
+  std::vector<Batch> batches_;   // per draw, storage kept
 };
 
 }  // namespace cardan::gl
