@@ -127,9 +127,9 @@ RenderTarget::RenderTarget(int width, int height, int samples) : width_(width), 
 
 RenderTarget::~RenderTarget() {
   const GLuint fbos[] = {msaa_fbo_, resolve_fbo_};
-  const GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_, saved_color_};
+  const GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_, saved_color_, saved_resolved_};
   DeleteFramebuffers(2, fbos);
-  DeleteRenderbuffers(saved_color_ ? 4 : 3, rbs);
+  DeleteRenderbuffers(saved_color_ ? 5 : 3, rbs);
 }
 
 void RenderTarget::bind() const {
@@ -137,26 +137,55 @@ void RenderTarget::bind() const {
   Viewport(0, 0, width_, height_);
 }
 
-void RenderTarget::save_color() {
+void RenderTarget::save_background() {
   if (saved_color_ == 0) {
     GenRenderbuffers(1, &saved_color_);
     BindRenderbuffer(GL_RENDERBUFFER, saved_color_);
     RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, width_, height_);
+    GenRenderbuffers(1, &saved_resolved_);
+    BindRenderbuffer(GL_RENDERBUFFER, saved_resolved_);
+    RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
     BindRenderbuffer(GL_RENDERBUFFER, 0);
-    check_error("allocating the saved colour buffer");
+    check_error("allocating the saved background");
   }
   CopyImageSubData(msaa_color_, GL_RENDERBUFFER, 0, 0, 0, 0, saved_color_, GL_RENDERBUFFER, 0, 0, 0, 0, width_, height_, 1);
+  resolve({0, 0, width_, height_});
+  CopyImageSubData(resolve_color_, GL_RENDERBUFFER, 0, 0, 0, 0, saved_resolved_, GL_RENDERBUFFER, 0, 0, 0, 0, width_,
+                   height_, 1);
+  BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
 }
 
-void RenderTarget::restore_color() const {
-  if (saved_color_ == 0) throw GlError("RenderTarget::restore_color before save_color");
-  CopyImageSubData(saved_color_, GL_RENDERBUFFER, 0, 0, 0, 0, msaa_color_, GL_RENDERBUFFER, 0, 0, 0, 0, width_, height_, 1);
+void RenderTarget::restore_color(const PixelRect& r) const {
+  if (saved_color_ == 0) throw GlError("RenderTarget::restore_color before save_background");
+  if (r.empty()) return;
+  CopyImageSubData(saved_color_, GL_RENDERBUFFER, 0, r.x0, r.y0, 0, msaa_color_, GL_RENDERBUFFER, 0, r.x0, r.y0, 0,
+                   r.x1 - r.x0, r.y1 - r.y0, 1);
 }
 
-void RenderTarget::resolve() const {
+void RenderTarget::restore_resolved() const {
+  if (saved_resolved_ == 0) throw GlError("RenderTarget::restore_resolved before save_background");
+  CopyImageSubData(saved_resolved_, GL_RENDERBUFFER, 0, 0, 0, 0, resolve_color_, GL_RENDERBUFFER, 0, 0, 0, 0, width_,
+                   height_, 1);
+}
+
+void RenderTarget::clear_depth(const PixelRect& r) const {
+  if (r.empty()) return;
+  BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+  Enable(GL_SCISSOR_TEST);
+  Scissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+  DepthMask(GL_TRUE);
+  ClearDepth(1.0);
+  Clear(GL_DEPTH_BUFFER_BIT);
+  Disable(GL_SCISSOR_TEST);
+}
+
+// The same source and destination rectangle: a resolve maps each pixel onto itself, so a part
+// resolves to the bytes the whole frame's resolve gives there.
+void RenderTarget::resolve(const PixelRect& r) const {
+  if (r.empty()) return;
   BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
   BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  BlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

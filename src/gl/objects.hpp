@@ -12,6 +12,13 @@
 
 namespace cardan::gl {
 
+// A rectangle of pixels in GL's window coordinates (x right, y up from the bottom row):
+// [x0, x1) x [y0, y1); empty when x0 >= x1 or y0 >= y1.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+
 class Program {
  public:
   // Compiles and links the embedded shaders `vertex_name` and `fragment_name` (names as in
@@ -45,12 +52,18 @@ class RenderTarget {
   int samples() const { return samples_; }
   // Binds the multisampled framebuffer for drawing and sets the viewport.
   void bind() const;
-  // Copies the multisampled colour (every sample) into a spare buffer, and back: a frame's
-  // static part (background, floor) is drawn once and restored by a memory copy afterwards.
-  void save_color();
-  void restore_color() const;
-  // Resolves the samples into the single-sample framebuffer.
-  void resolve() const;
+  // The frame's static part (background, floor), drawn once into the multisampled buffer: keeps
+  // a copy of its samples and of its resolved pixels (resolving the whole frame).
+  void save_background();
+  // Copies the saved samples back into `r` of the multisampled buffer (a memory copy), and the
+  // saved resolved pixels over the whole single-sample buffer.
+  void restore_color(const PixelRect& r) const;
+  void restore_resolved() const;
+  // Clears the depth of the samples in `r` to 1.
+  void clear_depth(const PixelRect& r) const;
+  // Resolves the samples of `r` into the single-sample framebuffer (each pixel as a resolve of
+  // the whole frame gives it).
+  void resolve(const PixelRect& r) const;
   // Binds the single-sample framebuffer for drawing over the resolved frame (inset panels, drawn
   // once per pixel), and sets the viewport to the whole frame.
   void bind_resolved() const;
@@ -61,7 +74,7 @@ class RenderTarget {
   int width_, height_, samples_;
   GLuint msaa_fbo_ = 0, resolve_fbo_ = 0;
   GLuint msaa_color_ = 0, msaa_depth_ = 0, resolve_color_ = 0;
-  GLuint saved_color_ = 0;   // allocated by the first save_color()
+  GLuint saved_color_ = 0, saved_resolved_ = 0;   // allocated by the first save_background()
 };
 
 }  // namespace cardan::gl

@@ -1,6 +1,6 @@
 // Drawing a DrawList with GL 4.5 core. Order per frame:
-//   clear -> floor (grid, alpha-faded edge, no depth write; both saved and restored while the
-//   camera and floor stay the same) -> soft contact shadows (one
+//   clear -> floor (grid, alpha-faded edge, no depth write; both saved, samples and resolved
+//   pixels, while the camera and floor stay the same) -> soft contact shadows (one
 //   instanced quad per caster, blended with GL_MIN) -> opaque meshes (instanced unit cylinder
 //   and unit sphere, back faces culled) -> trails (alpha, depth-tested, no depth write) ->
 //   points -> labels (screen space: text::FontCache layouts drawn by gl::TextPainter, the same
@@ -8,12 +8,15 @@
 // Shadows are analytic (distance to the caster seen from above) on small quads: on llvmpipe a
 // flattened-geometry shadow pass cost ~8 ms per 720p frame and a per-floor-pixel loop over
 // the casters ~5 ms; the quads cost little and give soft edges.
+// After the first frame only the rectangles the moving parts can cover are restored, cleared and
+// resolved (dynamic_rects: the boxes of their projected vertices; the rest is the saved frame).
 // One instance is 23 floats: origin(3), R columns(9), scale(3), colour+stripe width(4),
 // stripe colour+taper(4). Triads become cylinders with cone heads here.
 #include "render/renderer.hpp"
 
 #include <algorithm>
 #include <iterator>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -59,6 +62,43 @@ void to_floats(const Eigen::Matrix4d& m, float out[16]) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) out[4 * c + r] = static_cast<float>(m(r, c));
 }
+// A conservative rectangle of the pixels some geometry can touch: world points projected by
+// the camera's view-projection, each grown by a pad in px, plus rectangles in window pixels;
+// everything grown by 2 px more (float against double positions, rasterisation rules). A point
+// at or behind the eye plane gives the whole frame (a triangle through it can reach anywhere;
+// with every vertex in front, a projected triangle lies in the box of its projected vertices).
+class ScreenBox {
+ public:
+  ScreenBox(const Eigen::Matrix4d& view_proj, int width, int height) : vp_(view_proj), w_(width), h_(height) {}
+
+  void add(const Eigen::Vector3d& p, double pad) {
+    const Eigen::Vector4d c = vp_ * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    if (!(c.w() > 1e-9)) {
+      all_ = true;
+      return;
+    }
+    const double x = (0.5 * c.x() / c.w() + 0.5) * w_, y = (0.5 * c.y() / c.w() + 0.5) * h_;
+    add_pixels(x - pad, y - pad, x + pad, y + pad);
+  }
+  void add_pixels(double x0, double y0, double x1, double y1) {
+    x0_ = std::min(x0_, x0), y0_ = std::min(y0_, y0);
+    x1_ = std::max(x1_, x1), y1_ = std::max(y1_, y1);
+  }
+  gl::PixelRect rect() const {
+    if (all_) return {0, 0, w_, h_};
+    if (!(x0_ <= x1_ && y0_ <= y1_)) return {};
+    const auto clamp = [](double v, int hi) { return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(hi))); };
+    gl::PixelRect r{clamp(std::floor(x0_) - 2, w_), clamp(std::floor(y0_) - 2, h_), clamp(std::ceil(x1_) + 2, w_),
+                    clamp(std::ceil(y1_) + 2, h_)};
+    return r.empty() ? gl::PixelRect{} : r;
+  }
+
+ private:
+  Eigen::Matrix4d vp_;
+  int w_, h_;
+  double x0_ = std::numeric_limits<double>::infinity(), y0_ = x0_, x1_ = -x0_, y1_ = -x0_;
+  bool all_ = false;
+};
 }  // namespace
 
 Renderer::Renderer(int width, int height, int samples)
@@ -243,52 +283,58 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
   to_floats(camera.view_proj(), vp);
   pack_instances(list);
 
-  // The background and floor depend only on the camera and the floor: drawn once, then
-  // restored by copying the saved samples (on llvmpipe the 4x floor costs ~8 ms a 720p frame,
-  // the copy ~1 ms). The copy holds exactly the bytes drawing would give.
+  // The background and floor depend only on the camera and the floor: drawn once and saved,
+  // samples and resolved pixels (on llvmpipe the 4x floor costs ~8 ms a 720p frame). Each frame
+  // then touches only the rectangles its moving parts can cover (dynamic_rects): the samples the
+  // last frame drew over are copied back from the saved ones, the depth is cleared and the
+  // samples resolved there alone, and the resolved frame is the saved one elsewhere. Resolving
+  // a 720p frame whole cost llvmpipe ~10 ms of CPU; the chain covers a fifth of it or less.
   const Floor& f = list.floor;
   const float static_key[] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], vp[6], vp[7], vp[8], vp[9], vp[10], vp[11], vp[12],
                        vp[13], vp[14], vp[15], list.background.r, list.background.g, list.background.b,
                        static_cast<float>(f.enabled), static_cast<float>(f.z), static_cast<float>(f.center.x()),
                        static_cast<float>(f.center.y()), static_cast<float>(f.half_size), static_cast<float>(f.spacing),
                        f.color.r, f.color.g, f.color.b, f.line_color.r, f.line_color.g, f.line_color.b};
-  // Without a floor a clear is cheaper than the copy.
-  const bool cached = f.enabled && static_key_.size() == std::size(static_key) &&
+  const bool cached = static_key_.size() == std::size(static_key) &&
                       std::equal(std::begin(static_key), std::end(static_key), static_key_.begin());
-  ClearDepth(1.0);
-  if (cached) {
-    target_.restore_color();
-    Clear(GL_DEPTH_BUFFER_BIT);
-  } else {
-    const Color bg = encode_srgb(list.background);
-    ClearColor(bg.r, bg.g, bg.b, 1.0f);
-    Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  }
-
-  // Floor.
   Enable(GL_BLEND);
   BlendEquation(GL_FUNC_ADD);
   BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   Disable(GL_CULL_FACE);
   DepthMask(GL_FALSE);
   Disable(GL_DEPTH_TEST);
-  if (f.enabled && !cached) {
-    floor_program_.use();
-    UniformMatrix4fv(floor_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
-    Uniform2f(floor_program_.uniform("u_center"), static_cast<float>(f.center.x()), static_cast<float>(f.center.y()));
-    Uniform1f(floor_program_.uniform("u_half"), static_cast<float>(f.half_size));
-    Uniform1f(floor_program_.uniform("u_floor_z"), static_cast<float>(f.z));
-    Uniform1f(floor_program_.uniform("u_spacing"), static_cast<float>(f.spacing));
-    Uniform3f(floor_program_.uniform("u_floor_color"), f.color.r, f.color.g, f.color.b);
-    Uniform3f(floor_program_.uniform("u_line_color"), f.line_color.r, f.line_color.g, f.line_color.b);
-    BindVertexArray(floor_vao_);
-    DrawArrays(GL_TRIANGLES, 0, 6);
-  }
-  if (f.enabled && !cached) {
-    target_.save_color();
+  if (cached) {
+    target_.restore_resolved();
+    for (const PixelRect& r : drawn_) target_.restore_color(r);
+  } else {
+    const Color bg = encode_srgb(list.background);
+    ClearColor(bg.r, bg.g, bg.b, 1.0f);
+    Clear(GL_COLOR_BUFFER_BIT);
+    if (f.enabled) {
+      floor_program_.use();
+      UniformMatrix4fv(floor_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
+      Uniform2f(floor_program_.uniform("u_center"), static_cast<float>(f.center.x()), static_cast<float>(f.center.y()));
+      Uniform1f(floor_program_.uniform("u_half"), static_cast<float>(f.half_size));
+      Uniform1f(floor_program_.uniform("u_floor_z"), static_cast<float>(f.z));
+      Uniform1f(floor_program_.uniform("u_spacing"), static_cast<float>(f.spacing));
+      Uniform3f(floor_program_.uniform("u_floor_color"), f.color.r, f.color.g, f.color.b);
+      Uniform3f(floor_program_.uniform("u_line_color"), f.line_color.r, f.line_color.g, f.line_color.b);
+      BindVertexArray(floor_vao_);
+      DrawArrays(GL_TRIANGLES, 0, 6);
+    }
+    target_.save_background();
     static_key_.assign(std::begin(static_key), std::end(static_key));
   }
-  if (f.enabled && f.shadows) draw_shadows(list, vp);
+  const bool shadows = f.enabled && f.shadows;
+  if (shadows) pack_casters(list);
+  pack_lines(list);
+  layout_labels(list);
+  dynamic_rects(camera, f, shadows);
+  target_.clear_depth(drawn_.front());
+  Enable(GL_BLEND);
+  BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  DepthMask(GL_FALSE);
+  if (shadows) draw_shadows(list, vp);
 
   mesh_program_.use();
   UniformMatrix4fv(mesh_program_.uniform("u_view_proj"), 1, GL_FALSE, vp);
@@ -318,18 +364,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
   DrawElementsInstanced(GL_TRIANGLES, sphere_.count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(sphere_instances_));
   Disable(GL_CULL_FACE);
 
-  // Trails and points: one buffer of (x, y, z, r, g, b, a) vertices.
-  line_vertices_.clear();
-  for (const Polyline& l : list.lines)
-    for (std::size_t k = 0; k < l.points.size(); ++k) {
-      const Eigen::Vector3d& p = l.points[k];
-      const float a = k < l.alpha.size() ? l.alpha[k] : 1.0f;
-      line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                   static_cast<float>(p.z()), l.color.r, l.color.g, l.color.b, a});
-    }
-  for (const Point& p : list.points)
-    line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
-                                                 static_cast<float>(p.position.z()), p.color.r, p.color.g, p.color.b, 1.0f});
+  // Trails and points: one buffer of (x, y, z, r, g, b, a) vertices (pack_lines).
   if (!line_vertices_.empty()) {
     BindVertexArray(line_vao_);
     BindBuffer(GL_ARRAY_BUFFER, line_vbo_);
@@ -368,14 +403,13 @@ void Renderer::draw(const DrawList& list, const Camera& camera) {
     Disable(GL_BLEND);
   }
 
-  if (!list.labels.empty()) draw_labels(list);
+  if (!labels_.empty()) draw_labels();
   BindVertexArray(0);
-  target_.resolve();
+  for (const PixelRect& r : drawn_) target_.resolve(r);
   check_error("drawing a frame");
 }
 
-void Renderer::draw_shadows(const DrawList& list, const float* vp) {
-  using namespace gl;
+void Renderer::pack_casters(const DrawList& list) {
   casters_.clear();
   auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
     for (double x : {a.x(), a.y(), a.z(), r, b.x(), b.y(), b.z()}) casters_.push_back(static_cast<float>(x));
@@ -384,6 +418,30 @@ void Renderer::draw_shadows(const DrawList& list, const float* vp) {
     if (c.casts_shadow) add(c.base, c.base + c.length * c.world_R.col(2), c.radius);
   for (const Sphere& sp : list.spheres)
     if (sp.casts_shadow) add(sp.center, sp.center, sp.radius);
+}
+
+void Renderer::pack_lines(const DrawList& list) {
+  const float scale_px = static_cast<float>(height()) / 720.0f;
+  line_vertices_.clear();
+  line_pad_px_ = 0;
+  for (const Polyline& l : list.lines) {
+    for (std::size_t k = 0; k < l.points.size(); ++k) {
+      const Eigen::Vector3d& p = l.points[k];
+      const float a = k < l.alpha.size() ? l.alpha[k] : 1.0f;
+      line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                                   static_cast<float>(p.z()), l.color.r, l.color.g, l.color.b, a});
+    }
+    line_pad_px_ = std::max(line_pad_px_, 0.5 * std::max(1.0f, l.width_px * scale_px));
+  }
+  for (const Point& p : list.points) {
+    line_vertices_.insert(line_vertices_.end(), {static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                                                 static_cast<float>(p.position.z()), p.color.r, p.color.g, p.color.b, 1.0f});
+    line_pad_px_ = std::max(line_pad_px_, 0.5 * std::max(1.0f, p.size_px * scale_px));
+  }
+}
+
+void Renderer::draw_shadows(const DrawList& list, const float* vp) {
+  using namespace gl;
   if (casters_.empty()) return;
   BindVertexArray(shadow_vao_);
   BindBuffer(GL_ARRAY_BUFFER, shadow_vbo_);
@@ -403,31 +461,88 @@ void Renderer::draw_shadows(const DrawList& list, const float* vp) {
   BlendEquation(GL_FUNC_ADD);
 }
 
-void Renderer::draw_labels(const DrawList& list) {
-  using namespace gl;
+void Renderer::layout_labels(const DrawList& list) {
   const float scale_px = static_cast<float>(height()) / 720.0f;
-  Enable(GL_BLEND);
-  BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  Disable(GL_DEPTH_TEST);
-  for (const Label& label : list.labels) {
+  labels_.resize(list.labels.size());
+  for (std::size_t i = 0; i < list.labels.size(); ++i) {
+    const Label& label = list.labels[i];
     const int size = std::max(6, static_cast<int>(std::lround(label.size_px * scale_px)));
-    text::TextLayout layout;
+    PlacedLabel& out = labels_[i];
     try {
-      layout = label.markup ? fonts_.layout(label.text, text::FontFace::sans, size)
-                            : fonts_.layout_plain(label.text, text::FontFace::sans, size);
+      out.layout = label.markup ? fonts_.layout(label.text, text::FontFace::sans, size)
+                                : fonts_.layout_plain(label.text, text::FontFace::sans, size);
     } catch (const text::TextError& e) {
       throw std::runtime_error(std::string("frame label: ") + e.what() + "; labels = false draws none");
     }
     // Pen on the baseline, one pixel size below the label's top edge, on whole pixels (the atlas
     // is sampled texel for pixel).
-    const int x = static_cast<int>(std::round(static_cast<float>(label.x * width())));
-    const int y = static_cast<int>(std::round(static_cast<float>(label.y * height()))) + size;
-    const Color c = encode_srgb(label.color);
-    text_.draw(layout, {x, y}, false, {c.r, c.g, c.b, 1.0f},
-               {static_cast<float>(width()), static_cast<float>(height())});
+    out.x = static_cast<int>(std::round(static_cast<float>(label.x * width())));
+    out.y = static_cast<int>(std::round(static_cast<float>(label.y * height()))) + size;
+    out.color = encode_srgb(label.color);
   }
+}
+
+void Renderer::draw_labels() {
+  using namespace gl;
+  Enable(GL_BLEND);
+  BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  Disable(GL_DEPTH_TEST);
+  for (const PlacedLabel& l : labels_)
+    text_.draw(l.layout, {l.x, l.y}, false, {l.color.r, l.color.g, l.color.b, 1.0f},
+               {static_cast<float>(width()), static_cast<float>(height())});
   Disable(GL_BLEND);
   Enable(GL_DEPTH_TEST);
+}
+
+void Renderer::dynamic_rects(const Camera& camera, const Floor& floor, bool shadows) {
+  const int w = width(), h = height();
+  drawn_.clear();
+  if (full_frames_) {
+    drawn_.push_back({0, 0, w, h});
+    return;
+  }
+  ScreenBox box(camera.view_proj(), w, h);
+  // Mesh instances: the unit cylinder (|x|, |y| <= 1, z in [0, 1], the top radius scaled by the
+  // taper) and the unit sphere (|x|, |y|, |z| <= 1), by their frames: the corners of the
+  // boxes around them.
+  const std::size_t n = instances_.size() / kFloats;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* v = &instances_[i * kFloats];
+    const Eigen::Vector3d o(v[0], v[1], v[2]);
+    Eigen::Matrix3d R;
+    R << v[3], v[6], v[9], v[4], v[7], v[10], v[5], v[8], v[11];
+    const Eigen::Vector3d scale(v[12], v[13], v[14]);
+    const double radial = std::max(1.0f, v[22]);
+    const double z0 = i < cylinder_instances_ ? 0.0 : -1.0;
+    for (double x : {-radial, radial})
+      for (double y : {-radial, radial})
+        for (double z : {z0, 1.0}) box.add(o + R * scale.cwiseProduct(Eigen::Vector3d(x, y, z)), 0);
+  }
+  // Shadow quads, as shaders/shadow.vert grows them.
+  if (shadows)
+    for (std::size_t i = 0; i + 7 <= casters_.size(); i += 7) {
+      const float* c = &casters_[i];
+      const double r = c[3];
+      const auto soft = [&](double z) { return r + 0.08 * std::max(z - floor.z, 0.0); };
+      const double grow = r + std::max(soft(c[2]), soft(c[6]));
+      const double x0 = std::min(c[0], c[4]) - grow, x1 = std::max(c[0], c[4]) + grow;
+      const double y0 = std::min(c[1], c[5]) - grow, y1 = std::max(c[1], c[5]) + grow;
+      for (double x : {x0, x1})
+        for (double y : {y0, y1}) box.add(Eigen::Vector3d(x, y, floor.z), 0);
+    }
+  // Trails and points, grown by half the widest line or point.
+  for (std::size_t i = 0; i + 7 <= line_vertices_.size(); i += 7)
+    box.add(Eigen::Vector3d(line_vertices_[i], line_vertices_[i + 1], line_vertices_[i + 2]), line_pad_px_);
+  drawn_.push_back(box.rect());
+  // Each label apart (they are far from the chain): its glyphs' bitmaps (top-left origin, y down).
+  for (const PlacedLabel& l : labels_) {
+    ScreenBox glyphs(camera.view_proj(), w, h);
+    for (const text::PlacedGlyph& g : l.layout.glyphs) {
+      const double gx = l.x + g.x, gy = l.y + g.y;
+      glyphs.add_pixels(gx, h - gy - g.glyph->height, gx + g.glyph->width, h - gy);
+    }
+    drawn_.push_back(glyphs.rect());
+  }
 }
 
 void Renderer::finish() const { gl::Finish(); }

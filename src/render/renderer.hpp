@@ -30,6 +30,12 @@ class Renderer {
   int height() const { return target_.height(); }
   // Draws `list` seen by `camera` and resolves the samples (GL work may still be running).
   void draw(const DrawList& list, const Camera& camera);
+  // Draws every frame whole (clear, depth and resolve over the whole frame) instead of the
+  // rectangle its moving parts can cover; the same bytes, slower (tests compare the two).
+  void set_full_frames(bool whole) { full_frames_ = whole; }
+  // Where the last frame drew over the saved background (GL window pixels): the chain with its
+  // shadows and trails first, then each label.
+  std::span<const gl::PixelRect> drawn() const { return drawn_; }
   // Binds the resolved frame for drawing over it (after draw, before read), viewport the frame.
   void bind_resolved() const { target_.bind_resolved(); }
   // Waits until the GL has finished drawing (to time drawing apart from read-back).
@@ -43,8 +49,19 @@ class Renderer {
     GLsizei count = 0;
   };
   void make_mesh(Mesh& mesh, const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices);
+  struct PlacedLabel {
+    text::TextLayout layout;
+    int x = 0, y = 0;                  // pen start, px from the top-left corner
+    Color color;                       // sRGB-encoded
+  };
   void pack_instances(const DrawList& list);
-  void draw_labels(const DrawList& list);
+  void pack_casters(const DrawList& list);
+  void pack_lines(const DrawList& list);
+  void layout_labels(const DrawList& list);
+  // Sets drawn_ to the pixels this frame's shadows, meshes, trails and points can touch (packed
+  // above; the first rectangle, the only one with depth), then those of each label.
+  void dynamic_rects(const Camera& camera, const Floor& floor, bool shadows);
+  void draw_labels();
   void draw_shadows(const DrawList& list, const float* view_proj);
 
   gl::RenderTarget target_;
@@ -65,6 +82,10 @@ class Renderer {
   std::vector<float> static_key_;        // camera and floor of the saved background
   std::vector<float> casters_;           // shadow casters: a.xyz, radius, b.xyz
   std::vector<float> line_vertices_;
+  double line_pad_px_ = 0;               // half the widest trail or point
+  std::vector<PlacedLabel> labels_;
+  std::vector<gl::PixelRect> drawn_;     // where the last frame drew over the saved background
+  bool full_frames_ = false;
 };
 
 }  // namespace cardan::render

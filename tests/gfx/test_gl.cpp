@@ -180,6 +180,46 @@ TEST_CASE("the saved floor gives the bytes a fresh drawing gives", "[gl]") {
   CHECK(frame(warm, db, moved) == frame(fresh2, db, moved));
 }
 
+TEST_CASE("frames drawn only where the chain moves are the bytes of frames drawn whole", "[gl]") {
+  gl::Context ctx;
+  ModelSpec s;
+  s.kinematics = Kinematics::hooke;
+  s.omega = 2;
+  s.links = {LinkSpec{}, LinkSpec{}};
+  const Model m = Model::compile(s);
+  Style style;   // floor, shadows, triads, crosses, labels
+  style.title = "partial_frames";
+  resolve_style(m, style);
+  const Bounds box = reach_bounds(style);
+  const Camera cam = frame_camera(CameraSpec{}, box, 16.0 / 9.0);
+  const Floor floor = floor_under(box, style.reach);
+  constexpr int W = 480, H = 270;
+  Renderer partial(W, H, 4), whole(W, H, 4);
+  whole.set_full_frames(true);
+  Trails trails(2, 8);
+  std::vector<LinkPose> poses;
+  DrawList d;
+  std::vector<std::uint8_t> a(std::size_t(W) * H * 4), b(a.size());
+  std::size_t smallest = std::size_t(W) * H;
+  // Large swings: the chain, its shadows and trails sweep over the frame, so each frame restores
+  // pixels the one before drew over.
+  for (int k = 0; k < 16; ++k) {
+    const double t = 0.2 * k, q[4] = {1.1 * std::sin(1.3 * t), 0.8 * std::cos(0.9 * t), -1.2 * std::sin(t), 0.5 * t};
+    link_poses(m, q, t, poses);
+    trails.push(poses);
+    build_draw_list(m, poses, t, style, floor, &trails, d);
+    partial.draw(d, cam);
+    whole.draw(d, cam);
+    partial.read(a);
+    whole.read(b);
+    INFO("frame " << k);
+    REQUIRE(a == b);
+    const gl::PixelRect r = partial.drawn().front();
+    smallest = std::min(smallest, std::size_t(r.x1 - r.x0) * std::size_t(r.y1 - r.y0));
+  }
+  CHECK(smallest < std::size_t(W) * H / 2);   // the test drew parts of frames, not whole ones
+}
+
 TEST_CASE("a frame label is drawn by the figures' text engine: markup, where its layout says", "[gl]") {
   gl::Context ctx;
   constexpr int W = 320, H = 180;
