@@ -518,7 +518,13 @@ void Renderer::dynamic_rects(const Camera& camera, const Floor& floor, bool shad
       for (double y : {-radial, radial})
         for (double z : {z0, 1.0}) box.add(o + R * scale.cwiseProduct(Eigen::Vector3d(x, y, z)), 0);
   }
-  // Shadow quads, as shaders/shadow.vert grows them.
+  // Trails and points, grown by half the widest line or point.
+  for (std::size_t i = 0; i + 7 <= line_vertices_.size(); i += 7)
+    box.add(Eigen::Vector3d(line_vertices_[i], line_vertices_[i + 1], line_vertices_[i + 2]), line_pad_px_);
+  drawn_.push_back(box.rect());
+  // Shadow quads, as shaders/shadow.vert grows them: on the floor, away from the chain above it
+  // (one box around both would hold much floor neither draws on), and without depth.
+  ScreenBox floor_box(camera.view_proj(), w, h);
   if (shadows)
     for (std::size_t i = 0; i + 7 <= casters_.size(); i += 7) {
       const float* c = &casters_[i];
@@ -528,12 +534,9 @@ void Renderer::dynamic_rects(const Camera& camera, const Floor& floor, bool shad
       const double x0 = std::min(c[0], c[4]) - grow, x1 = std::max(c[0], c[4]) + grow;
       const double y0 = std::min(c[1], c[5]) - grow, y1 = std::max(c[1], c[5]) + grow;
       for (double x : {x0, x1})
-        for (double y : {y0, y1}) box.add(Eigen::Vector3d(x, y, floor.z), 0);
+        for (double y : {y0, y1}) floor_box.add(Eigen::Vector3d(x, y, floor.z), 0);
     }
-  // Trails and points, grown by half the widest line or point.
-  for (std::size_t i = 0; i + 7 <= line_vertices_.size(); i += 7)
-    box.add(Eigen::Vector3d(line_vertices_[i], line_vertices_[i + 1], line_vertices_[i + 2]), line_pad_px_);
-  drawn_.push_back(box.rect());
+  drawn_.push_back(floor_box.rect());
   // Each label apart (they are far from the chain): its glyphs' bitmaps (top-left origin, y down).
   for (const PlacedLabel& l : labels_) {
     ScreenBox glyphs(camera.view_proj(), w, h);

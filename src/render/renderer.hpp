@@ -34,7 +34,7 @@ class Renderer {
   // rectangle its moving parts can cover; the same bytes, slower (tests compare the two).
   void set_full_frames(bool whole) { full_frames_ = whole; }
   // Where the last frame drew over the saved background (GL window pixels): the chain with its
-  // shadows and trails first, then each label.
+  // trails first (the only rectangle with depth), its shadows on the floor, then each label.
   std::span<const gl::PixelRect> drawn() const { return drawn_; }
   // Binds the resolved frame for drawing over it (after draw, before read), viewport the frame.
   void bind_resolved() const { target_.bind_resolved(); }
@@ -58,8 +58,8 @@ class Renderer {
   void pack_casters(const DrawList& list);
   void pack_lines(const DrawList& list);
   void layout_labels(const DrawList& list);
-  // Sets drawn_ to the pixels this frame's shadows, meshes, trails and points can touch (packed
-  // above; the first rectangle, the only one with depth), then those of each label.
+  // Sets drawn_ to the pixels this frame's meshes, trails and points can touch (packed above;
+  // the first rectangle, the only one with depth), then its shadows, then each label.
   void dynamic_rects(const Camera& camera, const Floor& floor, bool shadows);
   void draw_labels();
   void draw_shadows(const DrawList& list, const float* view_proj);
