@@ -2,24 +2,27 @@
 // x_ndc = 2 x / W - 1, y_ndc = 1 - 2 y / H; the read-back (bottom row first) is flipped so the
 // image is top row first and pixel (i, j) of the image is the DrawList's [i, i+1) x [j, j+1).
 // Colours are sRGB values and are blended as such (as FreeType coverage and print expect; the
-// same as Agg/matplotlib), in an RGBA8 framebuffer of this file's own.
+// same as Agg/matplotlib), in an RGBA8 framebuffer of this file's own, or (draw_onto) in a
+// viewport and scissor rectangle of the caller's framebuffer, W x H being the list's size.
 #include "plot/gl_plot.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <cstring>
-#include <map>
+#include <limits>
 #include <optional>
-#include <vector>
-
-#include "gl/gl.hpp"
-#include "gl/context.hpp"
-#include "gl/objects.hpp"
 #include <span>
 #include <string>
+#include <vector>
+
+#include "gl/context.hpp"
+#include "gl/gl.hpp"
+#include "gl/objects.hpp"
+#include "gl/text.hpp"
 
 namespace cardan::plot {
 
@@ -119,25 +122,32 @@ void instance_attrib(GLuint loc, int size, int stride, int offset) {
   gl::VertexAttribDivisor(loc, 1);
 }
 
-struct AtlasTexture {
-  GLuint id = 0;
-  std::uint64_t revision = ~0ull;
-  int width = 0, height = 0;
-};
+// Two strokes drawn alike (width, colour, clip; solid): one instanced draw can do both.
+bool same_style(const StrokeCmd& a, const StrokeCmd& b) {
+  const auto same_rect = [](const std::optional<Rect>& p, const std::optional<Rect>& q) {
+    return p.has_value() == q.has_value() &&
+           (!p || (p->x0 == q->x0 && p->y0 == q->y0 && p->x1 == q->x1 && p->y1 == q->y1));
+  };
+  return a.dash.empty() && b.dash.empty() && a.width == b.width && a.color.r == b.color.r && a.color.g == b.color.g &&
+         a.color.b == b.color.b && a.color.a == b.color.a && same_rect(a.clip, b.clip);
+}
 
 }  // namespace
 
 struct GlPlotter::Impl {
   gl::Program line{"plot_line.vert", "plot_line.frag"};
   gl::Program point{"plot_point.vert", "plot_point.frag"};
-  gl::Program text{"plot_text.vert", "plot_text.frag"};
   gl::Program fill{"plot_fill.vert", "plot_fill.frag"};
-  InstanceBuffer lines, points, glyphs;
+  gl::Program layer{"plot_layer.vert", "plot_layer.frag"};
+  gl::TextPainter text;
+  InstanceBuffer lines, points;
   GLuint empty_vao = 0;
-  std::map<const GlyphAtlas*, AtlasTexture> textures;
   std::vector<float> scratch;
   std::unique_ptr<PlotTarget> target;   // kept while figures keep their size
   float viewport[2] = {0, 0};
+  // The shaders clip on gl_FragCoord, which counts from the framebuffer's corner, not the
+  // viewport's: a list drawn at an offset (draw_onto) shifts its clip rectangles with it.
+  float clip_shift[2] = {0, 0};
 
   Impl() {
     gl::GenVertexArrays(1, &empty_vao);
@@ -147,17 +157,9 @@ struct GlPlotter::Impl {
     points.upload(nullptr, 0);
     gl::EnableVertexAttribArray(0);
     gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    glyphs.upload(nullptr, 0);
-    instance_attrib(0, 2, 10, 0);
-    instance_attrib(1, 2, 10, 2);
-    instance_attrib(2, 2, 10, 4);
-    instance_attrib(3, 4, 10, 6);
     gl::check_error("setting up the plot buffers");
   }
-  ~Impl() {
-    for (auto& [a, t] : textures) gl::DeleteTextures(1, &t.id);
-    gl::DeleteVertexArrays(1, &empty_vao);
-  }
+  ~Impl() { gl::DeleteVertexArrays(1, &empty_vao); }
 
   static void set_color(const gl::Program& p, const Color& c) {
     gl::Uniform4f(p.uniform("u_color"), c.r, c.g, c.b, c.a);
@@ -166,7 +168,8 @@ struct GlPlotter::Impl {
 
   void set_clip(const gl::Program& p, const std::optional<Rect>& clip) {
     Rect r = clip.value_or(Rect{-1e9f, -1e9f, 1e9f, 1e9f});
-    gl::Uniform4f(p.uniform("u_clip"), r.x0, r.y0, r.x1, r.y1);
+    gl::Uniform4f(p.uniform("u_clip"), r.x0 + clip_shift[0], r.y0 + clip_shift[1], r.x1 + clip_shift[0],
+                  r.y1 + clip_shift[1]);
   }
 
   void draw_fill(const FillCmd& f) {
@@ -231,54 +234,26 @@ struct GlPlotter::Impl {
     gl::DrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.xy.size() / 2));
   }
 
-  // The atlas's texture, uploaded again when glyphs were added.
-  GLuint texture(const GlyphAtlas* a) {
-    AtlasTexture& t = textures[a];
-    if (t.id == 0) gl::GenTextures(1, &t.id);
-    gl::BindTexture(GL_TEXTURE_2D, t.id);
-    if (t.revision != a->revision || t.width != a->width || t.height != a->height) {
-      gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      gl::TexImage2D(GL_TEXTURE_2D, 0, GL_R8, a->width, a->height, 0, GL_RED, GL_UNSIGNED_BYTE, a->coverage.data());
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      t.revision = a->revision;
-      t.width = a->width;
-      t.height = a->height;
-    }
-    return t.id;
+  void draw_text(const TextCmd& t) {
+    text.draw(t.layout, {t.x, t.y}, t.vertical, {t.color.r, t.color.g, t.color.b, t.color.a}, {viewport[0], viewport[1]});
   }
 
-  void draw_text(const TextCmd& t) {
-    // One draw per atlas (a label with subscripts uses two sizes).
-    std::map<const GlyphAtlas*, std::vector<float>> per_atlas;
-    for (const PlacedGlyph& g : t.layout.glyphs) {
-      auto& v = per_atlas[g.atlas];
-      float w = static_cast<float>(g.glyph->width), h = static_cast<float>(g.glyph->height);
-      float px, py, ex_x, ex_y, ey_x, ey_y;
-      if (!t.vertical) {
-        px = static_cast<float>(t.x + g.x);
-        py = static_cast<float>(t.y + g.y);
-        ex_x = w, ex_y = 0, ey_x = 0, ey_y = h;
-      } else {
-        px = static_cast<float>(t.x + g.y);
-        py = static_cast<float>(t.y - g.x);
-        ex_x = 0, ex_y = -w, ey_x = h, ey_y = 0;
-      }
-      v.insert(v.end(), {px, py, ex_x, ex_y, ey_x, ey_y, static_cast<float>(g.glyph->atlas_x),
-                         static_cast<float>(g.glyph->atlas_y), w, h});
-    }
-    text.use();
-    gl::Uniform2f(text.uniform("u_viewport"), viewport[0], viewport[1]);
-    gl::Uniform1i(text.uniform("u_atlas"), 0);
-    set_color(text, t.color);
-    gl::ActiveTexture(GL_TEXTURE0);
-    for (auto& [atlas, v] : per_atlas) {
-      texture(atlas);
-      glyphs.upload(v.data(), v.size() * sizeof(float));
-      gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(v.size() / 10));
-    }
+  void draw_command(const DrawCmd& c) {
+    if (auto* f = std::get_if<FillCmd>(&c)) draw_fill(*f);
+    else if (auto* s = std::get_if<StrokeCmd>(&c)) draw_stroke(*s);
+    else if (auto* p = std::get_if<MarkersCmd>(&c)) draw_markers(*p);
+    else if (auto* t = std::get_if<TextCmd>(&c)) draw_text(*t);
+  }
+
+  // The blending every list is drawn with: colours over what is there by their alpha; alpha
+  // composited as premultiplied (an opaque framebuffer stays opaque).
+  static void set_state() {
+    gl::Disable(GL_DEPTH_TEST);
+    gl::Disable(GL_CULL_FACE);
+    gl::Enable(GL_PROGRAM_POINT_SIZE);
+    gl::Enable(GL_BLEND);
+    gl::BlendEquation(GL_FUNC_ADD);
+    gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   }
 };
 
@@ -310,20 +285,13 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   target.bind();
   m.viewport[0] = static_cast<float>(list.width);
   m.viewport[1] = static_cast<float>(list.height);
-  gl::Disable(GL_DEPTH_TEST);
-  gl::Disable(GL_CULL_FACE);
-  gl::Enable(GL_PROGRAM_POINT_SIZE);
-  gl::Enable(GL_BLEND);
-  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  Impl::set_state();
   const Color& bg = list.background;
   gl::ClearColor(bg.r, bg.g, bg.b, bg.a);
   gl::Clear(GL_COLOR_BUFFER_BIT);
   lap("clear");
   for (const DrawCmd& c : list.commands) {
-    if (auto* f = std::get_if<FillCmd>(&c)) m.draw_fill(*f);
-    else if (auto* s = std::get_if<StrokeCmd>(&c)) m.draw_stroke(*s);
-    else if (auto* p = std::get_if<MarkersCmd>(&c)) m.draw_markers(*p);
-    else if (auto* t = std::get_if<TextCmd>(&c)) m.draw_text(*t);
+    m.draw_command(c);
     if (prof && std::holds_alternative<MarkersCmd>(c)) lap("markers");
   }
   lap("rest");
@@ -340,6 +308,149 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
   for (int y = 0; y < list.height; ++y)
     std::memcpy(&out.pixels[static_cast<std::size_t>(y) * row],
                 &bottom_up[static_cast<std::size_t>(list.height - 1 - y) * row], row);
+  return out;
+}
+
+void GlPlotter::draw_onto(const DrawList& list, int x0, int y0, int frame_height) {
+  Impl& m = *impl_;
+  // The list's rectangle in GL's window coordinates (rows bottom up); the scissor keeps every
+  // fragment in it (points and line caps reach past the viewport).
+  const int gl_y = frame_height - y0 - list.height;
+  gl::Viewport(x0, gl_y, list.width, list.height);
+  gl::Enable(GL_SCISSOR_TEST);
+  gl::Scissor(x0, gl_y, list.width, list.height);
+  m.viewport[0] = static_cast<float>(list.width);
+  m.viewport[1] = static_cast<float>(list.height);
+  m.clip_shift[0] = static_cast<float>(x0);
+  m.clip_shift[1] = static_cast<float>(-gl_y);
+  Impl::set_state();
+  if (list.background.a > 0)
+    m.draw_fill(FillCmd{{0, 0, static_cast<float>(list.width), static_cast<float>(list.height)}, list.background});
+  for (const DrawCmd& c : list.commands) m.draw_command(c);
+  m.clip_shift[0] = m.clip_shift[1] = 0;
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::Disable(GL_PROGRAM_POINT_SIZE);
+  gl::Disable(GL_BLEND);
+  gl::BindVertexArray(0);
+  gl::check_error("drawing onto the frame");
+}
+
+PlotLayer::PlotLayer(int width, int height) : width_(width), height_(height) {
+  gl::GenTextures(1, &texture_);
+  gl::BindTexture(GL_TEXTURE_2D, texture_);
+  gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl::BindTexture(GL_TEXTURE_2D, 0);
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::GenFramebuffers(1, &fbo_);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  const GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    gl::DeleteFramebuffers(1, &fbo_);
+    gl::DeleteTextures(1, &texture_);
+    throw gl::GlError("plot layer framebuffer is incomplete (status " + std::to_string(status) + ")");
+  }
+  clear();
+  gl::check_error("allocating a plot layer");
+}
+
+PlotLayer::~PlotLayer() {
+  gl::DeleteFramebuffers(1, &fbo_);
+  gl::DeleteTextures(1, &texture_);
+}
+
+void PlotLayer::clear() {
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl::ClearColor(0, 0, 0, 0);
+  gl::Clear(GL_COLOR_BUFFER_BIT);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+}
+
+void GlPlotter::draw_into(PlotLayer& layer, const DrawList& list) {
+  Impl& m = *impl_;
+  GLint bound = 0;
+  gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, layer.fbo_);
+  gl::Viewport(0, 0, layer.width_, layer.height_);
+  gl::Disable(GL_SCISSOR_TEST);
+  m.viewport[0] = static_cast<float>(list.width);
+  m.viewport[1] = static_cast<float>(list.height);
+  Impl::set_state();
+  if (list.background.a > 0)
+    m.draw_fill(FillCmd{{0, 0, static_cast<float>(list.width), static_cast<float>(list.height)}, list.background});
+  for (const DrawCmd& c : list.commands) m.draw_command(c);
+  gl::Disable(GL_PROGRAM_POINT_SIZE);
+  gl::Disable(GL_BLEND);
+  gl::BindVertexArray(0);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(bound));
+  gl::check_error("drawing into a plot layer");
+}
+
+void GlPlotter::draw_layer_onto(const PlotLayer& layer, int x0, int y0, int frame_height) {
+  Impl& m = *impl_;
+  const int gl_y = frame_height - y0 - layer.height_;
+  gl::Viewport(x0, gl_y, layer.width_, layer.height_);
+  gl::Enable(GL_SCISSOR_TEST);
+  gl::Scissor(x0, gl_y, layer.width_, layer.height_);
+  gl::Enable(GL_BLEND);
+  gl::BlendEquation(GL_FUNC_ADD);
+  gl::BlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  m.layer.use();
+  gl::Uniform1i(m.layer.uniform("u_layer"), 0);
+  gl::Uniform2f(m.layer.uniform("u_origin"), static_cast<float>(x0), static_cast<float>(gl_y));
+  gl::ActiveTexture(GL_TEXTURE0);
+  gl::BindTexture(GL_TEXTURE_2D, layer.texture_);
+  gl::BindVertexArray(m.empty_vao);
+  gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  gl::BindVertexArray(0);
+  gl::BindTexture(GL_TEXTURE_2D, 0);
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::Disable(GL_BLEND);
+  gl::check_error("compositing a plot layer");
+}
+
+DrawList batch_draws(DrawList in) {
+  DrawList out;
+  out.width = in.width;
+  out.height = in.height;
+  out.background = in.background;
+  std::vector<TextCmd> texts;
+  for (DrawCmd& c : in.commands) {
+    if (auto* t = std::get_if<TextCmd>(&c)) {
+      auto into = std::find_if(texts.begin(), texts.end(), [&](const TextCmd& u) {
+        return u.vertical == t->vertical && u.color.r == t->color.r && u.color.g == t->color.g &&
+               u.color.b == t->color.b && u.color.a == t->color.a;
+      });
+      if (into == texts.end()) {
+        texts.push_back(std::move(*t));
+        continue;
+      }
+      // Re-anchor the glyphs on the first text's origin (vertical: glyph (gx, gy) sits at
+      // (x + gy, y - gx)).
+      const int dx = t->x - into->x, dy = t->y - into->y;
+      for (PlacedGlyph g : t->layout.glyphs) {
+        g.x += t->vertical ? -dy : dx;
+        g.y += t->vertical ? dx : dy;
+        into->layout.glyphs.push_back(g);
+      }
+      continue;
+    }
+    if (auto* s = std::get_if<StrokeCmd>(&c); s && !out.commands.empty())
+      if (auto* last = std::get_if<StrokeCmd>(&out.commands.back()); last && same_style(*last, *s)) {
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        last->xy.insert(last->xy.end(), {nan, nan});
+        last->xy.insert(last->xy.end(), s->xy.begin(), s->xy.end());
+        continue;
+      }
+    out.commands.push_back(std::move(c));
+  }
+  for (TextCmd& t : texts) out.commands.emplace_back(std::move(t));
   return out;
 }
 
