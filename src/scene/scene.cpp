@@ -222,12 +222,13 @@ SimulationSpec read_simulation(TableReader& root, std::size_t links) {
   // The samples are kept in memory (every output of a run reads the same record).
   const double rows = std::floor(s.t_end / s.sample_dt) + 1;
   const double bytes = rows * static_cast<double>(8 * (1 + 4 * links));
-  const std::uint64_t have = io::available_memory();
-  if (rows > 1e9 || (have > 0 && bytes > 0.5 * static_cast<double>(have)))
-    r->fail("sample_dt", "asks for " + format_number(rows) + " samples over t_end = " + format_number(s.t_end) +
-                             " s (" + io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) +
-                             "), more than this machine can hold (" + io::mib_text(have) +
-                             " available): raise sample_dt");
+  const std::string asks = "asks for " + format_number(rows) + " samples over t_end = " + format_number(s.t_end) +
+                           " s (" + io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) + ")";
+  if (rows > 1e9) r->fail("sample_dt", asks + ", more than the 1e9 a run keeps: raise sample_dt");
+  const io::MemoryBudget budget = io::memory_budget();
+  if (budget.bytes > 0 && bytes > static_cast<double>(budget.bytes))
+    r->fail("sample_dt", asks + ", and a run keeps its samples in memory: more than " + budget.why +
+                             ". Raise sample_dt or shorten t_end");
   r->finish();
   return s;
 }
@@ -255,13 +256,16 @@ std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& mo
             "is a key of kind = \"section\" maps; this map is kind = \"strobe\"");
   if (model.omega == 0)
     r->fail("a Poincare map needs a driven model: its period is T = 2 pi / |model.omega|, and model.omega is 0");
-  // More points than memory holds would stop the run half-way (std::bad_alloc).
-  const double bytes = static_cast<double>(p.periods - p.transient) * static_cast<double>(8 * (2 + 4 * model.links.size()));
-  const std::uint64_t have = io::available_memory();
-  if (have > 0 && bytes > 0.5 * static_cast<double>(have))
+  // More points than memory holds would stop the run half-way (std::bad_alloc). A strobe map's
+  // run keeps the state of every period (the transient too), then the map's rows.
+  const double width = static_cast<double>(4 * model.links.size());
+  const double kept = static_cast<double>(p.periods - p.transient);
+  const double bytes = 8 * (kept * (2 + width) + (p.kind == MapKind::strobe ? static_cast<double>(p.periods) * width : 0));
+  const io::MemoryBudget budget = io::memory_budget();
+  if (budget.bytes > 0 && bytes > static_cast<double>(budget.bytes))
     r->fail("periods", "keeps " + std::to_string(p.periods - p.transient) + " points (" +
-                           io::mib_text(static_cast<std::uint64_t>(bytes)) + "), more than this machine can hold (" +
-                           io::mib_text(have) + " available)");
+                           io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) +
+                           " with the run's states) in memory, more than " + budget.why + ": ask for fewer periods");
   r->finish();
   return p;
 }

@@ -20,3 +20,9 @@ add_test(NAME cardan_sweep_merge_cli
 add_test(NAME cardan_integrity_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integrity_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cardan_integrity_cli PROPERTIES TIMEOUT 300)
+
+# Refused up front: memory beyond the budget (ulimit -v), more steps than the budget, a mass matrix
+# double precision cannot factor, frame buffers beyond the budget; each names its key.
+add_test(NAME cardan_limits_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cardan_limits_cli PROPERTIES TIMEOUT 120)
