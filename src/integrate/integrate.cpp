@@ -27,6 +27,7 @@
 #include "integrate/verner.hpp"
 #include "integrate/rosenbrock.hpp"
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan {
 
@@ -413,10 +414,9 @@ RunStats run(const Model& model, const IntegratorSpec& spec, Dyn dyn, std::vecto
 
 Method resolve_method(const Model& model, Method method) {
   if (method != Method::automatic) return method;
-  for (const Link& l : model.link) {
-    const double J = l.inertia.x() + l.mass * l.com * l.com;
-    if (J > 0 && std::sqrt(l.stiffness / J) > 300.0) return Method::rosenbrock4;
-  }
+  // The loader's rule (scene/chain_limits.hpp), so its step bound counts for the method run.
+  for (const Link& l : model.link)
+    if (stiff_spring(l.stiffness, l.inertia.x() + l.mass * l.com * l.com)) return Method::rosenbrock4;
   return Method::verner87;
 }
 

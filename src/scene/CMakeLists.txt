@@ -9,6 +9,7 @@ add_library(cardan_scene
   override.cpp
   color.cpp
   scene.cpp
+  chain_limits.cpp
   read_outputs.cpp
   parameters.cpp
   canonical.cpp

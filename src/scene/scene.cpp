@@ -2,10 +2,12 @@
 // sweep here; the camera and the outputs in read_outputs.cpp.
 //
 // Besides each key's own range, the loader refuses up front what could not finish: more links
-// than the dynamics hold, an inertia that overflows, more samples than memory holds, a run that
-// needs more steps than the budget allows (at least one step per swing of the stiffest joint).
+// than the dynamics hold, an inertia that overflows, a chain whose mass matrix double precision
+// cannot factor, more samples than memory holds, a run that needs more steps than the budget
+// allows (chain_limits.hpp bounds both from the chain's numbers).
 #include "scene/scene.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -14,6 +16,7 @@
 #include <sstream>
 
 #include "io/system.hpp"
+#include "scene/chain_limits.hpp"
 #include "scene/readers.hpp"
 #include "scene/table_reader.hpp"
 #include "scene/toml_internal.hpp"
@@ -142,6 +145,56 @@ LinkSpec read_link(TableReader& r, LinkWarnings& warnings) {
   return l;
 }
 
+// Where a key was set ("scenes/x.toml:12:3", "--set model.omega=1e-9"), for messages about it.
+std::string site(const TableReader& r, std::string_view key) {
+  const std::string at = r.message_at(key, "");
+  const std::size_t end = at.find(": " + r.path(key));
+  return end == std::string::npos ? at : at.substr(0, end);
+}
+
+// Refuses a chain whose mass matrix double precision cannot factor in any configuration
+// (chain_limits.hpp). The error sits at the key that differs most between the two links that
+// span it, on the link where it is further from 1 (in SI units).
+void check_mass_span(const ModelSpec& m, std::vector<TableReader>& links) {
+  const MassSpan span = mass_span(m);
+  if (!span.singular()) return;
+  const auto large = static_cast<std::size_t>(span.large), small = static_cast<std::size_t>(span.small);
+  const LinkSpec &a = m.links[large], &b = m.links[small];
+  auto largest = [](const LinkSpec& l) { return std::max({l.inertia[0], l.inertia[1], l.inertia[2]}); };
+  struct Quantity {
+    const char* key;
+    double large, small;
+    const char* unit;
+  };
+  const Quantity quantities[] = {{"length", a.length, b.length, "m"},
+                                 {"mass", a.mass, b.mass, "kg"},
+                                 {"com", a.com, b.com, "m"},
+                                 {"inertia", largest(a), largest(b), "kg m^2"},
+                                 {"radius", a.radius, b.radius, "m"}};
+  const Quantity* cause = nullptr;
+  double worst = 0;
+  for (const Quantity& q : quantities) {
+    // A "cylinder" inertia follows from the mass, radius and length.
+    const bool inertia = std::string_view(q.key) == "inertia";
+    const bool given = (links[large].has(q.key) && !(inertia && a.inertia_from_cylinder)) ||
+                       (links[small].has(q.key) && !(inertia && b.inertia_from_cylinder));
+    const bool shapes = std::string_view(q.key) != "radius" || a.inertia_from_cylinder || b.inertia_from_cylinder;
+    if (!given || !shapes || !(q.large > 0 && q.small > 0)) continue;
+    if (const double ratio = std::log(q.large / q.small); ratio > worst) worst = ratio, cause = &q;
+  }
+  const std::string message =
+      "link " + std::to_string(large + 1) + " turns about its joint with at least " + approx(span.low) +
+      " kg m^2 in any configuration, link " + std::to_string(small + 1) + " with at most " + approx(span.high) +
+      " kg m^2: beyond the 1e10 between the largest and smallest pivots of the mass matrix that double precision "
+      "resolves, so every step would stop with a singular mass matrix";
+  if (!cause) links[large].fail(message + ". Bring the links' sizes closer");
+  const bool at_large = std::abs(std::log(cause->large)) >= std::abs(std::log(cause->small));
+  links[at_large ? large : small].fail(
+      cause->key, message + ". The cause: link " + std::to_string(large + 1) + "'s " + cause->key + " " +
+                      approx(cause->large) + " " + cause->unit + " against link " + std::to_string(small + 1) + "'s " +
+                      approx(cause->small) + " " + cause->unit + "; bring them closer");
+}
+
 // [model] and its links.
 ModelSpec read_model(TableReader& root, std::vector<std::string>& warnings) {
   ModelSpec m;
@@ -160,6 +213,7 @@ ModelSpec read_model(TableReader& root, std::vector<std::string>& warnings) {
   LinkWarnings lw;
   for (auto& link : links) m.links.push_back(read_link(link, lw));
   lw.flush(warnings);
+  check_mass_span(m, links);
   if (m.dynamics == DynamicsForm::closed_form) {
     const auto& I = m.links[0].inertia;
     if (m.links.size() != 1 || m.kinematics != Kinematics::gimbal || I[0] != I[1])
@@ -325,27 +379,42 @@ std::optional<ScanSpec> read_scan(TableReader& root, const ModelSpec& model) {
   return s;
 }
 
-// The fastest small-oscillation frequency of any joint alone, rad/s: sqrt(K / J) with
-// K = k + m g e and J = I1 + m e^2 (0 when no joint swings).
-double fastest_swing(const ModelSpec& m) {
-  double w = 0;
-  for (const LinkSpec& l : m.links) {
-    const double J = l.inertia[0] + l.mass * l.com * l.com, K = l.stiffness + l.mass * m.gravity * l.com;
-    if (J > 0 && K > 0) w = std::max(w, std::sqrt(K / J));
-  }
-  return w;
+// Refuses a run of `seconds` that stops at `stops` times and needs more steps than
+// integrator.max_steps allows (chain_limits.hpp); `what` is what lasts that long, `shorter`
+// what would make it shorter, `fewer_stops` what would make it stop less often.
+void check_step_budget(const TableReader& r, std::string_view key, const SceneSpec& s, const IntegratorSpec& integrator,
+                       double seconds, double stops, const std::string& what, const std::string& shorter,
+                       const std::string& fewer_stops = "") {
+  const StepBound b = minimum_steps(s.model, s.initial, integrator, seconds, stops);
+  if (b.steps > static_cast<double>(s.integrator.max_steps))
+    r.fail(key, what + " lasts " + approx(seconds) + " s: at least " + approx(b.steps) + " steps (" + b.why +
+                    "), more than integrator.max_steps = " + std::to_string(s.integrator.max_steps) +
+                    ". Raise integrator.max_steps, or " + (b.by_stops && !fewer_stops.empty() ? fewer_stops : shorter));
 }
 
-// A run of `seconds` needs at least one step per swing; refuse one that the budget cannot cover.
-void check_step_budget(const TableReader& r, std::string_view key, double seconds, const SceneSpec& s,
-                       const std::string& what) {
-  const double w = fastest_swing(s.model);
-  const double steps = seconds * w / (2 * std::numbers::pi);
-  if (steps > static_cast<double>(s.integrator.max_steps))
-    r.fail(key, what + " lasts " + format_number(seconds) + " s, at least " + format_number(std::ceil(steps)) +
-                    " steps (one per swing of the stiffest joint, every " + format_number(2 * std::numbers::pi / w) +
-                    " s), more than integrator.max_steps = " + std::to_string(s.integrator.max_steps) +
-                    ": shorten it or raise max_steps");
+// The map's run: periods drive periods, at poincare.periods, or at model.omega when a single
+// period is already beyond the budget. Both keys are named.
+void check_map_budget(TableReader& root, const SceneSpec& s) {
+  const PoincareSpec& p = *s.poincare;
+  TableReader map = *root.table("poincare"), model = *root.table("model");
+  IntegratorSpec integrator = s.integrator;
+  // Sections are located on dopri5's dense output, whatever "auto" would take.
+  if (p.kind == MapKind::section && integrator.method == Method::automatic) integrator.method = Method::dopri5;
+  const double T = drive_period(s.model.omega);
+  const double periods = static_cast<double>(p.periods), stops = p.kind == MapKind::strobe ? periods : 0;
+  const bool one_is_too_long = minimum_steps(s.model, s.initial, integrator, T, 0).steps > static_cast<double>(s.integrator.max_steps);
+  const std::string periods_text = "poincare.periods = " + std::to_string(p.periods);
+  const std::string omega_text = "model.omega = " + format_number(s.model.omega) + " rad/s";
+  if (one_is_too_long)
+    check_step_budget(model, "omega", s, integrator, T, 0,
+                      "one drive period 2 pi / |model.omega| of the map's " + std::to_string(p.periods) + " (" +
+                          periods_text + ", at " + site(map, "periods") + ")",
+                      "drive faster (a larger |model.omega|)");
+  check_step_budget(map, "periods", s, integrator, periods * T, stops,
+                    "the map of " + std::to_string(p.periods) + " drive periods of 2 pi / |model.omega| = " + approx(T) +
+                        " s (" + omega_text + ", at " + site(model, "omega") + ")",
+                    "ask for fewer poincare.periods or drive faster (a larger |model.omega|)",
+                    "ask for fewer poincare.periods");
 }
 
 // Reads the whole scene from its document (after overrides); build() checks the sweep values.
@@ -373,13 +442,13 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
   spec.initial = read_initial(root, spec.model.links.size());
   spec.integrator = read_integrator(root);
   spec.simulation = read_simulation(root, spec.model.links.size());
-  if (auto r = root.table("simulation")) check_step_budget(*r, "t_end", spec.simulation.t_end, spec, "simulation.t_end");
-  spec.poincare = read_poincare(root, spec.model);
-  if (spec.poincare) {
-    auto r = *root.table("poincare");
-    check_step_budget(r, "periods", static_cast<double>(spec.poincare->periods) * drive_period(spec.model.omega), spec,
-                      "the map of " + std::to_string(spec.poincare->periods) + " drive periods");
+  if (auto r = root.table("simulation")) {
+    const SimulationSpec& sim = spec.simulation;
+    check_step_budget(*r, "t_end", spec, spec.integrator, sim.t_end, std::floor(sim.t_end / sim.sample_dt) + 1,
+                      "the run", "shorten simulation.t_end", "shorten simulation.t_end or raise simulation.sample_dt");
   }
+  spec.poincare = read_poincare(root, spec.model);
+  if (spec.poincare) check_map_budget(root, spec);
   spec.sweep = read_sweep(root);
   spec.scan = read_scan(root, spec.model);
   if (auto c = root.table("camera")) spec.camera = read_camera(*c);

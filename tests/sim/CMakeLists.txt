@@ -7,6 +7,7 @@ add_executable(cardan_tests_sim
   test_reference.cpp
   test_hard.cpp
   test_map_compare.cpp
+  test_limits.cpp
 )
 target_link_libraries(cardan_tests_sim PRIVATE cardan_test_main cardan_runs cardan_integrate cardan_output cardan_io Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_sim PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -24,4 +24,24 @@ echo "memory: half of the least of free memory, ulimit -v and the cgroup's limit
 expect 1 "simulation.sample_dt: asks for 100000001 samples .* more than half of the [0-9]+ MiB of address space this process has left under its limit of 3907 MiB \(ulimit -v\)" \
   limited 4000000 "$cardan" simulate "$src/scenes/double.toml" -q --set simulation.sample_dt=2e-6 --csv x.csv
 [ -e x.csv ] && fail "a refused run wrote its output"
+
+echo "steps: a run the step budget cannot finish is refused at load, naming its keys"
+k=(-q --set poincare.periods=30 --set poincare.transient=5)
+# 30 periods at omega = 1e-6 are 3.5e7 swings of 5.45 s: it would run ~25 minutes before the budget.
+expect 1 "^cardan: error: --set poincare.periods=30: poincare.periods: the map of 30 drive periods .*\(model.omega = 1e-06 rad/s, at --set model.omega=1e-6\).*more than integrator.max_steps = 100000000. Raise integrator.max_steps, or ask for fewer poincare.periods" \
+  timeout 20 "$cardan" sweep "$src/scenes/kseries.toml" "${k[@]}" --set model.omega=1e-6 --out slow.csv
+# One period beyond the budget: model.omega is the cause, the periods are named too.
+expect 1 "^cardan: error: --set model.omega=1e-9: model.omega: one drive period .* of the map's 30 \(poincare.periods = 30, at --set poincare.periods=30\)" \
+  timeout 20 "$cardan" sweep "$src/scenes/kseries.toml" "${k[@]}" --set model.omega=1e-9 --out slow.csv
+expect 1 "simulation.t_end: the run lasts 1e\+09 s: at least .* steps .*Raise integrator.max_steps, or shorten simulation.t_end" \
+  timeout 20 "$cardan" simulate "$src/scenes/double.toml" -q --set simulation.t_end=1e9 --set simulation.sample_dt=1e6 --csv long.csv
+ls | grep -Eq 'slow.csv|long.csv' && fail "a refused run wrote its output: $(ls)"
+
+echo "mass matrix: a chain double precision cannot factor is refused at its key"
+for L in 1e6 1e20 1e150; do
+  expect 1 "^cardan: error: --set model.link\[0\].length=$L: model.link\[0\].length: link 1 turns about its joint with at least .* kg m\^2 in any configuration, link 2 with at most 0.128 kg m\^2: .*singular mass matrix. The cause: link 1's length" \
+    "$cardan" simulate "$src/scenes/swing.toml" -q --set "model.link[0].length=$L" --set simulation.t_end=0.1 --csv cyl.csv
+done
+[ -e cyl.csv ] && fail "a refused run wrote its output"
+
 echo "limits_test: ok"
