@@ -1,6 +1,5 @@
 add_library(cardan_integrate
   integrate.cpp
-  errors.cpp
   poincare.cpp
   time_grid.cpp
   map_compare.cpp

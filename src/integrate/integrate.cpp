@@ -3,8 +3,8 @@
 // odeint's integrate functions accept a NaN error estimate as a pass (the comparison with the
 // tolerance is false) and let step sizes collapse (odeint-v2 #79). Here every accepted state is
 // checked, step sizes are bounded below by dt_min, steps are counted against max_steps, and a
-// singular mass matrix inside the right-hand side becomes a NumericalError with the stage's
-// time and link.
+// singular mass matrix inside the right-hand side stops the run as the dynamics report it (a
+// NumericalError with the stage's time and link).
 //
 // Samples are taken at exactly the requested times:
 //   - adaptive steppers stop on each sample time (the step is cut to land on it);
@@ -17,7 +17,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <numbers>
 
 #include <boost/numeric/odeint.hpp>
 
@@ -40,38 +39,16 @@ std::string dof_name(int dof) {
   return std::string(dof % 2 == 0 ? "phi_" : "theta_") + std::to_string(dof / 2 + 1);
 }
 
-NumericalError singular_error(const Model& model, const SingularMassMatrix& e, const double* q, double t) {
-  const int link = e.dof / 2;
-  const double phi_deg = q[2 * link] * 180 / std::numbers::pi;
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "singular mass matrix: %s no longer moves the chain (pivot %.3g of scale %.3g, phi_%d = %.6f deg)",
-                dof_name(e.dof).c_str(), e.pivot, e.scale, link + 1, phi_deg);
-  std::string hint;
-  const Link& L = model.link[link];
-  if (L.inertia.z() == 0) {
-    hint = "link " + std::to_string(link + 1) +
-           " has zero inertia, so at phi = +-90 deg theta turns it about its own axis without moving any mass: "
-           "a true singularity of the model. Give the link its inertia (e.g. inertia = \"cylinder\")";
-  } else {
-    hint = "the joint is at gimbal lock (phi = +-90 deg); use kinematics = \"hooke\" or start away from it";
-  }
-  return NumericalError(t, link + 1, buf, hint);
-}
-
-// The ODE system odeint sees: counts nothing itself, turns rank loss into a NumericalError.
-// Dyn is Dynamics (x = (q, q')) or a system that extends the state (the variational equations of
-// model/variational.hpp): both name their model and count their evaluations.
+// The ODE system odeint sees, by reference (the evaluator holds scratch space): counts nothing
+// itself. Dyn is Dynamics (x = (q, q')) or a system that extends the state (the variational
+// equations of model/variational.hpp): both count their evaluations, and a singular mass matrix
+// leaves either as a SingularMassMatrix, a NumericalError with the stage's time and link.
 template <class Dyn>
 struct System {
   const Dyn* dyn;
   template <class S>
   void operator()(const S& x, S& dxdt, double t) const {
-    try {
-      (*dyn)(x, dxdt, t);
-    } catch (const SingularMassMatrix& e) {
-      throw singular_error(dyn->model(), e, &x[0], t);
-    }
+    (*dyn)(x, dxdt, t);
   }
 };
 

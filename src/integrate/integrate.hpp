@@ -12,18 +12,10 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "model/numerical_error.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan {
-
-class NumericalError : public std::runtime_error {
- public:
-  NumericalError(double t, int link, std::string cause, std::string hint);
-  double t;            // s, time the run stopped at
-  int link;            // 1-based link the trouble is in, 0 when it is not one link's
-  std::string cause;
-  std::string hint;
-};
 
 struct RunStats {
   std::int64_t steps = 0;       // accepted steps

@@ -14,6 +14,7 @@
 
 #include "model/dual.hpp"
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan::detail {
 
@@ -28,7 +29,7 @@ template <class S>
   const double mge = L.mass * model.gravity * L.com, w = model.omega;
   const S sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
   const S m22 = J1 * cp * cp + I3 * sp * sp;
-  if (!(value_of(m22) > 1e-10 * J1)) throw SingularMassMatrix(1, value_of(m22), J1);
+  if (!(value_of(m22) > mass_pivot_floor * J1)) throw LostPivot(1, value_of(m22), value_of(m22), J1);
   qdd[0] = (-L.stiffness * phi - mge * sp * ct - dtheta * cp * (I3 * w + (J1 - I3) * dtheta * sp) -
             L.damping * dphi) / J1;
   qdd[1] = (-L.stiffness * theta - mge * cp * st + dphi * ((J1 - I3) * dtheta * 2 * sp * cp + I3 * w * cp) -

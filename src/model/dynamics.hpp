@@ -5,21 +5,40 @@
 #include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "model/chain.hpp"
 #include "model/model.hpp"
+#include "model/numerical_error.hpp"
 
 namespace cardan {
 
-// The mass matrix lost rank: the pivot of `dof` (0-based) fell to rounding level.
-class SingularMassMatrix : public std::runtime_error {
+namespace detail {
+// A pivot of the mass matrix fell below mass_pivot_floor of its largest diagonal entry `scale`
+// (scene/chain_limits.hpp): what the factors throw. The entry points of Dynamics turn it into a
+// SingularMassMatrix with the time and the state.
+struct LostPivot : std::runtime_error {
+  LostPivot(int dof, double pivot, double diagonal, double scale);
+  int dof;                 // 0-based
+  double pivot, diagonal, scale;  // the pivot, its own diagonal entry, the largest one
+};
+}  // namespace detail
+
+// The mass matrix lost rank at (q, t): what() names the time, the link (1-based), which
+// coordinate no longer moves the chain and why (a link without axial inertia at its locking
+// angle, gimbal lock, or inertias that span more than double precision resolves), and a hint.
+class SingularMassMatrix : public NumericalError {
  public:
-  SingularMassMatrix(int dof, double pivot, double scale);
-  int dof;
+  SingularMassMatrix(const Model& model, const detail::LostPivot& lost, const double* q, double t);
+  int dof;                 // 0-based
   double pivot, scale;
+
+ private:
+  SingularMassMatrix(const detail::LostPivot& lost, double t, std::pair<std::string, std::string> cause_hint);
 };
 
 using MatrixX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
@@ -84,6 +103,7 @@ class Dynamics {
 };
 
 // The corrected Eq. (5) of docs/model.md for one axisymmetric gimbal link, with joint damping.
+// Throws detail::LostPivot (Dynamics::accelerations turns it into a SingularMassMatrix).
 void closed_form_accelerations(const Model& model, const double* q, const double* qd, double* qdd);
 
 }  // namespace cardan

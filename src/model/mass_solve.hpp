@@ -1,6 +1,7 @@
 // Solving M x = b for the symmetric positive definite mass matrix (row-major n x n, n <= 16):
 // factor once, then solve for any number of right-hand sides (tangent.cpp solves 1 + K). Throws
-// SingularMassMatrix on a pivot at rounding level. Internal to src/model.
+// detail::LostPivot on a pivot below mass_pivot_floor of the largest diagonal entry. Internal to
+// src/model.
 //
 // Two links (n = 4): block elimination on the links' 2 x 2 blocks, M = [A B; B^T C]:
 //   y = A^-1 b1,  S = C - B^T A^-1 B,  x2 = S^-1 (b2 - B^T y),  x1 = y - A^-1 B x2,
@@ -14,6 +15,7 @@
 #include <type_traits>
 
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan::detail {
 
@@ -30,17 +32,17 @@ struct Block4Factor {
     b00 = M[2], b01 = M[3], b10 = M[6], b11 = M[7];
     const double c00 = M[10], c01 = M[11], c11 = M[15];
     const double scale = std::max(std::max(std::abs(a00), std::abs(a11)), std::max(std::abs(c00), std::abs(c11)));
-    const double tiny = 1e-10 * scale;
+    const double tiny = mass_pivot_floor * scale;
     const double det_a = a00 * a11 - a01 * a01;
-    if (!(a00 > tiny)) throw SingularMassMatrix(0, a00, scale);
-    if (!(det_a > tiny * a00)) throw SingularMassMatrix(1, det_a / a00, scale);
+    if (!(a00 > tiny)) throw LostPivot(0, a00, a00, scale);
+    if (!(det_a > tiny * a00)) throw LostPivot(1, det_a / a00, a11, scale);
     ia = 1.0 / det_a;
     x00 = (a11 * b00 - a01 * b10) * ia, x01 = (a11 * b01 - a01 * b11) * ia;
     x10 = (a00 * b10 - a01 * b00) * ia, x11 = (a00 * b11 - a01 * b01) * ia;
     s00 = c00 - (b00 * x00 + b10 * x10), s01 = c01 - (b00 * x01 + b10 * x11), s11 = c11 - (b01 * x01 + b11 * x11);
     const double det_s = s00 * s11 - s01 * s01;
-    if (!(s00 > tiny)) throw SingularMassMatrix(2, s00, scale);
-    if (!(det_s > tiny * s00)) throw SingularMassMatrix(3, det_s / s00, scale);
+    if (!(s00 > tiny)) throw LostPivot(2, s00, c00, scale);
+    if (!(det_s > tiny * s00)) throw LostPivot(3, det_s / s00, c11, scale);
     is = 1.0 / det_s;
   }
   // b <- M^-1 b.
@@ -65,14 +67,14 @@ struct LdltFactor {
     double D[16], v[16];
     double scale = 0;
     for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(M[i * n + i]));
-    const double tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
+    const double tiny = mass_pivot_floor * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
     for (int j = 0; j < n; ++j) {
       double d = M[j * n + j];
       for (int k = 0; k < j; ++k) {
         v[k] = L[j * 16 + k] * D[k];
         d -= L[j * 16 + k] * v[k];
       }
-      if (!(d > tiny)) throw SingularMassMatrix(j, d, scale);
+      if (!(d > tiny)) throw LostPivot(j, d, M[j * n + j], scale);
       D[j] = d;
       D_inv[j] = 1.0 / d;
       for (int i = j + 1; i < n; ++i) {

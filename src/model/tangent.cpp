@@ -127,23 +127,27 @@ void Dynamics::tangent(const double* x, double t, const double* V, int K, double
     accelerations(x, x + dofs, t, dxdt + dofs);
     return;
   }
-  for (int j = 0; j < K;) {
-    const int used = std::min(K - j, kWidest);
-    const double* v = V + static_cast<std::ptrdiff_t>(j) * n4;
-    double* out = dV + static_cast<std::ptrdiff_t>(j) * n4;
-    if (used == 1) {
-      block<1>(*model_, x, t, v, used, dxdt, out);
-    } else if (used <= 3) {
-      block<3>(*model_, x, t, v, used, dxdt, out);
-    } else if (used <= 5) {
-      block<5>(*model_, x, t, v, used, dxdt, out);
-    } else if (used <= 7) {
-      block<7>(*model_, x, t, v, used, dxdt, out);
-    } else {
-      block<kWidest>(*model_, x, t, v, used, dxdt, out);
+  try {
+    for (int j = 0; j < K;) {
+      const int used = std::min(K - j, kWidest);
+      const double* v = V + static_cast<std::ptrdiff_t>(j) * n4;
+      double* out = dV + static_cast<std::ptrdiff_t>(j) * n4;
+      if (used == 1) {
+        block<1>(*model_, x, t, v, used, dxdt, out);
+      } else if (used <= 3) {
+        block<3>(*model_, x, t, v, used, dxdt, out);
+      } else if (used <= 5) {
+        block<5>(*model_, x, t, v, used, dxdt, out);
+      } else if (used <= 7) {
+        block<7>(*model_, x, t, v, used, dxdt, out);
+      } else {
+        block<kWidest>(*model_, x, t, v, used, dxdt, out);
+      }
+      dxdt = nullptr;  // the first pass gave it
+      j += used;
     }
-    dxdt = nullptr;  // the first pass gave it
-    j += used;
+  } catch (const detail::LostPivot& e) {
+    throw SingularMassMatrix(*model_, e, x, t);
   }
 }
 

@@ -43,5 +43,10 @@ for L in 1e6 1e20 1e150; do
     "$cardan" simulate "$src/scenes/swing.toml" -q --set "model.link[0].length=$L" --set simulation.t_end=0.1 --csv cyl.csv
 done
 [ -e cyl.csv ] && fail "a refused run wrote its output"
+# 3e4 m is inside the bounds, but no state of it factors: the run stops at t = 0 with the cause.
+expect 1 "^cardan: error: numerical trouble at t = 0 s, link 2: singular mass matrix: the pivot of phi_2 .* is below 1e-10 of the largest diagonal entry" \
+  "$cardan" simulate "$src/scenes/swing.toml" -q --set "model.link[0].length=3e4" --set simulation.t_end=0.1 --csv cyl.csv
+grep -q "hint: the chain's inertias span more than double precision resolves: link 1 (mass 1 kg, length 3e+04 m" err.txt ||
+  fail "no hint naming link 1: $(cat err.txt)"
 
 echo "limits_test: ok"

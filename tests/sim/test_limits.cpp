@@ -212,3 +212,69 @@ TEST_CASE("a fixed step takes exactly the bound's steps", "[limits]") {
                                       [](double, std::span<const double>) {});
   CHECK(static_cast<double>(stats.steps) == Approx(minimum_steps(scene.model, scene.initial, scene.integrator, 5.0, 1).steps));
 }
+
+namespace {
+
+// The message of the SingularMassMatrix `f` throws; fails the test if it throws none.
+template <class F>
+std::string singular_message(F&& f) {
+  try {
+    f();
+  } catch (const SingularMassMatrix& e) {
+    return e.what();
+  }
+  FAIL("no SingularMassMatrix");
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("every singular mass matrix names the time, the link, the cause and a hint", "[limits]") {
+  using Catch::Matchers::Contains;
+  using Catch::Matchers::StartsWith;
+  // scenes/hard/zero_inertia_link2.toml's link 2 exactly at phi_2 = 90 deg: theta_2 moves nothing.
+  SceneSpec lock = load_scene(fs::path(CARDAN_SOURCE_DIR) / "scenes/hard/zero_inertia_link2.toml");
+  const Model point = Model::compile(lock.model);
+  const std::vector<double> q{0.1, 0.2, 1.5707963267948966, 0.3}, qd{0.0, 0.1, 0.2, 0.0};
+  auto lost_theta2 = [](const std::string& message) {
+    CHECK_THAT(message, StartsWith("numerical trouble at t = 1.25 s, link 2: singular mass matrix: theta_2 no "
+                                   "longer moves the chain") &&
+                            Contains("hint: link 2 has zero inertia"));
+  };
+  // Where the integrator does not look: the energies of a state (a CSV row), and the tangent.
+  lost_theta2(singular_message([&] { energies(point, q, qd, 1.25); }));
+  std::vector<double> x(q);
+  x.insert(x.end(), qd.begin(), qd.end());
+  std::vector<double> J(64), dxdt(8);
+  lost_theta2(singular_message([&] { Dynamics(point).jacobian(x.data(), 1.25, J.data(), dxdt.data()); }));
+
+  // One axisymmetric gimbal link without I3 at phi = 90 deg, through the closed form.
+  ModelSpec one;
+  one.omega = 0.5;
+  one.links.push_back(LinkSpec{1.0, 2.0, 1.0, {0.2, 0.2, 0.0}, false, 1.0, 0.0, 0.1});
+  const Model closed = Model::compile(one);
+  REQUIRE(closed.closed_form());
+  std::vector<double> qdd(2);
+  CHECK_THAT(singular_message([&] { Dynamics(closed).accelerations(q.data() + 2, qd.data(), 3.5, qdd.data()); }),
+             StartsWith("numerical trouble at t = 3.5 s, link 1: singular mass matrix: theta_1 no longer moves") &&
+                 Contains("hint: link 1 has zero inertia"));
+
+  // Rods 3e4 m and 0.8 m: inside the mass span's bounds, yet this state's pivot is lost.
+  ModelSpec rods;
+  rods.kinematics = Kinematics::hooke;
+  for (const auto [m, L, e, r] : {std::array{1.0, 3e4, 0.5, 0.03}, std::array{0.6, 0.8, 0.4, 0.025}}) {
+    LinkSpec l;
+    l.mass = m, l.length = L, l.com = e, l.radius = r, l.inertia = cylinder_inertia(m, r, L);
+    rods.links.push_back(l);
+  }
+  REQUIRE_FALSE(mass_span(rods).singular());
+  const Model long_rod = Model::compile(rods);
+  const std::vector<double> bent{0.9, 0.4, -0.5, 1.1, 0, 0, 0, 0};
+  std::vector<double> dbent(8);
+  const Dynamics dyn(long_rod);
+  CHECK_THAT(singular_message([&] { dyn(bent, dbent, 0.5); }),
+             StartsWith("numerical trouble at t = 0.5 s, link 2: singular mass matrix: the pivot of phi_2") &&
+                 Contains("hint: the chain's inertias span more than double precision resolves: link 1 (mass 1 kg, "
+                          "length 3e+04 m") &&
+                 Contains("Bring the links' sizes closer"));
+}

@@ -1,6 +1,7 @@
-#include <cstdio>
+// The one text of a NumericalError.
+#include "model/numerical_error.hpp"
 
-#include "integrate/integrate.hpp"
+#include <cstdio>
 
 namespace cardan {
 
