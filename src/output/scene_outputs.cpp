@@ -92,7 +92,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   result.gl = context.info();
   for (const OutputSpec* o : chosen)
     if (o->kind == OutputKind::animation)
-      render::check_animation_size(*o, context.info().max_renderbuffer_size, context.info().max_samples);
+      render::check_animation_size(*o, context.info().max_renderbuffer_size, context.info().max_samples, options.threads);
 
   const runs::SceneRuns scene_runs(spec);
   runs::RunOptions ro;

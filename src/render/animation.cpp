@@ -23,29 +23,49 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 std::vector<double> animation_frame_times(const AnimationSpec& a) { return frame_times(a.t_start, a.fps, a.frames()); }
 
-std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots) {
+std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots, bool floor) {
   const std::uint64_t px = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
-  // Colour and depth per sample (4 bytes each), the resolve target, the frame buffers, and
-  // room for llvmpipe's own state and the PNG rows.
-  return px * (8ull * static_cast<std::uint64_t>(samples) + 4 + 4ull * static_cast<std::uint64_t>(slots)) + (64ull << 20);
+  const auto n = static_cast<std::uint64_t>(samples);
+  // 4 bytes a pixel for: colour and depth per sample, the saved background samples (floor), the
+  // resolve target, the read-back, the sinks' buffers; and room for llvmpipe's own state.
+  return 4 * px * (2 * n + (floor ? n : 0) + 2 + static_cast<std::uint64_t>(slots)) + (64ull << 20);
 }
 
-void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples) {
+int animation_sink_buffers(const AnimationSpec& a, int png_threads) {
+  // A PNG sequence keeps a frame per encoding thread and two queued; a video three.
+  return (a.png_frames ? std::max(1, png_threads) + 2 : 0) + 3 * static_cast<int>(a.videos.size());
+}
+
+void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples, int png_threads) {
   const AnimationSpec& a = output.animation;
   const std::string at = output.where + ": " + output.key;
+  const std::string size = std::to_string(a.width) + " x " + std::to_string(a.height);
   if (max_renderbuffer > 0 && std::max(a.width, a.height) > max_renderbuffer)
-    throw std::runtime_error(at + "." + (a.width >= a.height ? "width" : "height") + ": " + std::to_string(a.width) +
-                             "x" + std::to_string(a.height) + " is beyond this GL's largest render target (" +
-                             std::to_string(max_renderbuffer) + " px per side, GL_MAX_RENDERBUFFER_SIZE)");
+    throw std::runtime_error(at + "." + (a.width >= a.height ? "width" : "height") + ": " + size +
+                             " is beyond this GL's largest render target (" + std::to_string(max_renderbuffer) +
+                             " px per side, GL_MAX_RENDERBUFFER_SIZE)");
   if (max_samples > 0 && a.samples > max_samples)
     throw std::runtime_error(at + ".samples: " + std::to_string(a.samples) + " is more multisampling than this GL offers (" +
                              std::to_string(max_samples) + ", GL_MAX_SAMPLES)");
-  const std::uint64_t need = animation_memory_bytes(a.width, a.height, a.samples, 4);
-  const std::uint64_t have = io::available_memory();
-  if (have > 0 && need > have / 10 * 8)
-    throw std::runtime_error(at + ": " + std::to_string(a.width) + "x" + std::to_string(a.height) + " with " +
-                             std::to_string(a.samples) + "x multisampling needs about " + io::mib_text(need) +
-                             ", more than this machine can spare (" + io::mib_text(have) + " available)");
+  const int slots = animation_sink_buffers(a, png_threads);
+  const std::uint64_t need = animation_memory_bytes(a.width, a.height, a.samples, slots, a.floor);
+  const io::MemoryBudget budget = io::memory_budget();
+  if (budget.bytes == 0 || need <= budget.bytes) return;
+  // Fewer samples, or a smaller frame of the same shape at one sample, that would fit.
+  const std::uint64_t one = animation_memory_bytes(a.width, a.height, 1, slots, a.floor);
+  const std::uint64_t fixed = animation_memory_bytes(0, 0, 1, slots, a.floor);
+  const double shrink = std::sqrt(static_cast<double>(budget.bytes > fixed ? budget.bytes - fixed : 0) /
+                                  static_cast<double>(one - fixed));
+  const std::string fits =
+      a.samples > 1 && one <= budget.bytes
+          ? "lower samples (samples = 1 needs about " + io::mib_text(one) + ")"
+          : "lower width and height (about " + std::to_string(static_cast<int>(a.width * shrink)) + " x " +
+                std::to_string(static_cast<int>(a.height * shrink)) + " fits" + (a.samples > 1 ? " with samples = 1" : "") + ")";
+  throw std::runtime_error(at + "." + (a.samples > 1 && one <= budget.bytes ? "samples" : "width, height") + ": " +
+                           size + " px with samples = " + std::to_string(a.samples) + " needs about " +
+                           io::mib_text(need) + " of frame buffers (4 bytes a pixel for each colour and depth sample" +
+                           (a.floor ? ", the saved background" : "") + ", the resolve target, the read-back and " +
+                           std::to_string(slots) + " frames the sinks hold), more than " + budget.why + ": " + fits);
 }
 
 AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, const Model& model,

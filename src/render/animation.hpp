@@ -43,13 +43,18 @@ struct AnimationPlan {
 // The frame times of an animation output.
 std::vector<double> animation_frame_times(const AnimationSpec& spec);
 
-// Bytes a render of this size holds at once with `slots` frames in flight (an estimate that
-// errs high: multisampled colour and depth, the resolve target, the frame buffers, GL slack).
-std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots);
+// Bytes a render of this size holds at once with `slots` frames in the sinks (an estimate that
+// errs high: multisampled colour and depth, the saved background samples when the floor is
+// drawn, the resolve target, the read-back, the sinks' frames, GL slack).
+std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots, bool floor = true);
 
-// Refuses (std::runtime_error naming the output's position and key) a size the machine cannot
-// hold, before any buffer exists; `max_renderbuffer` and `max_samples` are the GL's limits (0: not known).
-void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples);
+// The frames an animation's sinks hold at once (PNG writing on `png_threads`, its videos).
+int animation_sink_buffers(const AnimationSpec& animation, int png_threads);
+
+// Refuses (std::runtime_error naming the output's position and key, with a size that would fit)
+// what the GL or the memory budget (io::memory_budget) cannot hold, before any buffer or folder
+// exists; `max_renderbuffer` and `max_samples` are the GL's limits (0: not known).
+void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples, int png_threads = 2);
 
 // Styles and frames the camera from the frame states (framing "run" fits what the chain sweeps).
 AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, const Model& model,

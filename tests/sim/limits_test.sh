@@ -49,4 +49,22 @@ expect 1 "^cardan: error: numerical trouble at t = 0 s, link 2: singular mass ma
 grep -q "hint: the chain's inertias span more than double precision resolves: link 1 (mass 1 kg, length 3e+04 m" err.txt ||
   fail "no hint naming link 1: $(cat err.txt)"
 
+if "$cardan" render --help > /dev/null 2>&1; then
+  echo "frame buffers: an animation the memory budget cannot hold is refused before any folder exists"
+  r=(render "$src/scenes/swing.toml" -q --only swing --out out --set 'output[0].t_end=0')
+  # 16384 x 16384 with 4 samples: about 18 GiB of frame buffers, against 2 GB of address space.
+  expect 1 "swing.toml:[0-9]+: output\[0\].width, height: 16384 x 16384 px with samples = 4 needs about [0-9]+ MiB of frame buffers .*more than half of the [0-9]+ MiB of address space .*\(ulimit -v\): lower width and height \(about [0-9]+ x [0-9]+ fits with samples = 1\)" \
+    limited 2000000 "$cardan" "${r[@]}" --set 'output[0].width=16384' --set 'output[0].height=16384'
+  [ -e out ] && fail "a refused render created $(find out)"
+  # Where one sample would fit, samples is the key: 5600 x 5600 needs about 2.2 GiB with 4 samples,
+  # 1.1 GiB with one, against half of what 4 GB of address space leaves beside the GL's own.
+  expect 1 "output\[0\].samples: 5600 x 5600 px with samples = 4 .*lower samples \(samples = 1 needs about [0-9]+ MiB\)" \
+    limited 4000000 "$cardan" "${r[@]}" --set 'output[0].width=5600' --set 'output[0].height=5600'
+  [ -e out ] && fail "a refused render created $(find out)"
+  # A frame that fits renders under the same limit.
+  limited 2000000 "$cardan" "${r[@]}" --set 'output[0].width=320' --set 'output[0].height=240' ||
+    fail "a 320 x 240 frame under ulimit -v 2000000"
+  [ -s out/swing/swing/frame_000000.png ] || fail "no frame: $(find out)"
+  echo "  ok  320 x 240 renders under the same limit"
+fi
 echo "limits_test: ok"
