@@ -264,7 +264,7 @@ IntegratorSpec read_integrator(TableReader& root) {
   return s;
 }
 
-SimulationSpec read_simulation(TableReader& root, std::size_t links) {
+SimulationSpec read_simulation(TableReader& root, std::size_t links, const io::MemoryBudget& budget) {
   SimulationSpec s;
   auto r = root.table("simulation");
   if (!r) return s;
@@ -279,7 +279,6 @@ SimulationSpec read_simulation(TableReader& root, std::size_t links) {
   const std::string asks = "asks for " + format_number(rows) + " samples over t_end = " + format_number(s.t_end) +
                            " s (" + io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) + ")";
   if (rows > 1e9) r->fail("sample_dt", asks + ", more than the 1e9 a run keeps: raise sample_dt");
-  const io::MemoryBudget budget = io::memory_budget();
   if (budget.bytes > 0 && bytes > static_cast<double>(budget.bytes))
     r->fail("sample_dt", asks + ", and a run keeps its samples in memory: more than " + budget.why +
                              ". Raise sample_dt or shorten t_end");
@@ -287,7 +286,7 @@ SimulationSpec read_simulation(TableReader& root, std::size_t links) {
   return s;
 }
 
-std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& model) {
+std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& model, const io::MemoryBudget& budget) {
   auto r = root.table("poincare");
   if (!r) return std::nullopt;
   PoincareSpec p;
@@ -315,7 +314,6 @@ std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& mo
   const double width = static_cast<double>(4 * model.links.size());
   const double kept = static_cast<double>(p.periods - p.transient);
   const double bytes = 8 * (kept * (2 + width) + (p.kind == MapKind::strobe ? static_cast<double>(p.periods) * width : 0));
-  const io::MemoryBudget budget = io::memory_budget();
   if (budget.bytes > 0 && bytes > static_cast<double>(budget.bytes))
     r->fail("periods", "keeps " + std::to_string(p.periods - p.transient) + " points (" +
                            io::mib_text(static_cast<std::uint64_t>(std::min(bytes, 1.8e19))) +
@@ -417,9 +415,10 @@ void check_map_budget(TableReader& root, const SceneSpec& s) {
                     "ask for fewer poincare.periods");
 }
 
-// Reads the whole scene from its document (after overrides); build() checks the sweep values.
+// Reads the whole scene from its document (after overrides) against the memory budget; build()
+// checks the sweep values.
 SceneSpec read_document(const toml::table& doc, const std::filesystem::path& file,
-                        const std::vector<std::string>& overrides) {
+                        const std::vector<std::string>& overrides, const io::MemoryBudget& budget) {
   const std::string file_name = file.string();
   SceneSpec spec;
   spec.file = file;
@@ -441,13 +440,13 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
   spec.model = read_model(root, spec.warnings);
   spec.initial = read_initial(root, spec.model.links.size());
   spec.integrator = read_integrator(root);
-  spec.simulation = read_simulation(root, spec.model.links.size());
+  spec.simulation = read_simulation(root, spec.model.links.size(), budget);
   if (auto r = root.table("simulation")) {
     const SimulationSpec& sim = spec.simulation;
     check_step_budget(*r, "t_end", spec, spec.integrator, sim.t_end, std::floor(sim.t_end / sim.sample_dt) + 1,
                       "the run", "shorten simulation.t_end", "shorten simulation.t_end or raise simulation.sample_dt");
   }
-  spec.poincare = read_poincare(root, spec.model);
+  spec.poincare = read_poincare(root, spec.model, budget);
   if (spec.poincare) check_map_budget(root, spec);
   spec.sweep = read_sweep(root);
   spec.scan = read_scan(root, spec.model);
@@ -462,7 +461,9 @@ SceneSpec read_document(const toml::table& doc, const std::filesystem::path& fil
 SceneSpec build(std::string_view text, const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   const std::string file_name = file.string();
   const toml::table doc = parse_document(text, file_name, overrides);
-  SceneSpec spec = read_document(doc, file, overrides);
+  // Read once: the sweep's values are checked against the same figures.
+  const io::MemoryBudget budget = io::memory_budget();
+  SceneSpec spec = read_document(doc, file, overrides, budget);
   // Each value of a sweep or scan axis is checked by reading the scene with it, so its errors
   // name the value's position.
   auto check_values = [&](const toml::table& table, const std::string& prefix, const std::string& key,
@@ -478,7 +479,7 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
       try {
         toml::table point = doc;
         apply_override(point, override_text(key, values[i]));
-        read_document(point, file, overrides);
+        read_document(point, file, overrides, budget);
       } catch (const SceneError& e) {
         const toml::node* list = table.get("values");
         const toml::node* at_node = list ? list->as_array()->get(i) : table.get("count");
