@@ -65,9 +65,25 @@ struct Legend {
   Corner corner = Corner::upper_right;
 };
 
+// Cells over a panel's plane, each of one colour (a scan's indicator), drawn under the series.
+struct HeatMap {
+  std::vector<double> x_edges, y_edges;   // cell edges in data coordinates, ascending: nx + 1 and ny + 1
+  std::vector<Color> colors;              // nx * ny, cell (ix, iy) at iy * nx + ix
+};
+
+// A colour scale beside a panel's plot area (right of it), values lo at the bottom to hi at the top.
+struct ColorBar {
+  std::string label, unit;           // markup, as an axis ("label [unit]"), read bottom to top
+  double lo = 0, hi = 1;
+  std::vector<Color> colors;         // bins of equal width over [lo, hi], the first at lo
+  std::vector<double> marks;         // values marked by a line across the bar (a threshold)
+};
+
 struct Panel {
   std::string title;                 // markup, above the plot area
   Axis x, y;
+  std::optional<HeatMap> heat;
+  std::optional<ColorBar> colorbar;
   std::vector<Series> series;
   Legend legend;
   std::string corner_label;          // markup, inside the plot area, e.g. "k = 35.005"

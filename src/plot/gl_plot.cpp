@@ -132,6 +132,8 @@ struct GlPlotter::Impl {
   gl::Program point{"plot_point.vert", "plot_point.frag"};
   gl::Program text{"plot_text.vert", "plot_text.frag"};
   gl::Program fill{"plot_fill.vert", "plot_fill.frag"};
+  gl::Program image{"plot_image.vert", "plot_image.frag"};
+  GLuint image_texture = 0;
   InstanceBuffer lines, points, glyphs;
   GLuint empty_vao = 0;
   std::map<const GlyphAtlas*, AtlasTexture> textures;
@@ -156,6 +158,7 @@ struct GlPlotter::Impl {
   }
   ~Impl() {
     for (auto& [a, t] : textures) gl::DeleteTextures(1, &t.id);
+    if (image_texture) gl::DeleteTextures(1, &image_texture);
     gl::DeleteVertexArrays(1, &empty_vao);
   }
 
@@ -174,6 +177,24 @@ struct GlPlotter::Impl {
     gl::Uniform2f(fill.uniform("u_viewport"), viewport[0], viewport[1]);
     gl::Uniform4f(fill.uniform("u_rect"), f.rect.x0, f.rect.y0, f.rect.x1, f.rect.y1);
     set_color(fill, f.color);
+    gl::BindVertexArray(empty_vao);
+    gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+
+  void draw_image(const ImageCmd& m) {
+    if (m.width <= 0 || m.height <= 0) return;
+    if (!image_texture) gl::GenTextures(1, &image_texture);
+    gl::ActiveTexture(GL_TEXTURE0);
+    gl::BindTexture(GL_TEXTURE_2D, image_texture);
+    gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, m.width, m.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, m.rgba.data());
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    image.use();
+    gl::Uniform2f(image.uniform("u_viewport"), viewport[0], viewport[1]);
+    gl::Uniform4f(image.uniform("u_rect"), static_cast<float>(m.x), static_cast<float>(m.y),
+                  static_cast<float>(m.x + m.width), static_cast<float>(m.y + m.height));
+    gl::Uniform1i(image.uniform("u_image"), 0);
     gl::BindVertexArray(empty_vao);
     gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
@@ -324,6 +345,7 @@ image::Rgba8 GlPlotter::draw(const DrawList& list) {
     else if (auto* s = std::get_if<StrokeCmd>(&c)) m.draw_stroke(*s);
     else if (auto* p = std::get_if<MarkersCmd>(&c)) m.draw_markers(*p);
     else if (auto* t = std::get_if<TextCmd>(&c)) m.draw_text(*t);
+    else if (auto* i = std::get_if<ImageCmd>(&c)) m.draw_image(*i);
     if (prof && std::holds_alternative<MarkersCmd>(c)) lap("markers");
   }
   lap("rest");

@@ -6,10 +6,18 @@
 // integer pixel edges. Margins are measured: left = tick + gap + widest y tick label + gap +
 // y-label height; bottom likewise for x; top = title; right = half the widest x tick label. Margins
 // are the maxima over each grid column (left/right) and row (top/bottom), and all plot areas get
-// the same size, so panels line up.
+// the same size, so panels line up. A colour bar adds to its column's right margin: gap, bar,
+// ticks, tick labels and its label.
+//
+// A heat map is one image of the plot area's pixels: pixel (i, j) takes the colour of the cell
+// holding the data point under its centre (edges compared in axis units, so a log axis works
+// too), none outside every cell. Cell borders thus fall on pixel borders, without seams, in the
+// PNG and in the PDF/SVG alike. A colour bar is an image too, one colour per row: the bin of the
+// value at the row's centre.
 #include "plot/layout.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cmath>
 #include <limits>
@@ -40,7 +48,11 @@ Limits axis_limits(const Panel& p, bool is_x) {
       const auto& v = is_x ? s.x : s.y;
       all.insert(all.end(), v.begin(), v.end());
     }
-    lim = data_limits(all, a.scale, a.pad);
+    if (p.heat) {
+      const auto& e = is_x ? p.heat->x_edges : p.heat->y_edges;
+      all.insert(all.end(), e.begin(), e.end());
+    }
+    lim = data_limits(all, a.scale, p.heat ? 0.0 : a.pad);
     if (a.min) lim.lo = *a.min;
     if (a.max) lim.hi = *a.max;
   }
@@ -85,7 +97,17 @@ struct PanelText {
   std::vector<TextLayout> x_ticks, y_ticks;
   double x_tick_height = 0, x_tick_max_width = 0, y_tick_max_width = 0;
   std::optional<TextLayout> x_label, y_label, title;
+  std::vector<Tick> bar_ticks;               // the colour bar's
+  std::vector<TextLayout> bar_tick_text;
+  double bar_tick_max_width = 0;
+  std::optional<TextLayout> bar_label;
 };
+
+// Colour to RGBA8.
+std::array<std::uint8_t, 4> rgba8(const Color& c) {
+  auto b = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return {b(c.r), b(c.g), b(c.b), b(c.a)};
+}
 
 }  // namespace
 
@@ -132,9 +154,23 @@ class Layouter {
     if (n_ > static_cast<std::size_t>(rows_ * cols_))
       throw std::invalid_argument(std::to_string(n_) + " panels do not fit a " + std::to_string(rows_) + "x" +
                                   std::to_string(cols_) + " grid");
-    for (const Panel& p : fig_.panels)
+    for (const Panel& p : fig_.panels) {
       for (const Series& se : p.series)
         if (se.x.size() != se.y.size()) throw std::invalid_argument("series \"" + se.name + "\": x and y differ in length");
+      if (const auto& h = p.heat) {
+        const auto ascending = [](const std::vector<double>& e) {
+          return e.size() >= 2 && std::adjacent_find(e.begin(), e.end(), std::greater_equal<>()) == e.end();
+        };
+        if (!ascending(h->x_edges) || !ascending(h->y_edges))
+          throw std::invalid_argument("heat map: its cell edges must ascend, at least two on each axis");
+        if (h->colors.size() != (h->x_edges.size() - 1) * (h->y_edges.size() - 1))
+          throw std::invalid_argument("heat map: " + std::to_string(h->colors.size()) + " colours for " +
+                                      std::to_string((h->x_edges.size() - 1) * (h->y_edges.size() - 1)) + " cells");
+      }
+      if (const auto& b = p.colorbar)
+        if (b->colors.empty() || !(b->hi > b->lo) || !std::isfinite(b->lo) || !std::isfinite(b->hi))
+          throw std::invalid_argument("colour bar \"" + b->label + "\": needs colours and a range lo < hi");
+    }
   }
 
   // Sizes in px from the figure's pt.
@@ -146,6 +182,8 @@ class Layouter {
     ftitle_px_ = px_of(fig_.figure_title_size);
     tick_len_ = fig_.tick_length * s_;
     gap_ = 3.0 * s_;
+    bar_gap_ = std::round(6.0 * s_);
+    bar_width_ = std::max(4.0, std::round(8.0 * s_));
     margin_ = fig_.margin * s_;
     frame_w_ = static_cast<float>(std::max(1.0, fig_.frame_width * s_));
     // Height of a digit above the baseline: aligns tick labels on their digits.
@@ -226,7 +264,26 @@ class Layouter {
       if (show_x_label) t.x_label = fonts_.layout(axis_text(p.x), fig_.font, label_px_);
       if (show_y_label) t.y_label = fonts_.layout(axis_text(p.y), fig_.font, label_px_);
       if (!p.title.empty()) t.title = fonts_.layout(p.title, fig_.font, title_px_);
+      if (const auto& b = p.colorbar) {
+        t.bar_ticks = make_ticks(b->lo, b->hi, Scale::linear, y_target);
+        for (const Tick& tk : t.bar_ticks) {
+          TextLayout l = tk.label.empty() ? TextLayout{} : fonts_.layout(tk.label, fig_.font, tick_px_);
+          t.bar_tick_max_width = std::max(t.bar_tick_max_width, static_cast<double>(l.ink_right));
+          t.bar_tick_text.push_back(std::move(l));
+        }
+        Axis a;
+        a.label = b->label;
+        a.unit = b->unit;
+        if (!axis_text(a).empty()) t.bar_label = fonts_.layout(axis_text(a), fig_.font, label_px_);
+      }
     }
+  }
+
+  // The width a colour bar takes right of the plot area: gap, bar, ticks, labels, its label.
+  double colorbar_width(const PanelText& t) const {
+    double w = bar_gap_ + bar_width_ + tick_len_ + gap_ + t.bar_tick_max_width + gap_;
+    if (t.bar_label) w += t.bar_label->ascent + t.bar_label->descent + gap_;
+    return w;
   }
 
   // Margins per grid column and row, the plot areas' common size, and the grid's origin.
@@ -246,7 +303,8 @@ class Layouter {
       if (g.x_labels) b += t.x_tick_height + gap_;
       if (t.x_label) b += t.x_label->ascent + t.x_label->descent + gap_;
       const double top = t.title ? t.title->ascent + t.title->descent + gap_ : (g.y_labels ? digit_h_ : 0);
-      const double rt = g.x_labels ? t.x_tick_max_width / 2 : 0;
+      double rt = g.x_labels ? t.x_tick_max_width / 2 : 0;
+      if (fig_.panels[i].colorbar) rt = std::max(rt, colorbar_width(t));
       left_m_[c] = std::max(left_m_[c], l);
       right_m_[c] = std::max(right_m_[c], rt);
       top_m_[r] = std::max(top_m_[r], top);
@@ -272,9 +330,11 @@ class Layouter {
   void draw_panel(std::size_t i) {
     place(i);
     thin_x_ticks(i);
+    draw_heat(i);
     if (fig_.grid) draw_grid(i);
     draw_series(i);
     draw_frame_and_ticks(i);
+    draw_colorbar(i);
     draw_labels(i);
     draw_corner_label(i);
     draw_legend(i);
@@ -309,6 +369,91 @@ class Layouter {
       --target;
       g.x_ticks = make_ticks(g.x.lo, g.x.hi, g.x_scale, target);
       measure_x_ticks(i);
+    }
+  }
+
+  // The heat map: the plot area's pixels, each the colour of the cell under its centre.
+  void draw_heat(std::size_t i) {
+    const Panel& p = fig_.panels[i];
+    if (!p.heat) return;
+    const PanelGeometry& g = out_.panels[i];
+    const HeatMap& h = *p.heat;
+    ImageCmd img;
+    img.x = static_cast<int>(g.plot.x0);
+    img.y = static_cast<int>(g.plot.y0);
+    img.width = static_cast<int>(g.plot.x1 - g.plot.x0);
+    img.height = static_cast<int>(g.plot.y1 - g.plot.y0);
+    img.rgba.assign(static_cast<std::size_t>(img.width) * img.height * 4, 0);
+    // The cell index of each pixel column and row (-1: outside every cell), from the pixel's
+    // centre in axis units.
+    auto cells = [](const std::vector<double>& edges, Scale scale, double lo, double hi, int n, bool flip) {
+      std::vector<double> u;
+      for (double e : edges) u.push_back(unit(e, scale));
+      std::vector<int> out(static_cast<std::size_t>(n), -1);
+      for (int k = 0; k < n; ++k) {
+        const double t = (k + 0.5) / n;
+        const double v = unit(lo, scale) + (flip ? 1 - t : t) * (unit(hi, scale) - unit(lo, scale));
+        const auto at = std::upper_bound(u.begin(), u.end(), v) - u.begin();
+        if (at > 0 && at < static_cast<std::ptrdiff_t>(u.size())) out[static_cast<std::size_t>(k)] = static_cast<int>(at - 1);
+      }
+      return out;
+    };
+    const std::vector<int> col = cells(h.x_edges, g.x_scale, g.x.lo, g.x.hi, img.width, false);
+    const std::vector<int> row = cells(h.y_edges, g.y_scale, g.y.lo, g.y.hi, img.height, true);
+    const std::size_t nx = h.x_edges.size() - 1;
+    for (int j = 0; j < img.height; ++j) {
+      if (row[static_cast<std::size_t>(j)] < 0) continue;
+      for (int k = 0; k < img.width; ++k) {
+        if (col[static_cast<std::size_t>(k)] < 0) continue;
+        const auto c = rgba8(h.colors[static_cast<std::size_t>(row[static_cast<std::size_t>(j)]) * nx +
+                                      static_cast<std::size_t>(col[static_cast<std::size_t>(k)])]);
+        std::copy(c.begin(), c.end(), img.rgba.begin() + (static_cast<std::ptrdiff_t>(j) * img.width + k) * 4);
+      }
+    }
+    d().commands.emplace_back(std::move(img));
+  }
+
+  // The colour bar right of the plot area: the colours as an image, a frame, ticks and labels on
+  // its right, a line across it at each mark, and its label beyond.
+  void draw_colorbar(std::size_t i) {
+    const Panel& p = fig_.panels[i];
+    if (!p.colorbar) return;
+    const ColorBar& b = *p.colorbar;
+    const PanelText& t = text_[i];
+    const Rect& pr = out_.panels[i].plot;
+    const Color fg = fig_.foreground;
+    const float x0 = pr.x1 + static_cast<float>(bar_gap_), x1 = x0 + static_cast<float>(bar_width_);
+    ImageCmd img;
+    img.x = static_cast<int>(x0);
+    img.y = static_cast<int>(pr.y0);
+    img.width = static_cast<int>(x1 - x0);
+    img.height = static_cast<int>(pr.y1 - pr.y0);
+    img.rgba.resize(static_cast<std::size_t>(img.width) * img.height * 4);
+    const std::size_t n = b.colors.size();
+    for (int j = 0; j < img.height; ++j) {
+      const double frac = 1 - (j + 0.5) / img.height;   // of the range, from lo at the bottom
+      const auto c = rgba8(b.colors[std::min(n - 1, static_cast<std::size_t>(frac * static_cast<double>(n)))]);
+      for (int k = 0; k < img.width; ++k)
+        std::copy(c.begin(), c.end(), img.rgba.begin() + (static_cast<std::ptrdiff_t>(j) * img.width + k) * 4);
+    }
+    d().commands.emplace_back(std::move(img));
+    auto y_of = [&](double v) { return pr.y1 - (v - b.lo) / (b.hi - b.lo) * (pr.y1 - pr.y0); };
+    for (double m : b.marks)
+      if (m >= b.lo && m <= b.hi) add_segment(d(), x0, y_of(m), x1, y_of(m), frame_w_, fg);
+    StrokeCmd frame;
+    frame.xy = {x0, pr.y0, x1, pr.y0, x1, pr.y1, x0, pr.y1, x0, pr.y0};
+    frame.width = frame_w_;
+    frame.color = fg;
+    d().commands.emplace_back(std::move(frame));
+    for (std::size_t k = 0; k < t.bar_ticks.size(); ++k) {
+      const Tick& tk = t.bar_ticks[k];
+      const double y = y_of(tk.value);
+      add_segment(d(), x1, y, x1 + (tk.major ? tick_len_ : tick_len_ * 0.55), y, frame_w_, fg);
+      if (!tk.label.empty()) add_text(d(), t.bar_tick_text[k], x1 + tick_len_ + gap_, y + digit_h_ / 2, fg);
+    }
+    if (t.bar_label) {
+      const double lx = x1 + tick_len_ + gap_ + t.bar_tick_max_width + gap_;
+      add_text(d(), *t.bar_label, lx + t.bar_label->ascent, (pr.y0 + pr.y1) / 2 + t.bar_label->advance / 2, fg, true);
     }
   }
 
@@ -520,7 +665,7 @@ class Layouter {
   const double s_;   // px per pt
   FigureLayout out_;
   int tick_px_ = 0, label_px_ = 0, title_px_ = 0, ftitle_px_ = 0;
-  double tick_len_ = 0, gap_ = 0, margin_ = 0, digit_h_ = 0;
+  double tick_len_ = 0, gap_ = 0, margin_ = 0, digit_h_ = 0, bar_gap_ = 0, bar_width_ = 0;
   float frame_w_ = 1;
   std::vector<Limits> xs_, ys_;
   std::vector<PanelText> text_;

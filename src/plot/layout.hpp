@@ -3,6 +3,7 @@
 // gl_plot.hpp is the only code that turns it into GL calls.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -47,7 +48,15 @@ struct TextCmd {
   Color color;
 };
 
-using DrawCmd = std::variant<FillCmd, StrokeCmd, MarkersCmd, TextCmd>;
+// Pixels placed one for one at (x, y), the top-left corner: width * height RGBA8, top row first,
+// sRGB with straight alpha (blended over what is below), e.g. a heat map at the figure's pixels.
+struct ImageCmd {
+  int x = 0, y = 0;
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+
+using DrawCmd = std::variant<FillCmd, StrokeCmd, MarkersCmd, TextCmd, ImageCmd>;
 
 struct DrawList {
   int width = 0, height = 0;
@@ -75,7 +84,8 @@ struct FigureLayout {
 
 // Lays out a figure. Glyphs are rasterised into `fonts`, which must outlive the DrawList.
 // Throws std::invalid_argument for an inconsistent figure (more panels than grid cells, x/y of
-// different lengths, fixed min >= max, a log axis with fixed limits <= 0).
+// different lengths, fixed min >= max, a log axis with fixed limits <= 0, a heat map whose
+// edges are not ascending or whose colours are not one per cell, a colour bar without colours).
 FigureLayout layout_figure(const Figure& figure, FontCache& fonts);
 
 }  // namespace cardan::plot

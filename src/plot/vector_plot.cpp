@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -188,6 +189,35 @@ void draw_markers(cairo_t* cr, const MarkersCmd& m, int width, int height, const
   cairo_restore(cr);
 }
 
+// The pixels as an image surface (premultiplied ARGB32) painted at their place, one image pixel
+// to one figure pixel, unfiltered.
+void draw_image(cairo_t* cr, const ImageCmd& m) {
+  if (m.width <= 0 || m.height <= 0) return;
+  SurfaceHandle image{cairo_image_surface_create(CAIRO_FORMAT_ARGB32, m.width, m.height)};
+  if (cairo_status_t s = cairo_surface_status(image.s))
+    throw VectorError(std::string("cannot make an image of ") + std::to_string(m.width) + "x" + std::to_string(m.height) +
+                      ": " + cairo_status_to_string(s));
+  cairo_surface_flush(image.s);
+  unsigned char* data = cairo_image_surface_get_data(image.s);
+  const int stride = cairo_image_surface_get_stride(image.s);
+  for (int y = 0; y < m.height; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < m.width; ++x) {
+      const std::uint8_t* p = &m.rgba[(static_cast<std::size_t>(y) * m.width + x) * 4];
+      const std::uint32_t a = p[3];
+      auto pre = [a](std::uint32_t c) { return (c * a + 127) / 255; };
+      row[x] = a << 24 | pre(p[0]) << 16 | pre(p[1]) << 8 | pre(p[2]);
+    }
+  }
+  cairo_surface_mark_dirty(image.s);
+  cairo_save(cr);
+  cairo_set_source_surface(cr, image.s, m.x, m.y);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_rectangle(cr, m.x, m.y, m.width, m.height);
+  cairo_fill(cr);
+  cairo_restore(cr);
+}
+
 void draw_text(cairo_t* cr, const TextCmd& t) {
   const auto& glyphs = t.layout.glyphs;
   cairo_save(cr);
@@ -339,6 +369,7 @@ void write_vector_figure(const DrawList& list, double dpi, VectorFormat format, 
         else if (auto* s = std::get_if<StrokeCmd>(&c)) draw_stroke(cr.cr, *s);
         else if (auto* m = std::get_if<MarkersCmd>(&c)) draw_markers(cr.cr, *m, list.width, list.height, options);
         else if (auto* t = std::get_if<TextCmd>(&c)) draw_text(cr.cr, *t);
+        else if (auto* i = std::get_if<ImageCmd>(&c)) draw_image(cr.cr, *i);
       }
       cairo_surface_finish(surface.s);
       cairo_status_t status = cairo_status(cr.cr);
