@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -13,6 +14,7 @@
 
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
+#include "scene/scene.hpp"
 
 namespace cardan::plot {
 
@@ -201,6 +203,24 @@ Needs sheet_needs(const FigureSpec& f) {
   return n;
 }
 
+// A sheet panel's label: {} and {value} the sweep value, {verdict} "regular" or "chaotic", and
+// {indicator} the indicator's value to 3 significant digits.
+std::string sheet_label(std::string label, const SweepRun& run) {
+  auto put = [&](std::string_view field, const std::string& value) {
+    for (std::size_t at = 0; (at = label.find(field, at)) != std::string::npos; at += value.size())
+      label.replace(at, field.size(), value);
+  };
+  put("{}", format_number(run.value));
+  put("{value}", format_number(run.value));
+  if (run.indicator) {
+    char v[32];
+    std::snprintf(v, sizeof v, "%.3g", run.indicator->value);
+    put("{verdict}", run.indicator->chaotic ? "chaotic" : "regular");
+    put("{indicator}", v);
+  }
+  return label;
+}
+
 Figure build_sheet(const OutputSpec& o, const FigureData& data) {
   const FigureStyle& st = o.figure.style;
   Figure f = base_figure(st);
@@ -208,9 +228,9 @@ Figure build_sheet(const OutputSpec& o, const FigureData& data) {
   const PanelSpec& pp = o.figure.panels[0];
   for (const SweepRun& run : data.sweep) {
     Panel p = make_panel(o, pp, run.run, 0.6);
-    std::string label = o.figure.label;
-    label.replace(label.find("{}"), 2, format_number(run.value));
-    p.corner_label = label;
+    if (o.figure.panel_indicator && !run.indicator)
+      data_error(o, "its label names {verdict} or {indicator}, and the panel of " + format_number(run.value) + " has no indicator");
+    p.corner_label = sheet_label(o.figure.label, run);
     f.panels.push_back(std::move(p));
   }
   if (o.figure.columns > 0) {
@@ -306,6 +326,114 @@ Figure build_workprecision(const OutputSpec& o, const FigureData& data) {
   return f;
 }
 
+Needs scanmap_needs(const FigureSpec&) { return {}; }
+
+// The cell edges of centres `c` (ascending): midway between neighbours, the ends as far out as
+// their neighbour's midpoint (one centre: +-0.5).
+std::vector<double> cell_edges(const std::vector<double>& c) {
+  std::vector<double> e(c.size() + 1);
+  if (c.size() == 1) return {c[0] - 0.5, c[0] + 0.5};
+  for (std::size_t i = 1; i < c.size(); ++i) e[i] = 0.5 * (c[i - 1] + c[i]);
+  e.front() = c.front() - (e[1] - c.front());
+  e.back() = c.back() + (c.back() - e[c.size() - 1]);
+  return e;
+}
+
+// The order that sorts `v` ascending; throws naming the output when a value repeats.
+std::vector<std::size_t> ascending_order(const OutputSpec& o, const std::vector<double>& v, const std::string& key) {
+  std::vector<std::size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (v[order[k]] == v[order[k - 1]]) data_error(o, "the scan's " + key + " holds " + format_number(v[order[k]]) + " twice");
+  return order;
+}
+
+Figure build_scanmap(const OutputSpec& o, const FigureData& data) {
+  const FigureStyle& st = o.figure.style;
+  const ScanData& scan = data.scan;
+  const std::size_t nx = scan.x_values.size(), ny = scan.y_values.size();
+  if (nx == 0 || ny == 0 || scan.values.size() != nx * ny || scan.chaotic.size() != nx * ny)
+    data_error(o, "no scan cells to draw");
+  const KeyLabel kx = key_label(scan.x_key), ky = key_label(scan.y_key);
+  const std::vector<std::size_t> ox = ascending_order(o, scan.x_values, "x values");
+  const std::vector<std::size_t> oy = ascending_order(o, scan.y_values, "y values");
+  std::vector<double> cx, cy;
+  for (std::size_t i : ox) cx.push_back(kx.scale * scan.x_values[i]);
+  for (std::size_t i : oy) cy.push_back(ky.scale * scan.y_values[i]);
+
+  // The colour range: the cells' values and the threshold, unless fixed; the threshold inside it.
+  const double thr = scan.threshold;
+  double lo = std::min(thr, *std::min_element(scan.values.begin(), scan.values.end()));
+  double hi = std::max(thr, *std::max_element(scan.values.begin(), scan.values.end()));
+  const double span = std::max({hi - lo, std::fabs(thr), 1e-12});
+  if (hi == thr) hi = thr + 0.5 * span;   // no chaotic cell: still show where the family starts
+  if (lo == thr) lo = thr - 0.5 * span;
+  lo = o.figure.color_min.value_or(lo);
+  hi = o.figure.color_max.value_or(hi);
+
+  Panel p;
+  HeatMap heat;
+  heat.x_edges = cell_edges(cx);
+  heat.y_edges = cell_edges(cy);
+  heat.colors.reserve(nx * ny);
+  for (std::size_t sy = 0; sy < ny; ++sy)
+    for (std::size_t sx = 0; sx < nx; ++sx) {
+      const std::size_t cell = oy[sy] * nx + ox[sx];
+      heat.colors.push_back(scan_color(scan.values[cell], scan.chaotic[cell], lo, thr, hi));
+    }
+  p.x.label = o.figure.x_label;
+  p.y.label = o.figure.y_label;
+  p.x.min = heat.x_edges.front();
+  p.x.max = heat.x_edges.back();
+  p.y.min = heat.y_edges.front();
+  p.y.max = heat.y_edges.back();
+  p.heat = std::move(heat);
+
+  ColorBar bar;
+  const bool megno = scan.indicator == Indicator::megno;
+  bar.label = megno ? "MEGNO \xE2\x9F\xA8Y\xE2\x9F\xA9" : "\\lambda_{max}";
+  bar.unit = megno ? "" : "1/s";
+  bar.lo = lo;
+  bar.hi = hi;
+  constexpr int bins = 256;
+  for (int k = 0; k < bins; ++k) {
+    const double v = lo + (k + 0.5) / bins * (hi - lo);
+    bar.colors.push_back(scan_color(v, v > thr, lo, thr, hi));
+  }
+  bar.marks = {thr};
+  p.colorbar = std::move(bar);
+
+  // Markers: a black dot in a white ring, seen on either family.
+  if (!o.figure.markers.empty()) {
+    const double size = st.point_size.value_or(4.0);
+    Series ring, dot;
+    ring.kind = dot.kind = SeriesKind::scatter;
+    ring.point_size = size;
+    dot.point_size = 0.55 * size;
+    ring.color = {1, 1, 1, 1};
+    dot.color = st.color.value_or(Color{0, 0, 0, 1});
+    ring.auto_color = dot.auto_color = false;
+    for (const auto& [x, y] : o.figure.markers) {
+      ring.x.push_back(kx.scale * x);
+      ring.y.push_back(ky.scale * y);
+    }
+    dot.x = ring.x;
+    dot.y = ring.y;
+    p.series.push_back(std::move(ring));
+    p.series.push_back(std::move(dot));
+  }
+  p.legend.show = false;
+  Figure f = base_figure(st);
+  f.panels.push_back(std::move(p));
+  if (!st.title) {
+    const std::string name = megno ? "MEGNO" : "Largest Lyapunov exponent";
+    f.title = name + " over " + kx.symbol + " and " + ky.symbol + ", " + std::to_string(scan.periods) +
+              " drive periods; chaotic above " + format_number(thr);
+  }
+  return f;
+}
+
 // The units of the figure kinds, indexed by FigureKind.
 struct KindUnit {
   FigureKind kind;
@@ -320,6 +448,7 @@ constexpr KindUnit kKinds[] = {
     {FigureKind::orbit, orbit_needs, build_orbit},
     {FigureKind::figure, panels_needs, build_panels},
     {FigureKind::workprecision, workprecision_needs, build_workprecision},
+    {FigureKind::scanmap, scanmap_needs, build_scanmap},
 };
 static_assert(std::size(kKinds) == figure_kind_names.size(), "one unit per figure kind");
 
@@ -359,6 +488,21 @@ const std::vector<double>* Columns::find(std::string_view name) const {
 void Columns::add(std::string name, std::vector<double> column) {
   names.push_back(std::move(name));
   values.push_back(std::move(column));
+}
+
+Color scan_color(double value, bool chaotic, double lo, double threshold, double hi) {
+  // Three stops per family, interpolated in sRGB: regular dark to light blue, chaotic light
+  // orange to dark red (ColorBrewer Blues and OrRd), so the families meet light at the threshold.
+  static constexpr unsigned blues[] = {0x08306B, 0x2171B5, 0x9ECAE1};
+  static constexpr unsigned reds[] = {0xFDAE6B, 0xE6550D, 0x7F0000};
+  const double t = chaotic ? (hi > threshold ? (value - threshold) / (hi - threshold) : 0.0)
+                           : (threshold > lo ? (value - lo) / (threshold - lo) : 1.0);
+  const double u = 2 * std::clamp(std::isfinite(t) ? t : 1.0, 0.0, 1.0);
+  const unsigned* stops = chaotic ? reds : blues;
+  const std::size_t k = u >= 1 ? 1 : 0;
+  const Color a = color_from_rgb(stops[k]), b = color_from_rgb(stops[k + 1]);
+  const float w = static_cast<float>(u - static_cast<double>(k));
+  return {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b), 1};
 }
 
 double wrap_angle(double a) {

@@ -1,9 +1,11 @@
 // Figure outputs of a scene ([[output]] of kind timeseries, phase, poincare, sheet, orbit, figure,
-// workprecision; keys in docs/scenes.md): what each kind needs from the runs, the data it gets,
+// workprecision, scanmap; keys in docs/scenes.md): what each kind needs from the runs, the data it gets,
 // and the plot::Figure it becomes. One unit per kind, in a table (figure_kinds.cpp); drawing and
 // writing the Figure is the figure sink's (src/output).
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,9 +33,27 @@ struct RunData {
   Columns strobe;       // "t" then the state columns, at each map point (after the transient)
 };
 
+// A chaos indicator's value and verdict (chaos/indicator.hpp), as labels show them.
+struct Verdict {
+  double value = 0;
+  bool chaotic = false;
+};
+
 struct SweepRun {
   double value = 0;     // the swept key's value
   RunData run;
+  std::optional<Verdict> indicator;   // when the sheet's label names {verdict} or {indicator}
+};
+
+// A scan's cells, as a scanmap draws them.
+struct ScanData {
+  std::string x_key, y_key;                 // the [scan] axes' keys
+  std::vector<double> x_values, y_values;   // their values, in the scene's units
+  std::vector<double> values;               // the indicator of cell (ix, iy) at iy * nx + ix
+  std::vector<bool> chaotic;                // its verdict
+  Indicator indicator = Indicator::megno;
+  double threshold = 0;                     // of the verdicts
+  std::int64_t periods = 0;
 };
 
 // One method's work-precision points (one per tolerance or step).
@@ -47,6 +67,7 @@ struct FigureData {
   RunData run;                        // the scene's own run
   std::vector<SweepRun> sweep;        // one per [sweep] value, in order (sheet, orbit)
   std::vector<MethodResult> methods;  // workprecision (measured by `cardan bench`)
+  ScanData scan;                      // scanmap (computed, or read from a scan file, by output::render_scene)
 };
 
 // Adds what the figure needs (the sample grid, the map, the sweep's maps or samples) to the plan.
@@ -59,6 +80,11 @@ FigureData figure_data(const SceneSpec& scene, const OutputSpec& output, const r
 // The figure of an output from its data; std::invalid_argument naming the output for data that
 // do not fit (no sweep runs, no methods).
 Figure build_figure(const SceneSpec& scene, const OutputSpec& output, const FigureData& data);
+
+// The colour of an indicator value in a scanmap: regular cells (values up to the threshold) in
+// blues from dark at `lo` to light at the threshold, chaotic ones in oranges to dark red from the
+// threshold to `hi`; the family is the verdict's, the shade the value's (clamped to the range).
+Color scan_color(double value, bool chaotic, double lo, double threshold, double hi);
 
 // Columns "t" and the state columns of map rows (n, t, x...).
 Columns map_columns(const MapPoints& points, std::size_t links);

@@ -153,6 +153,18 @@ void figure(Lines& L, const std::string& k, const FigureSpec& f) {
   if (!f.label.empty()) L.str(k + ".label", f.label);
   if (!f.x_label.empty()) L.str(k + ".x_label", f.x_label);
   L.word(k + ".x", name_of(f.work_axis, work_axis_names));
+  // The keys below are written only when given, so that older scenes keep their fingerprints.
+  if (const auto& i = f.panel_indicator) {
+    L.word(k + ".indicator", name_of(i->indicator, indicator_names));
+    L.integer(k + ".indicator_periods", i->periods);
+    L.integer(k + ".indicator_transient", i->transient);
+    L.opt(k + ".indicator_threshold", i->threshold);
+  }
+  if (!f.y_label.empty()) L.str(k + ".y_label", f.y_label);
+  if (!f.from.empty()) L.str(k + ".from", f.from);
+  for (std::size_t i = 0; i < f.markers.size(); ++i) L.nums(k + ".markers[" + std::to_string(i) + "]", f.markers[i]);
+  L.opt(k + ".color_min", f.color_min);
+  L.opt(k + ".color_max", f.color_max);
 }
 
 }  // namespace
@@ -228,6 +240,18 @@ std::vector<std::string> canonical_lines(const SceneSpec& s) {
     else figure(L, k, o.figure);
   }
   return L.out;
+}
+
+bool decides_scan(std::string_view line) {
+  for (std::string_view prefix : {"model.", "initial.", "integrator.", "scan."})
+    if (line.starts_with(prefix)) return true;
+  return false;
+}
+
+std::vector<std::string> scan_lines(const SceneSpec& scene) {
+  std::vector<std::string> lines = canonical_lines(scene);
+  std::erase_if(lines, [](const std::string& l) { return !decides_scan(l); });
+  return lines;
 }
 
 std::string fingerprint(const std::vector<std::string>& lines) {

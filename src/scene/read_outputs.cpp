@@ -3,6 +3,7 @@
 // unknown key or value stops the load with a did-you-mean.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "scene/readers.hpp"
 #include "text/text.hpp"
@@ -264,6 +265,77 @@ PanelSpec read_panel(TableReader& r, PanelKind kind, const Columns& cols, std::s
   return p;
 }
 
+// The label's fields filled with stand-ins, so that its markup can be checked at load time.
+std::string label_with_stand_ins(std::string label) {
+  for (const auto& [field, value] : {std::pair{"{}", "0"}, {"{value}", "0"}, {"{verdict}", "regular"}, {"{indicator}", "2"}})
+    for (std::size_t at; (at = label.find(field)) != std::string::npos;) label.replace(at, std::string_view(field).size(), value);
+  return label;
+}
+
+// A sheet's label: {} or {value} (the sweep value) must be in it; {verdict} and {indicator} ask
+// for each panel's chaos indicator, with the indicator* keys or else the [scan]'s settings.
+void read_sheet_label(TableReader& r, FigureSpec& f, const SceneSpec& scene) {
+  const auto has = [&](std::string_view field) { return f.label.find(field) != std::string::npos; };
+  if (!has("{}") && !has("{value}")) r.fail("label", "must contain {} or {value} where the sweep value goes");
+  try {
+    text::parse_markup(label_with_stand_ins(f.label));
+  } catch (const text::TextError& e) {
+    r.fail("label", e.what());
+  }
+  static constexpr std::array<std::string_view, 4> keys{"indicator", "indicator_periods", "indicator_transient",
+                                                        "indicator_threshold"};
+  if (!has("{verdict}") && !has("{indicator}")) {
+    for (std::string_view k : keys)
+      if (r.has(k)) r.fail(k, "sets the indicator of {verdict} and {indicator}, and the label names neither");
+    return;
+  }
+  if (scene.model.omega == 0) r.fail("label", "names {verdict} or {indicator}: the indicator counts drive periods, and model.omega is 0");
+  if (!scene.scan && !r.has("indicator"))
+    r.fail("label", "names {verdict} or {indicator}: say which indicator, indicator = \"megno\" or \"lyapunov\" "
+                    "(or add a [scan] table, whose settings it then takes)");
+  IndicatorSettings is = scene.scan ? scene.scan->settings() : IndicatorSettings{};
+  const Indicator chosen = r.choice("indicator", is.indicator, indicator_names);
+  if (chosen != is.indicator) is.threshold.reset();   // the [scan]'s threshold is of its own indicator
+  is.indicator = chosen;
+  is.periods = r.integer("indicator_periods", is.periods, Range::closed(1, 1e9));
+  is.transient = r.integer("indicator_transient", is.transient, Range::non_negative());
+  if (is.transient >= is.periods)
+    r.fail(r.has("indicator_transient") ? "indicator_transient" : "indicator_periods",
+           "the transient (" + std::to_string(is.transient) + " periods) must be below the periods (" +
+               std::to_string(is.periods) + ")");
+  if (auto t = r.optional_number("indicator_threshold", Range::positive())) is.threshold = *t;
+  f.panel_indicator = is;
+}
+
+// A scanmap: the scene's [scan] drawn (computed, or read `from` a scan CSV), with markers.
+void read_scanmap(TableReader& r, FigureSpec& f, const SceneSpec& scene) {
+  if (!scene.scan) r.fail("kind", "a scanmap output needs a [scan] table (its axes, indicator and threshold)");
+  const ScanSpec& scan = *scene.scan;
+  if (r.has("from")) {
+    f.from = r.required_string("from");
+    if (f.from.empty()) r.fail("from", "names no file: give the scan CSV (`cardan scan` writes one), or leave the key out to compute the scan");
+  }
+  const auto [x_lo, x_hi] = std::minmax_element(scan.x.values.begin(), scan.x.values.end());
+  const auto [y_lo, y_hi] = std::minmax_element(scan.y.values.begin(), scan.y.values.end());
+  if (auto rows = r.optional_number_rows("markers", 2)) {
+    for (std::size_t i = 0; i < rows->size(); ++i) {
+      const double x = (*rows)[i][0], y = (*rows)[i][1];
+      if (x < *x_lo || x > *x_hi || y < *y_lo || y > *y_hi)
+        r.fail("markers", "marker " + std::to_string(i) + " (" + format_number(x) + ", " + format_number(y) +
+                              ") is outside the scan (x " + format_number(*x_lo) + " .. " + format_number(*x_hi) + ", y " +
+                              format_number(*y_lo) + " .. " + format_number(*y_hi) +
+                              "); markers are in the units of the [scan] values (rad for angles)");
+      f.markers.push_back({x, y});
+    }
+  }
+  f.color_min = r.optional_number("color_min");
+  f.color_max = r.optional_number("color_max");
+  check_limits(r, f.color_min, f.color_max, "color_max", "color_min");
+  auto axis_text = [](const KeyLabel& k) { return k.unit.empty() ? k.symbol : k.symbol + " [" + k.unit + "]"; };
+  f.x_label = read_markup(r, "x_label", axis_text(key_label(scan.x.key)));
+  f.y_label = read_markup(r, "y_label", axis_text(key_label(scan.y.key)));
+}
+
 FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, const FigureStyle& defaults) {
   const std::size_t links = scene.model.links.size();
   const Columns cols(links, true);
@@ -292,13 +364,7 @@ FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, 
       if (!scene.sweep) r.fail("kind", "a sheet output needs a [sweep] table (one panel per value)");
       if (what == PanelKind::poincare && !scene.poincare) r.fail("plot", "plot = \"poincare\" needs a [poincare] table");
       f.label = r.string("label", sweep_symbol(scene.sweep->key).symbol + " = {}");
-      const auto at = f.label.find("{}");
-      if (at == std::string::npos) r.fail("label", "must contain {} where the sweep value goes");
-      try {
-        text::parse_markup(std::string(f.label).replace(at, 2, "0"));
-      } catch (const text::TextError& e) {
-        r.fail("label", e.what());
-      }
+      read_sheet_label(r, f, scene);
       break;
     }
     case FigureKind::orbit: {
@@ -351,6 +417,9 @@ FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, 
     case FigureKind::workprecision:
       f.work_axis = r.choice("x", f.work_axis, work_axis_names);
       break;
+    case FigureKind::scanmap:
+      read_scanmap(r, f, scene);
+      break;
   }
   return f;
 }
@@ -380,6 +449,55 @@ SweepSymbol sweep_symbol(const std::string& key) {
   if (last == "dphi" || last == "dtheta") return {"d\\" + last.substr(1) + "_0/dt", "rad/s"};
   std::string esc;
   for (char c : last) {
+    if (c == '_' || c == '^' || c == '\\' || c == '{' || c == '}') esc.push_back('\\');
+    esc.push_back(c);
+  }
+  return {esc, ""};
+}
+
+KeyLabel key_label(const std::string& key) {
+  constexpr double deg = 180.0 / std::numbers::pi;
+  // "name[i]" -> ("name", "i"); no brackets -> ("name", "").
+  auto split = [](std::string_view seg) -> std::pair<std::string, std::string> {
+    const std::size_t b = seg.find('[');
+    if (b == std::string_view::npos || seg.back() != ']') return {std::string(seg), ""};
+    return {std::string(seg.substr(0, b)), std::string(seg.substr(b + 1, seg.size() - b - 2))};
+  };
+  // The 1-based number of a 0-based index ("" for [*]).
+  auto number = [](const std::string& index) { return index == "*" || index.empty() ? std::string() : std::to_string(std::stoi(index) + 1); };
+  auto sub = [](std::string symbol, const std::string& n) { return n.empty() ? symbol : symbol + "_{" + n + "}"; };
+  std::vector<std::string_view> segs;
+  for (std::size_t start = 0; start <= key.size();) {
+    const std::size_t dot = std::min(key.find('.', start), key.size());
+    segs.emplace_back(key.data() + start, dot - start);
+    start = dot + 1;
+  }
+  if (segs.size() == 2 && segs[0] == "model") {
+    if (segs[1] == "gravity") return {"g", "m/s^2"};
+    if (segs[1] == "omega") return {"\\omega", "rad/s"};
+    if (segs[1] == "psi0") return {"\\psi_0", "deg", deg};
+  }
+  if (segs.size() == 3 && segs[0] == "model" && split(segs[1]).first == "link") {
+    const std::string link = number(split(segs[1]).second);
+    const auto [field, index] = split(segs[2]);
+    if (field == "inertia" && !index.empty()) {
+      const std::string symbol = "I_{" + number(index) + "}";
+      return {link.empty() ? symbol : symbol + " of link " + link, "kg m^2"};
+    }
+    static const std::vector<std::array<std::string_view, 3>> fields{
+        {"stiffness", "k", "N m/rad"}, {"damping", "c", "N m s/rad"}, {"mass", "m", "kg"},
+        {"length", "L", "m"},          {"com", "e", "m"},             {"radius", "r", "m"}};
+    for (const auto& [name, symbol, unit] : fields)
+      if (field == name) return {sub(std::string(symbol), link), std::string(unit)};
+  }
+  if (segs.size() == 2 && segs[0] == "initial") {
+    const auto [field, index] = split(segs[1]);
+    const std::string n = number(index);
+    if (field == "phi" || field == "theta") return {sub("\\" + field, n) + "(0)", "deg", deg};
+    if (field == "dphi" || field == "dtheta") return {"d" + sub("\\" + field.substr(1), n) + "/dt(0)", "rad/s"};
+  }
+  std::string esc;
+  for (char c : key) {
     if (c == '_' || c == '^' || c == '\\' || c == '{' || c == '}') esc.push_back('\\');
     esc.push_back(c);
   }

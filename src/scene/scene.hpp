@@ -34,4 +34,14 @@ struct SweepSymbol {
 };
 SweepSymbol sweep_symbol(const std::string& key);
 
+// How a figure's axis names the values of a key that sweeps and scans set: the symbol with the
+// link it belongs to, the unit, and the factor from the scene's unit to the one drawn (angles
+// are drawn in degrees): model.link[*].stiffness -> k [N m/rad]; model.link[1].stiffness -> k_2;
+// initial.phi[1] -> \phi_2(0) [deg], scale 180/pi. A key it does not know keeps its text.
+struct KeyLabel {
+  std::string symbol, unit;   // markup
+  double scale = 1;           // drawn value = scale * scene value
+};
+KeyLabel key_label(const std::string& key);
+
 }  // namespace cardan

@@ -117,6 +117,14 @@ struct ScanAxis {
   std::vector<double> values;
 };
 
+// A chaos indicator as a figure asks for it (a sheet's {verdict} labels); the [scan] has its own.
+struct IndicatorSettings {
+  Indicator indicator = Indicator::megno;
+  std::int64_t periods = 200;                   // drive periods the indicator runs over
+  std::int64_t transient = 0;                   // periods before it starts counting
+  std::optional<double> threshold;              // of the verdict; default per indicator (chaos/indicator.hpp)
+};
+
 struct ScanSpec {
   Indicator indicator = Indicator::megno;
   std::int64_t periods = 200;                   // drive periods per cell
@@ -124,6 +132,7 @@ struct ScanSpec {
   ScanAxis x, y;                                // cell (ix, iy) sets x.values[ix] and y.values[iy]
   std::optional<double> threshold;              // the verdict's: <Y> (megno) or 1/s (lyapunov); default per indicator
   std::size_t cells() const { return x.values.size() * y.values.size(); }
+  IndicatorSettings settings() const { return {indicator, periods, transient, threshold}; }
 };
 
 // ---- outputs ------------------------------------------------------------------------------
@@ -192,9 +201,9 @@ struct AnimationSpec {
   double frame_time(std::int64_t i) const { return t_start + static_cast<double>(i) / fps; }
 };
 
-enum class FigureKind { timeseries, phase, poincare, sheet, orbit, figure, workprecision };
-inline constexpr std::array<std::string_view, 7> figure_kind_names{
-    "timeseries", "phase", "poincare", "sheet", "orbit", "figure", "workprecision"};
+enum class FigureKind { timeseries, phase, poincare, sheet, orbit, figure, workprecision, scanmap };
+inline constexpr std::array<std::string_view, 8> figure_kind_names{
+    "timeseries", "phase", "poincare", "sheet", "orbit", "figure", "workprecision", "scanmap"};
 
 enum class FontName { sans, serif, mono };
 inline constexpr std::array<std::string_view, 3> font_names{"sans", "serif", "mono"};
@@ -246,9 +255,15 @@ struct FigureSpec {
   std::vector<PanelSpec> panels;                // one (or the sheet's template, orbit's y); figure: several
   int columns = 0;                              // sheet, figure: grid columns (0: automatic)
   ShareLimits share = ShareLimits::all;         // sheet
-  std::string label;                            // sheet: corner label, {} is the sweep value
-  std::string x_label;                          // orbit
+  std::string label;                            // sheet: corner label; {} or {value} is the sweep value,
+                                                // {verdict} and {indicator} the panel's chaos indicator
+  std::optional<IndicatorSettings> panel_indicator;   // sheet: when the label names {verdict} or {indicator}
+  std::string x_label;                          // orbit, scanmap
+  std::string y_label;                          // scanmap
   WorkAxis work_axis = WorkAxis::both;          // workprecision
+  std::string from;                             // scanmap: a scan CSV to draw ("": the scan is computed)
+  std::vector<std::array<double, 2>> markers;   // scanmap: (x, y) points to mark, in the [scan] axes' units
+  std::optional<double> color_min, color_max;   // scanmap: the colour bar's range (default: the cells' and the threshold)
 };
 
 enum class OutputKind { animation, figure };

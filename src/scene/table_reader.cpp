@@ -286,6 +286,28 @@ std::vector<double> TableReader::numbers(std::string_view key, std::vector<doubl
   return fallback;
 }
 
+std::optional<std::vector<std::vector<double>>> TableReader::optional_number_rows(std::string_view key, std::size_t length,
+                                                                                const Range& range) {
+  const auto* n = static_cast<const toml::node*>(node(key));
+  if (!n) return std::nullopt;
+  const auto* arr = n->as_array();
+  const std::string shape = "an array of [" + std::string(length == 2 ? "x, y" : std::to_string(length) + " numbers") + "]";
+  if (!arr) fail_node(file_, *n, path(key), "expected " + shape + ", got " + describe_type(*n));
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::string item = path(key) + "[" + std::to_string(i) + "]";
+    const auto* row = arr->get(i)->as_array();
+    if (!row) fail_node(file_, *arr->get(i), item, "expected [" + std::to_string(length) + " numbers], got " + describe_type(*arr->get(i)));
+    if (row->size() != length)
+      fail_node(file_, *arr->get(i), item, "expected " + std::to_string(length) + " numbers, got " + std::to_string(row->size()));
+    std::vector<double> v;
+    for (std::size_t j = 0; j < row->size(); ++j)
+      v.push_back(to_number(file_, *row->get(j), item + "[" + std::to_string(j) + "]", range));
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 std::optional<std::vector<std::string>> TableReader::optional_strings(std::string_view key, Choices choices) {
   const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return std::nullopt;

@@ -104,6 +104,10 @@ class TableReader {
   std::vector<double> numbers(std::string_view key, std::vector<double> fallback,
                               std::optional<std::size_t> length = {}, const Range& range = {});
 
+  // An array of arrays of numbers (markers = [[x, y], ...]), each of `length` entries.
+  std::optional<std::vector<std::vector<double>>> optional_number_rows(std::string_view key, std::size_t length,
+                                                                       const Range& range = {});
+
   // Arrays of strings, each from `choices` if given.
   std::optional<std::vector<std::string>> optional_strings(std::string_view key, Choices choices = {});
 

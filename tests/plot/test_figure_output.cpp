@@ -58,7 +58,7 @@ RunData run_data(double scale, std::size_t links = 2) {
 FigureData sweep_data(const SceneSpec& s) {
   FigureData d;
   d.run = run_data(0.2);
-  for (std::size_t i = 0; i < s.sweep->values.size(); ++i) d.sweep.push_back({s.sweep->values[i], run_data(0.1 * (i + 1))});
+  for (std::size_t i = 0; i < s.sweep->values.size(); ++i) d.sweep.push_back({s.sweep->values[i], run_data(0.1 * (i + 1)), {}});
   return d;
 }
 
