@@ -4,8 +4,8 @@
 add_library(cardan_test_main OBJECT test_main.cpp)
 target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
 # Without GL (CARDAN_WITH_GL=OFF) the drawing areas are left out.
-set(CARDAN_DRAWING_TESTS gfx golden plot)
-foreach(area sim gfx hash golden plot scene rk video cluster fuzz)
+set(CARDAN_DRAWING_TESTS gfx golden plot scan)
+foreach(area sim gfx hash golden plot scan scene rk video cluster fuzz)
   if(NOT CARDAN_WITH_GL AND area IN_LIST CARDAN_DRAWING_TESTS)
     continue()
   endif()

@@ -1,11 +1,12 @@
 // `cardan sweep`: the Poincare map of every value of a scene's [sweep], in parallel, shardable;
-// `cardan merge`: join shard files into the file an unsharded run writes, byte for byte, after
-// checking that every part belongs (output/sweep_csv.hpp).
+// `cardan merge`: join shard files (of a sweep or a scan) into the file an unsharded run writes,
+// byte for byte, after checking that every part belongs (output/merge.hpp).
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
+#include "output/merge.hpp"
 #include "output/sweep_csv.hpp"
 #include "runs/runs.hpp"
 
@@ -96,17 +97,19 @@ void add_sweep_command(CLI::App& app) {
   cmd->callback([o] { run_sweep_command(*o); });
 
   auto m = std::make_shared<MergeOptions>();
-  CLI::App* merge = app.add_subcommand("merge", "Join sweep shard files into the file an unsharded run writes");
+  CLI::App* merge = app.add_subcommand("merge", "Join sweep or scan shard files into the file an unsharded run writes");
   merge->footer(
-      "Every part must come from the same scene (fingerprint), cardan build and value list, every\n"
-      "value must be in exactly one part with all of its points, and every row whole; else merge\n"
+      "The parts' header says which kind they are (a sweep's or a scan's). Every part must come from\n"
+      "the same scene (fingerprint), cardan build and value list (a scan: the same axes), every\n"
+      "value (cell) must be in exactly one part with all of its rows, and every row whole; else merge\n"
       "names the file, the line and the reason, exits 1 and writes nothing.\n"
-      "Example:\n  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-1-of-2.csv out/kseries/sweep.shard-2-of-2.csv");
+      "Examples:\n  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-1-of-2.csv out/kseries/sweep.shard-2-of-2.csv\n"
+      "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-4.csv");
   merge->add_option("out", m->out, "Merged CSV to write")->required();
   merge->add_option("parts", m->parts, "Shard files")->required()->check(CLI::ExistingFile);
   merge->callback([m] {
     std::vector<std::filesystem::path> parts(m->parts.begin(), m->parts.end());
-    output::merge_sweep_parts(m->out, parts);
+    output::merge_parts(m->out, parts);
   });
 }
 

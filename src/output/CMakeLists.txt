@@ -1,11 +1,13 @@
-# cardan_output: where runs and renders leave the program. CSV files of trajectories, maps and
-# sweeps (and merging sweep shards), reading a PDF's record back; with GL, the frame sinks (the PNG
+# cardan_output: where runs and renders leave the program. CSV files of trajectories, maps,
+# sweeps and scans (and merging their shards), reading a PDF's record back; with GL, the frame sinks (the PNG
 # sequence, with resume and provenance; videos; a fan-out to several), figure sinks (PNG, PDF, SVG)
 # and the whole scene end to end (scene_outputs.hpp).
 find_package(ZLIB REQUIRED)
 add_library(cardan_output
   trajectory_csv.cpp
   sweep_csv.cpp
+  scan_csv.cpp
+  merge.cpp
   pdf_info.cpp
 )
 target_include_directories(cardan_output PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,16 +10,11 @@
 //   # resolved: model.omega = 0.5 ...
 //   1,33.5,5000,62831.8,...              rows by index, then n, 17 significant digits
 //
-// `cardan merge` joins shards into the bytes an unsharded run writes, and refuses (file, line,
-// reason) anything that would make that file wrong: a row with the wrong number of fields or a
-// field that is not a number, parts of different scenes, builds or value lists, a value with
-// more or fewer points than the scene asks for, a value in no part or in two.
+// `cardan merge` joins shards into the bytes an unsharded run writes (output/merge.hpp).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <optional>
-#include <istream>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,13 +31,5 @@ io::Provenance sweep_provenance(const SceneSpec& scene, const runs::Shard& shard
 // Writes the header, the provenance and the rows of `records` (in their order).
 void write_sweep_csv(std::ostream& out, const SceneSpec& scene, const io::Provenance& provenance,
                      const std::vector<runs::Record>& records);
-
-// Reads one part as merge does (rows checked, values and shard lines parsed) and drops it; throws
-// std::runtime_error "merge: NAME:LINE: reason". The fuzz target reads parts from memory with it.
-void check_sweep_part(std::istream& in, const std::filesystem::path& name);
-
-// Checks the parts and writes their merge to `out` (through a temporary name); throws
-// std::runtime_error "FILE:LINE: reason" on the first problem, writing nothing.
-void merge_sweep_parts(const std::filesystem::path& out, const std::vector<std::filesystem::path>& parts);
 
 }  // namespace cardan::output

@@ -2,6 +2,7 @@
 # its outputs need (runs.hpp).
 add_library(cardan_runs
   runs.cpp
+  scan.cpp
 )
 target_include_directories(cardan_runs PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_runs PUBLIC cardan_integrate cardan_model cardan_scene PRIVATE cardan_options)

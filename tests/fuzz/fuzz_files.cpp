@@ -1,4 +1,4 @@
-// libFuzzer targets for the readers of files cardan wrote and reads back: sweep shards (merge),
+// libFuzzer targets for the readers of files cardan wrote and reads back: sweep and scan shards (merge),
 // hash libraries, and provenance records (CSV comment lines, JSON). Any input either reads or is
 // refused with an error naming the input; another exception, a crash, a hang or a leak is a bug.
 // One source, three targets (CARDAN_FUZZ_TARGET picks the reader); inputs are read from memory.
@@ -12,7 +12,7 @@
 
 #include "hash/library.hpp"
 #include "io/provenance.hpp"
-#include "output/sweep_csv.hpp"
+#include "output/merge.hpp"
 #include "scene/error.hpp"
 
 namespace {
@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #if CARDAN_FUZZ_TARGET == 1
   std::istringstream in(text);
   try {
-    cardan::output::check_sweep_part(in, "part.csv");
+    cardan::output::check_part(in, "part.csv");
   } catch (const std::runtime_error& e) {
     if (std::string(e.what()).rfind("merge: part.csv", 0) != 0) unclear("merge", e.what());
   }
