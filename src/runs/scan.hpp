@@ -6,12 +6,20 @@
 // which is the order of a scan file's rows (output/scan_csv.hpp). A shard I/N holds the cells
 // with c % N == I - 1, as runs::shard_values deals sweep values: neighbouring cells, which tend
 // to cost alike (a chaotic region, a regular one), go to different shards.
+//
+// Each cell runs chaos::evaluate_indicator on its own copy of the scene, on worker threads; a
+// cell's numbers depend on nothing but its scene, so they are the same for any thread count or
+// sharding. The first cell (in cell order) that meets numerical trouble stops the scan: the
+// workers start no further cell and the error names the cell, its values, the time, the link
+// and the cause.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
+#include "chaos/indicator.hpp"
 #include "runs/runs.hpp"
 #include "scene/spec.hpp"
 
@@ -32,5 +40,22 @@ std::vector<std::size_t> scan_shard_cells(const ScanSpec& scan, const Shard& sha
 
 // Cell c's (ix, iy) and values.
 ScanCell scan_cell_at(const ScanSpec& scan, std::size_t c);
+
+// The verdicts' threshold: the one given, else the indicator's default.
+double verdict_threshold(const IndicatorSettings& settings);
+
+struct ScanOptions {
+  int threads = 0;                  // workers (0: balanced_workers over all cores)
+  Shard shard;                      // the cells to compute
+  std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
+};
+
+// The cells of the shard of scene.scan, in cell order. Throws std::runtime_error naming the
+// first failing cell ("scan: cell 17 (ix 1, iy 4: k = ..., ...): numerical trouble at t = ...").
+std::vector<ScanCell> run_scan(const SceneSpec& scene, const ScanOptions& options = {});
+
+// The indicator of each value of the scene's [sweep] (a sheet's {verdict} labels), in value
+// order, on `threads` workers; throws naming the value that failed.
+std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, const IndicatorSettings& settings, int threads = 0);
 
 }  // namespace cardan::runs
