@@ -3,6 +3,7 @@ add_executable(cardan
   cli.cpp
   cmd_simulate.cpp
   cmd_sweep.cpp
+  cmd_scan.cpp
   cmd_hash.cpp
   cmd_info.cpp
   cmd_bench.cpp

@@ -1,4 +1,4 @@
-// `cardan slurm`: run a shardable subcommand (`sweep`) on a Slurm cluster as a job array of N
+// `cardan slurm`: run a shardable subcommand (`sweep`, `scan`) on a Slurm cluster as a job array of N
 // shards plus a merge job that waits for all of them.
 //
 // Files, in DIR (default out/<scene>/slurm/):
@@ -57,8 +57,13 @@ std::size_t sweep_pieces(const SceneSpec& spec, const std::string& scene) {
   return spec.sweep->values.size();
 }
 
+std::size_t scan_pieces(const SceneSpec& spec, const std::string& scene) {
+  if (!spec.scan) throw std::runtime_error(scene + ": the scene has no [scan] table");
+  return spec.scan->cells();
+}
+
 const std::vector<ShardedCommand>& sharded_commands() {
-  static const std::vector<ShardedCommand> commands{{"sweep", sweep_pieces}};
+  static const std::vector<ShardedCommand> commands{{"sweep", sweep_pieces}, {"scan", scan_pieces}};
   return commands;
 }
 
@@ -140,7 +145,7 @@ Plan make_plan(const SlurmOptions& o) {
   }
   if (static_cast<std::size_t>(o.tasks) > pieces) {
     throw std::runtime_error("--tasks " + std::to_string(o.tasks) + ": the scene's " + cmd + " has only " +
-                             std::to_string(pieces) + " values; more tasks would have nothing to do");
+                             std::to_string(pieces) + (cmd == "scan" ? " cells" : " values") + "; more tasks would have nothing to do");
   }
   if (o.cpus < 1) throw std::runtime_error("--cpus-per-task must be at least 1");
   if (!o.time.empty()) check_time(o.time);
@@ -319,19 +324,20 @@ void run_slurm(const SlurmOptions& o) {
 
 void add_slurm_command(CLI::App& app) {
   auto o = std::make_shared<SlurmOptions>();
-  CLI::App* cmd = app.add_subcommand("slurm", "Run a sweep on a Slurm cluster: a job array of shards, then a merge job");
+  CLI::App* cmd = app.add_subcommand("slurm", "Run a sweep (or a scan) on a Slurm cluster: a job array of shards, then a merge job");
   cmd->footer(
       "Examples:\n"
       "  cardan slurm scenes/kseries.toml --tasks 9 --time 2:00:00 --submit\n"
       "  cardan slurm scenes/kseries.toml --tasks 3 --set poincare.periods=4000 --out /shared/k\n"
+      "  cardan slurm scenes/kseries_scan.toml --command scan --tasks 16 --cpus-per-task 4 --submit\n"
       "Writes DIR/sweep.array.sbatch (task I runs --shard I/N into DIR/parts/), DIR/sweep.merge.sbatch\n"
       "(cardan merge of every part into DIR/sweep.csv) and DIR/logs/. --submit submits the array,\n"
       "then the merge with --dependency=afterok on it, after removing DIR's previous parts and\n"
       "sweep.csv; without it, prints the sbatch commands. `sbatch --array=I DIR/sweep.array.sbatch`\n"
       "reruns one failed shard. Paths in the scripts are absolute: DIR, the scene and cardan must be\n"
-      "on a filesystem the nodes share.");
-  cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--tasks", o->tasks, "Number of array tasks (shards): 2 to the number of values")->required();
+      "on a filesystem the nodes share. With --command scan the files are scan.*, the shards scan cells.");
+  cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables (with --command scan: a [scan] table)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--tasks", o->tasks, "Number of array tasks (shards): 2 to the number of values (scan: cells)")->required();
   cmd->add_option("--partition", o->partition, "Slurm partition (default: the cluster's default)");
   cmd->add_option("--time", o->time, "Time limit of each job, e.g. 30 (minutes) or 2:00:00 (default: the partition's)");
   cmd->add_option("--cpus-per-task", o->cpus, "CPUs of each array task, and its --threads (default 1)");

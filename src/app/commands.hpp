@@ -9,6 +9,7 @@ namespace cardan::app {
 
 void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);     // and merge
+void add_scan_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_figure_command(CLI::App& app);
 void add_check_command(CLI::App& app);

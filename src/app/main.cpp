@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
   cardan::app::add_simulate_command(app);
   cardan::app::add_sweep_command(app);
+  cardan::app::add_scan_command(app);
 #if CARDAN_WITH_GL
   cardan::app::add_render_command(app);
   cardan::app::add_figure_command(app);
