@@ -36,6 +36,20 @@ std::vector<std::string_view> fields(std::string_view line) {
   return f;
 }
 
+// A whole file as merge reads a part: its refusals without merge's prefix.
+Part read_whole(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read the scan file");
+  try {
+    Part part = read_part(in, path, false);
+    check_complete(part);
+    return part;
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    throw std::runtime_error(m.rfind("merge: ", 0) == 0 ? m.substr(7) : m);
+  }
+}
+
 }  // namespace
 
 io::Provenance scan_provenance(const SceneSpec& scene, double threshold, const runs::Shard& shard) {
@@ -72,12 +86,9 @@ void write_scan_csv(std::ostream& out, const io::Provenance& provenance, const s
 }
 
 ScanFile read_scan_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read the scan file");
-  const Part part = read_part(in, path, false);
+  const Part part = read_whole(path);
   if (part.header != "ix,iy,x,y,indicator,verdict,time,evaluations")
     throw std::runtime_error(path.string() + ": not a scan file (it is a sweep's; `cardan scan` writes scan files)");
-  check_complete(part);
   ScanFile file;
   file.provenance = part.provenance;
   const auto threshold = part.provenance.get("scan.threshold");

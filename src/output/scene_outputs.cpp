@@ -1,5 +1,6 @@
 #include "output/scene_outputs.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -8,11 +9,13 @@
 #include "output/figure_file.hpp"
 #include "output/frame_fan_out.hpp"
 #include "output/png_sequence.hpp"
+#include "output/scan_csv.hpp"
 #include "output/video_sink.hpp"
 #include "plot/figure_output.hpp"
 #include "plot/gl_plot.hpp"
 #include "plot/overlay.hpp"
 #include "runs/runs.hpp"
+#include "runs/scan.hpp"
 #include "scene/canonical.hpp"
 
 namespace cardan::output {
@@ -44,6 +47,61 @@ bool selected(const OutputSpec& o, const SceneRenderOptions& options) {
   // workprecision figures are drawn by `cardan bench`, which measures the methods.
   return !(o.kind == OutputKind::figure && o.figure.kind == FigureKind::workprecision && options.only.empty());
 }
+
+// The cells of a scan as a scanmap draws them.
+plot::ScanData scan_data(const SceneSpec& scene, const std::vector<runs::ScanCell>& cells, double threshold) {
+  const ScanSpec& scan = *scene.scan;
+  plot::ScanData d;
+  d.x_key = scan.x.key;
+  d.y_key = scan.y.key;
+  d.x_values = scan.x.values;
+  d.y_values = scan.y.values;
+  for (const runs::ScanCell& c : cells) {
+    d.values.push_back(c.value);
+    d.chaotic.push_back(c.chaotic);
+  }
+  d.indicator = scan.indicator;
+  d.threshold = threshold;
+  d.periods = scan.periods;
+  return d;
+}
+
+// What the chosen figures need of the chaos indicator, computed (or read) once: the scene's
+// scan (for scanmaps without `from`), and each sheet's panel indicators.
+class Indicators {
+ public:
+  Indicators(const SceneSpec& spec, const SceneRenderOptions& options) : spec_(spec), options_(options) {}
+
+  // The scan a scanmap draws: its `from` file (checked against the scene's [scan]), else the
+  // scene's scan, computed on the first call.
+  plot::ScanData scan(const OutputSpec& o) {
+    if (!o.figure.from.empty()) {
+      const ScanFile f = read_scene_scan(spec_, o.figure.from);
+      return scan_data(spec_, f.cells, f.threshold);
+    }
+    if (!computed_) {
+      const auto start = std::chrono::steady_clock::now();
+      runs::ScanOptions so;
+      so.threads = options_.sweep_threads;
+      computed_ = scan_data(spec_, runs::run_scan(spec_, so), runs::verdict_threshold(spec_.scan->settings()));
+      if (!options_.quiet)
+        std::fprintf(stderr, "cardan: %s: scan of %zu cells (%.2f s)\n", spec_.name.c_str(), computed_->values.size(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return *computed_;
+  }
+
+  // The indicator of each sweep value, for a sheet whose label names {verdict} or {indicator}.
+  void label_sheet(const OutputSpec& o, plot::FigureData& data) const {
+    const std::vector<chaos::IndicatorValue> v = runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads);
+    for (std::size_t i = 0; i < data.sweep.size() && i < v.size(); ++i) data.sweep[i].indicator = plot::Verdict{v[i].value, v[i].chaotic};
+  }
+
+ private:
+  const SceneSpec& spec_;
+  const SceneRenderOptions& options_;
+  std::optional<plot::ScanData> computed_;
+};
 
 // The grids an animation reads: its frames and its overlay panels' samples.
 void declare_animation(const SceneSpec& scene, const OutputSpec& o, runs::RunPlan& plan) {
@@ -103,6 +161,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   if (results.scene) results.scene->rethrow();
 
   const io::Provenance provenance = scene_provenance(spec);
+  Indicators indicators(spec, options);
   std::optional<plot::GlPlotter> plotter;
   for (const OutputSpec* o : chosen) {
     io::Provenance p = provenance;
@@ -129,7 +188,10 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
       }
       std::vector<FigureSink*> raw;
       for (const auto& sink : sinks) raw.push_back(sink.get());
-      const plot::Figure f = plot::build_figure(spec, *o, plot::figure_data(spec, *o, results));
+      plot::FigureData data = plot::figure_data(spec, *o, results);
+      if (o->figure.kind == FigureKind::scanmap) data.scan = indicators.scan(*o);
+      if (o->figure.kind == FigureKind::sheet && o->figure.panel_indicator) indicators.label_sheet(*o, data);
+      const plot::Figure f = plot::build_figure(spec, *o, data);
       write_figure(f, raw, p, [&](const FigureSink& sink, double seconds) {
         (sink.path().extension() == ".png" ? result.files : result.others).push_back(sink.path());
         if (!options.quiet) std::fprintf(stderr, "cardan: %s (%s, %.2f s)\n", sink.path().string().c_str(), size_text(sink.path()).c_str(), seconds);

@@ -1,7 +1,9 @@
 // Every output of a scene, end to end: what each needs is collected into one run plan (from all
 // of the scene's outputs, so an output's bytes do not depend on --only), each point is integrated
 // once (src/runs), then animations render into their frame sinks and figures into their files,
-// all on one GL context. `cardan render`, `render --write-hashes` and `check` all come here.
+// all on one GL context. A scanmap draws the scene's [scan], computed here (once for all of
+// them) or read from its `from` file; a sheet whose label names {verdict} gets each panel's
+// chaos indicator, computed here. `cardan render`, `render --write-hashes` and `check` all come here.
 //
 //   out/<scene>/<animation>/frame_000000.png ...     (frames = true, the default without video)
 //   out/<scene>/<animation>.mp4 / .webm / .gif        (video = ...)
@@ -24,7 +26,7 @@ struct SceneRenderOptions {
   std::string only;        // one output by name ("" = all)
   bool figures_only = false;  // `cardan figure`: the figure outputs only
   int threads = 2;         // PNG encoding threads
-  int sweep_threads = 0;   // sweep workers (0: balanced over all cores)
+  int sweep_threads = 0;   // sweep, scan and indicator workers (0: balanced over all cores)
   bool quiet = false;      // no per-output lines on stderr
   bool verbose = false;    // a debug line with the number of integrations
   bool progress = false;   // frame progress on stderr

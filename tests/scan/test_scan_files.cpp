@@ -129,7 +129,7 @@ TEST_CASE("merge refuses scan parts that do not belong, naming file, line and re
   const std::string text_b = read_all(b);
 
   SECTION("a missing shard") {
-    CHECK_THAT(refusal({a}), Contains("merge: cells missing from the parts: 1 3 5 7 9 11 (run shard 2/2)"));
+    CHECK_THAT(refusal({a}), Contains("cells missing from the parts: 1 3 5 7 9 11 (run shard 2/2)"));
   }
   SECTION("a row cut short: fewer fields") {
     const fs::path cut = work_dir() / "cut.csv";
