@@ -99,7 +99,7 @@ void add_scan_command(CLI::App& app) {
       "sharding. A cell in numerical trouble stops the scan, naming the cell, and writes nothing.");
   add_scene_args(cmd, o->scene);
   cmd->add_option("--out", o->out, "Output CSV (default out/<scene>/scan.csv, or scan.shard-I-of-N.csv)");
-  add_threads(cmd, o->scene.threads, "Worker threads, one cell each (default: all cores)");
+  add_threads(cmd, o->scene.threads, "Worker threads, one cell each (default: all cores, more workers when that evens out the rounds)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (the cells c with c % N == I - 1), for job arrays");
   cmd->callback([o] { run_scan_command(*o); });
 }

@@ -288,7 +288,7 @@ void check_part(std::istream& in, const std::filesystem::path& name) { (void)rea
 namespace {
 
 // Every unit of the run in exactly one part, with the rows the run writes; the owner of each.
-std::map<std::size_t, const Part*> coverage(const std::vector<Part>& parts, const char* where) {
+std::map<std::size_t, const Part*> coverage(const std::vector<Part>& parts, const std::string& where) {
   const Part& first = parts.front();
   const PartKind& kind = *first.kind;
   const Shape& shape = *first.shape;
@@ -326,7 +326,7 @@ std::map<std::size_t, const Part*> coverage(const std::vector<Part>& parts, cons
 
 }  // namespace
 
-void check_complete(const Part& part) { (void)coverage({part}, ("the file " + part.path.string()).c_str()); }
+void check_complete(const Part& part) { (void)coverage({part}, "the file " + part.path.string()); }
 
 void merge_parts(const std::filesystem::path& out, const std::vector<std::filesystem::path>& paths) {
   if (paths.empty()) throw std::runtime_error("merge: no parts given");

@@ -8,7 +8,8 @@
 #   tests/golden/golden.sh CARDAN list                    the names
 #
 # Sizes, frame counts and periods are cut down with --set so that all of them take well under a
-# minute; scenes without [[output]] get a small animation and a figure. Excluded:
+# minute; scenes without [[output]] get a small animation and a figure. kseries_scan's scanmap is
+# replaced by one that computes its (cut-down) scan instead of reading out/kseries_scan/scan.csv. Excluded:
 # scenes/hard/zero_inertia_link2.toml, whose runs must stop (singular mass matrix) by design.
 set -euo pipefail
 
@@ -40,6 +41,10 @@ scene_args() {
       'output[0].width=330' 'output[0].height=100' 'output[0].dpi=30' ;;
     paper_fig4) printf '%s\n' scenes/paper_fig4.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
       'output[0].width=300' 'output[0].height=220' 'output[0].dpi=30' ;;
+    kseries_scan) printf '%s\n' scenes/kseries_scan.toml scan.periods=60 \
+      'scan.x={key="model.link[*].stiffness", values=[33.0, 35.0, 37.0]}' \
+      'scan.y={key="initial.phi[1]", values=[0.001, 0.1, 0.2, 0.3]}' \
+      'output=[{name="scanmap", kind="scanmap", width=300, height=200, dpi=60, markers=[[35.0, 0.1]]}]' ;;
     chaotic_double) printf '%s\n' scenes/hard/chaotic_double.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     fast_drive) printf '%s\n' scenes/hard/fast_drive.toml simulation.t_end=1 "$(added_outputs timeseries)" ;;
     long_single) printf '%s\n' scenes/hard/long_single.toml simulation.t_end=125.66370614359172 \
@@ -51,7 +56,7 @@ scene_args() {
   esac
 }
 
-names="double swing double_overlay single kseries paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+names="double swing double_overlay single kseries kseries_scan paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
 
 if [ "$mode" = list ]; then
   echo $names

@@ -10,3 +10,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/gl_tests.cmake)
 cardan_discover_gl_tests(cardan_tests_scan)
 catch_discover_tests(cardan_tests_scan TEST_SPEC "[vector]~[gl]" PROPERTIES LABELS vector)
 catch_discover_tests(cardan_tests_scan TEST_SPEC "~[gl]~[vector]")
+
+# `cardan scan`, merge, scanmaps and sheet labels through the command line (figures need GL).
+if(TARGET cardan)
+  add_test(NAME cardan_scan_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scan_cli_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cardan_scan_cli PROPERTIES LABELS gl TIMEOUT 300)
+endif()
