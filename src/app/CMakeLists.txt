@@ -4,6 +4,7 @@ add_executable(cardan
   cmd_simulate.cpp
   cmd_sweep.cpp
   cmd_lyapunov.cpp
+  cmd_scan.cpp
   cmd_hash.cpp
   cmd_info.cpp
   cmd_bench.cpp

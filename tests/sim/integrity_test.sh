@@ -28,7 +28,7 @@ echo "merge refuses what does not belong:"
 expect 1 "cut.csv:[0-9]+: the row has [0-9]+ fields, the header 12" "$cardan" merge m.csv s1.csv cut.csv
 # A cut inside the last number: the row keeps its fields, but its last line has no line end.
 head -c -8 s2.csv > cut8.csv
-expect 1 "cut8.csv:[0-9]+: the line has no line end: the file was cut while it was written" "$cardan" merge m.csv s1.csv cut8.csv
+expect 1 "cut8.csv:[0-9]+: the last row does not end its line \(a cut file\)" "$cardan" merge m.csv s1.csv cut8.csv
 # A value that keeps 2 of its 25 points.
 awk -F, '!/^1,/ || ++n <= 2' s2.csv > short.csv
 expect 1 "short.csv: value 1 has 2 points, the scene asks for 25" "$cardan" merge m.csv s1.csv short.csv
