@@ -173,7 +173,7 @@ TEST_CASE("merge refuses scan parts that do not belong, naming file, line and re
     CHECK_THAT(refusal({a, sweep}), Contains("sweep.csv:1: is a sweep file, " + a.string() + " a scan file"));
   }
   SECTION("the same shard twice") {
-    CHECK_THAT(refusal({a, a, b}), Contains(a.string() + ": cell 0 (ix 0, iy 0) is in " + a.string() + " too"));
+    CHECK_THAT(refusal({a, a, b}), Contains(a.string() + ": given twice"));
   }
   SECTION("a whole file is not a shard") {
     CHECK_THAT(refusal({write("whole.csv", s), b}), Contains("whole.csv:") && Contains("not a shard: it records no `shard`"));
