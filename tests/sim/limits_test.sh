@@ -49,7 +49,7 @@ expect 1 "^cardan: error: numerical trouble at t = 0 s, link 2: singular mass ma
 grep -q "hint: the chain's inertias span more than double precision resolves: link 1 (mass 1 kg, length 3e+04 m" err.txt ||
   fail "no hint naming link 1: $(cat err.txt)"
 
-if "$cardan" render --help > /dev/null 2>&1; then
+if "$cardan" help render > /dev/null 2>&1; then  # a build without GL has no render
   echo "frame buffers: an animation the memory budget cannot hold is refused before any folder exists"
   r=(render "$src/scenes/swing.toml" -q --only swing --out out --set 'output[0].t_end=0')
   # 16384 x 16384 with 4 samples: about 18 GiB of frame buffers, against 2 GB of address space.
