@@ -185,7 +185,7 @@ std::optional<Provenance> json_text_provenance(std::string_view text, const std:
   Json doc;
   try {
     doc = Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw std::runtime_error(path + ": not JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("provenance")) return std::nullopt;

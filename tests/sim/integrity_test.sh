@@ -97,6 +97,8 @@ echo "  ok  --csv - is the file; numpy.genfromtxt(names=True, comments='#') and 
 "$cardan" info stdout.csv > out.txt || fail "cardan info failed"
 grep -q "fingerprint: [0-9a-f]\{64\}" out.txt || fail "info prints no fingerprint: $(cat out.txt)"
 echo "  ok  cardan info: $(grep fingerprint out.txt)"
+printf '{"provenance": {"cardan": "x"}, "results": [1e400]}' > huge.json
+expect 1 "huge.json: not JSON: .*number overflow" "$cardan" info huge.json
 
 # A file size limit (a full disk, as a quota shows it): the write fails with its errno text, the
 # process is not killed by SIGXFSZ, and no temporary stays.
