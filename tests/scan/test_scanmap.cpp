@@ -139,7 +139,7 @@ TEST_CASE("scan colours: regular in blues, chaotic in reds, shaded by value", "[
   CHECK(scan_color(100, true, 0, 2.5, 20).r == dark.r);
 }
 
-TEST_CASE("axis labels of scan keys carry the link and the unit; angles in degrees", "[scan][scanmap]") {
+TEST_CASE("axis labels of scan keys carry the link and the unit, angles in degrees", "[scan][scanmap]") {
   CHECK(key_label("model.link[*].stiffness").symbol == "k");
   CHECK(key_label("model.link[*].stiffness").unit == "N m/rad");
   CHECK(key_label("model.link[1].stiffness").symbol == "k_{2}");
