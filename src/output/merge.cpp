@@ -236,8 +236,6 @@ Part read_part(std::istream& in, const std::filesystem::path& path, bool sharded
         part.units = *idx;
         sorted_units = *idx;
         std::sort(sorted_units.begin(), sorted_units.end());
-      } else {
-        part.units = runs::shard_values(part.total, part.shard);
       }
     }
     if (line.empty()) fail(path, lineno, "empty line among the rows");
@@ -279,6 +277,18 @@ Part read_part(std::istream& in, const std::filesystem::path& path, bool sharded
   }
   if (in_comments) fail(path, lineno, "no rows and no shard lines after the header (an empty or cut file)");
   if (!ended) fail(path, lineno, "the last row does not end its line (a cut file)");
+  if (!kind.lists_units || !part.provenance.get("shard.values")) {
+    // The shard's units follow from I/N; a file claiming more than it has rows for is refused
+    // here, at its first unit without rows, before the list is made (its size is the claim's).
+    const std::size_t first = static_cast<std::size_t>(part.shard.index - 1), step = static_cast<std::size_t>(part.shard.count);
+    const std::size_t held = part.total > first ? (part.total - first + step - 1) / step : 0;
+    if (shape.rows_per_unit && held > part.counts.size())
+      for (std::size_t unit = first; unit < part.total; unit += step)
+        if (!part.counts.count(unit))
+          fail(path, 0, kind.unit_name(unit, shape) + " has 0 " + std::string(kind.rows) + ", the scene asks for " +
+                            std::to_string(*shape.rows_per_unit) + " (a run that stopped early, or a cut file)");
+    part.units = runs::shard_values(part.total, part.shard);
+  }
   part.shape = std::make_shared<const Shape>(std::move(shape));
   return part;
 }

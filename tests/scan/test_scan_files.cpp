@@ -23,14 +23,18 @@ using Catch::Matchers::Contains;
 
 namespace {
 
+// A folder of this process, removed at exit.
 fs::path work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("cardan_scan_files_test_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Root {
+    fs::path path = fs::temp_directory_path() / ("cardan_scan_files_test_" + std::to_string(::getpid()));
+    Root() { fs::create_directories(path); }
+    ~Root() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Root root;
+  return root.path;
 }
 
 SceneSpec scene(const std::vector<std::string>& overrides = {}) {
@@ -171,6 +175,16 @@ TEST_CASE("merge refuses scan parts that do not belong, naming file, line and re
     const fs::path sweep = work_dir() / "sweep.csv";
     put(sweep, "index,value,n,t,phi1\n# cardan: x\n# sweep.values: 1,2\n# shard: 2/2\n# shard.values: 1\n1,2,0,0,0\n");
     CHECK_THAT(refusal({a, sweep}), Contains("sweep.csv:1: is a sweep file, " + a.string() + " a scan file"));
+  }
+  SECTION("a shard claiming far more cells than it has rows for") {
+    std::string t = read_all(a);
+    const std::string key = "# scan.y.values: 0.001,0.10000000000000001,0.29999999999999999";
+    std::string more = key;
+    for (int i = 3; i < 100000; ++i) more += "," + std::to_string(i);
+    t.replace(t.find(key), key.size(), more);
+    const fs::path bad = work_dir() / "claim.csv";
+    put(bad, t);
+    CHECK_THAT(refusal({bad, b}), Contains("claim.csv: cell 12 (ix 0, iy 3) has 0 rows, the scene asks for 1"));
   }
   SECTION("the same shard twice") {
     CHECK_THAT(refusal({a, a, b}), Contains(a.string() + ": cell 0 (ix 0, iy 0) is in " + a.string() + " too"));
