@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -72,13 +73,21 @@ class Indicators {
  public:
   Indicators(const SceneSpec& spec, const SceneRenderOptions& options) : spec_(spec), options_(options) {}
 
-  // The scan a scanmap draws: its `from` file (checked against the scene's [scan]), else the
-  // scene's scan, computed on the first call.
+  // Reads (and checks against the scene's [scan]) the scan file of every scanmap among
+  // `outputs` that has one, so that a stale file stops the render before anything is drawn.
+  void read_files(const std::vector<const OutputSpec*>& outputs) {
+    for (const OutputSpec* o : outputs)
+      if (o->kind == OutputKind::figure && o->figure.kind == FigureKind::scanmap && !o->figure.from.empty() &&
+          !files_.count(o->figure.from)) {
+        const ScanFile f = read_scene_scan(spec_, o->figure.from);
+        files_.emplace(o->figure.from, scan_data(spec_, f.cells, f.threshold));
+      }
+  }
+
+  // The scan a scanmap draws: its `from` file (read_files), else the scene's scan, computed on
+  // the first call.
   plot::ScanData scan(const OutputSpec& o) {
-    if (!o.figure.from.empty()) {
-      const ScanFile f = read_scene_scan(spec_, o.figure.from);
-      return scan_data(spec_, f.cells, f.threshold);
-    }
+    if (!o.figure.from.empty()) return files_.at(o.figure.from);
     if (!computed_) {
       const auto start = std::chrono::steady_clock::now();
       runs::ScanOptions so;
@@ -101,6 +110,7 @@ class Indicators {
   const SceneSpec& spec_;
   const SceneRenderOptions& options_;
   std::optional<plot::ScanData> computed_;
+  std::map<std::string, plot::ScanData> files_;   // by `from`
 };
 
 // The grids an animation reads: its frames and its overlay panels' samples.
@@ -139,6 +149,10 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
                                                                         : ": no [[output]] to render"));
   }
 
+  // A scanmap's scan file is read and checked first: a stale one stops the render before it runs.
+  Indicators indicators(spec, options);
+  indicators.read_files(chosen);
+
   // One plan from every output of the scene (not only the chosen), so --only changes no bytes.
   runs::RunPlan plan = scene_run_plan(spec);
   for (const OutputSpec* o : chosen)
@@ -161,7 +175,6 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   if (results.scene) results.scene->rethrow();
 
   const io::Provenance provenance = scene_provenance(spec);
-  Indicators indicators(spec, options);
   std::optional<plot::GlPlotter> plotter;
   for (const OutputSpec* o : chosen) {
     io::Provenance p = provenance;
