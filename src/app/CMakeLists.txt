@@ -4,15 +4,17 @@ add_executable(cardan
   cmd_simulate.cpp
   cmd_sweep.cpp
   cmd_scan.cpp
+  cmd_lyapunov.cpp
   cmd_hash.cpp
   cmd_info.cpp
   cmd_bench.cpp
   bench_rhs.cpp
   bench_workprecision.cpp
   bench_maps.cpp
+  bench_lyapunov.cpp
   cmd_slurm.cpp
 )
-target_link_libraries(cardan PRIVATE cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
+target_link_libraries(cardan PRIVATE cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
                       cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 # The commands that draw (and --gl), only with GL.
 if(CARDAN_WITH_GL)
