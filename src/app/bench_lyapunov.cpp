@@ -8,7 +8,8 @@
 //   cell       MEGNO over C periods (chaos::megno, what one scan cell costs; its ratio is to the
 //              plain orbit over C periods), and the 64 x 64 scan on 2 cores it implies (target:
 //              5 minutes, so <= 0.15 s a cell on a core).
-// Default scene: the paper's double link, k = 35.005, from scenes/kseries.toml's start, at
+// Default scene: the paper's double link, k = 35.005, from a chaotic start (phi = (0.2, -0.1),
+// theta = (0.1, 0.3); scenes/kseries.toml started there until the k-series plane was scanned), at
 // scenes/double.toml's rtol = atol = 1e-10; P = 1000, C = 200.
 #include <cstdio>
 

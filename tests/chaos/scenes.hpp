@@ -30,7 +30,8 @@ atol = 1e-10
 )";
 }
 
-// The paper's double link from scenes/kseries.toml's start: chaotic.
+// The paper's double link from a start that is chaotic at every k of the k-series (the sheet's
+// start before issue 12; scenes/kseries.toml now starts where the regimes coexist).
 inline std::string paper_double(double damping = 0.0, const std::string& kinematics = "gimbal") {
   std::string link = R"(
 [[model.link]]

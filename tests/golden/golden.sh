@@ -36,7 +36,8 @@ scene_args() {
       'output[0].width=240' 'output[0].height=136' 'output[0].fps=2' 'output[0].t_start=9.0' 'output[0].t_end=10.0' ;;
     single) printf '%s\n' scenes/single.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     kseries) printf '%s\n' scenes/kseries.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
-      'sweep.values=[33.0, 36.0]' 'output[0].width=300' 'output[0].height=200' 'output[0].dpi=30' ;;
+      'sweep.values=[33.0, 36.0]' 'output[0].width=300' 'output[0].height=200' 'output[0].dpi=30' \
+      'output[0].indicator_periods=40' ;;
     paper_fig2) printf '%s\n' scenes/paper_fig2.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
       'output[0].width=330' 'output[0].height=100' 'output[0].dpi=30' ;;
     paper_fig4) printf '%s\n' scenes/paper_fig4.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \

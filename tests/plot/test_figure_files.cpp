@@ -177,15 +177,27 @@ TEST_CASE("paper_fig2 as PNG, PDF and SVG: titles, labels and ticks as text, the
   check_files(spec, w, texts, 10);
 }
 
-TEST_CASE("the k-series sheet as PNG, PDF and SVG: the title, every k, the PNG's picture", "[plot][vector][gl]") {
-  const SceneSpec spec = scene("kseries.toml", {"poincare.periods=600", "poincare.transient=100"});
+TEST_CASE("the k-series sheet as PNG, PDF and SVG: the title, every k with its verdict, the PNG's picture", "[plot][vector][gl]") {
+  const SceneSpec spec = scene("kseries.toml", {"poincare.periods=600", "poincare.transient=100", "output[0].indicator_periods=600"});
   const Written w = write(spec, "sheet");
   // The title as the scene writes it, its fields filled in and its markup drawn (t_n: n below).
   const std::string title = plain(*spec.outputs[0].figure.style.title);
   CHECK(title == "Double link, \u03C9 = 0.5: Poincare maps \u03C62(\u03B82) at tn = n 2\u03C0/\u03C9, n = 100 .. 599");
   std::vector<std::string> texts{title, "\u03B82 [rad]", "\u03C62 [rad]"};
-  for (const char* k : {"33", "33.5", "34", "34.5", "35.005", "36", "36.5", "37", "37.5"}) texts.push_back(std::string("k = ") + k);
-  const std::vector<std::string> ticks = tick_labels(figure_of(spec));
+  // Each panel says its k and MEGNO's verdict: "k = 34.5, chaotic" (which one is the chaos tests'
+  // business; here, that the label is drawn as text and names one of the two).
+  const std::vector<std::string> pdf_text = lines(run("pdftotext " + quoted(w.pdf) + " -"));
+  for (const char* k : {"33", "33.5", "34", "34.5", "35.005", "36", "36.5", "37", "37.5"}) {
+    const std::string regular = std::string("k = ") + k + ", regular", chaotic = std::string("k = ") + k + ", chaotic";
+    const bool has_regular = std::find(pdf_text.begin(), pdf_text.end(), regular) != pdf_text.end();
+    INFO("panel label of k = " << k);
+    CHECK(has_regular != (std::find(pdf_text.begin(), pdf_text.end(), chaotic) != pdf_text.end()));
+    texts.push_back(has_regular ? regular : chaotic);
+  }
+  SceneSpec unlabelled = spec;   // the ticks do not depend on the labels, which need the indicators
+  unlabelled.outputs[0].figure.label = "k = {}";
+  unlabelled.outputs[0].figure.panel_indicator.reset();
+  const std::vector<std::string> ticks = tick_labels(figure_of(unlabelled));
   CHECK(ticks.size() > 10);
   texts.insert(texts.end(), ticks.begin(), ticks.end());
   check_files(spec, w, texts, 10);
