@@ -37,20 +37,25 @@ struct BenchLine {
 };
 
 // --bench: frames per second end to end (load, integrate, render, PNG written) and where a frame's time goes.
-void print_bench(const SceneSpec& spec, const BenchLine& b, double wall, double cpu, int integrations, int threads) {
+// A scene of several animations renders them one after another: end to end counts all their
+// frames (`all`) over the scene's wall time, and "this animation" the output's own.
+void print_bench(const SceneSpec& spec, const BenchLine& b, std::int64_t all, double wall, double cpu, int integrations,
+                 int threads) {
   const auto& s = b.s;
   const double n = static_cast<double>(std::max<std::int64_t>(s.frames, 1));
+  const std::string of_all = all == s.frames ? "" : " (" + std::to_string(all) + " frames of every animation)";
   std::printf(
-      "bench %s/%s: %dx%d, %dx MSAA, %lld frames, %d integration(s); %.3f s = %.1f fps end to end (load, simulate, render, %s written)\n"
+      "bench %s/%s: %dx%d, %dx MSAA, %lld frames, %d integration(s); %.3f s = %.1f fps end to end%s (load, simulate, render, %s written)\n"
       "  GL thread per frame: draw+finish %.2f ms, read-back %.2f ms, overlays %.2f ms, wait for a free buffer %.2f ms\n"
       "  this animation: %.3f s = %.1f fps (render to files complete)\n"
       "  %s encode+write: %.2f ms per frame, summed over the sinks' workers (PNG on %d threads, a video on one)\n"
-      "  CPU (all threads) %.2f ms per frame end to end; load average at the end %.2f\n"
+      "  CPU (all threads) %.2f ms per frame end to end%s; load average at the end %.2f\n"
       "  %.1f KiB per frame, peak RSS %.0f MiB, renderer %s\n",
       spec.name.c_str(), b.name.c_str(), b.width, b.height, b.samples, static_cast<long long>(s.frames), integrations,
-      wall, wall > 0 ? static_cast<double>(s.frames) / wall : 0.0, b.sinks.c_str(), 1e3 * s.draw / n,
+      wall, wall > 0 ? static_cast<double>(all) / wall : 0.0, of_all.c_str(), b.sinks.c_str(), 1e3 * s.draw / n,
       1e3 * s.readback / n, 1e3 * s.overlay / n, 1e3 * s.wait / n, s.seconds,
-      s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0, b.sinks.c_str(), 1e3 * b.encode / n, threads, 1e3 * cpu / n, io::load_average(),
+      s.seconds > 0 ? static_cast<double>(s.frames) / s.seconds : 0.0, b.sinks.c_str(), 1e3 * b.encode / n, threads,
+      1e3 * cpu / static_cast<double>(std::max<std::int64_t>(all, 1)), all == s.frames ? "" : " (every animation's)", io::load_average(),
       static_cast<double>(b.bytes) / n / 1024.0, io::peak_rss_mib(), s.renderer.c_str());
 }
 
@@ -86,8 +91,10 @@ void run_render(const RenderCommand& o) {
   if (o.bench) ro.on_figure_file = [&](const std::filesystem::path& file, double s) { figure_files.emplace_back(file, s); };
   const output::SceneRender r = output::render_scene(spec, o.out, ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::int64_t all = 0;
+  for (const BenchLine& b : benches) all += b.s.frames;
   for (const BenchLine& b : benches)
-    print_bench(spec, b, wall, io::process_cpu_seconds() - cpu0, r.integrations, ro.threads);
+    print_bench(spec, b, all, wall, io::process_cpu_seconds() - cpu0, r.integrations, ro.threads);
   for (const auto& [file, s] : figure_files) {
     std::error_code ec;
     std::printf("bench figure %s: %.2f MiB written in %.3f s (the layout, shared by its formats, not counted)\n",

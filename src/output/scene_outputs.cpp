@@ -259,7 +259,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
     rop.progress = options.progress;
     if (overlay) rop.overlay = [&](std::int64_t frame, double) { overlay->draw(frame); };
     render::AnimationStats s = render::render_animation(aplan, states, sink, rop);
-    s.renderer = context.info().renderer;
+    s.renderer = context.info().renderer + " on " + context.info().backend;
     double encode = 0;
     std::uint64_t bytes = 0;
     std::string where;

@@ -76,7 +76,7 @@ struct AnimationStats {
   double overlay = 0;               // s laying out the overlay panels and issuing their GL commands
                                     // (llvmpipe rasterises them with the frame: that is in draw)
   double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
-  std::string renderer;             // GL_RENDERER
+  std::string renderer;             // GL_RENDERER and the backend: "llvmpipe (...) on egl-surfaceless"
 };
 
 // Renders every frame the sink does not have yet into the sink (on the current GL context).
