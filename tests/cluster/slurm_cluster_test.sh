@@ -4,6 +4,8 @@
 # as a job array of 3 plus a merge job, and the merged file has the bytes of a one-machine
 # `cardan sweep`. Then with shard 2 cancelled the merge job never runs (afterok) and a merge by
 # hand of the parts there are fails; rerunning only task 2 and the merge gives the bytes again.
+# Last, a scan (`--command scan`: its cells as a job array of 3 and a merge job) gives the bytes
+# of a one-machine `cardan scan`.
 # Skips (77) unless root with the Slurm and munge daemons installed, or when the cluster does
 # not come up (the daemons' logs say why). Usage: slurm_cluster_test.sh CARDAN SRC
 set -euo pipefail
@@ -198,3 +200,16 @@ wait_done "$merge"; [ "$s" = COMPLETED ] || { cat "$tmp"/cut/logs/*; fail "merge
 echo "cluster: task 2 rerun as job $again: $(states "$again"); merge job $merge: $s, $(elapsed)"
 cmp "$tmp/one.csv" "$tmp/cut/sweep.csv"
 echo "cluster: cut/sweep.csv = one-machine sweep after rerunning shard 2, $(elapsed)"
+
+# 4. A scan of the k-series plane (12 cells, 20 periods each) as 3 array tasks and a merge job.
+scan_scene=$src/scenes/kseries_scan.toml
+scan_opts=(--set scan.periods=20 --set 'scan.x={key="model.link[*].stiffness", values=[33.0, 35.005, 37.5]}'
+           --set 'scan.y={key="initial.phi[1]", values=[0.001, 0.1, 0.2, 0.3]}')
+"$cardan" scan "$scan_scene" "${scan_opts[@]}" -q --out "$tmp/one_scan.csv"
+timeout 60 "$cardan" slurm "$scan_scene" --command scan --tasks 3 "${scan_opts[@]}" --time 5 --out "$tmp/scan" --submit \
+  | tee "$tmp/submit"
+job_ids "$tmp/submit"
+wait_done "$merge"; [ "$s" = COMPLETED ] || { cat "$tmp"/scan/logs/*; fail "scan merge job $merge: $s"; }
+[ "$(states "$array")" = COMPLETED ] || fail "scan array job $array: $(states "$array")"
+cmp "$tmp/one_scan.csv" "$tmp/scan/scan.csv"
+echo "cluster: scan merge job $merge COMPLETED; scan/scan.csv = one-machine scan ($(grep -vc '^#' "$tmp/one_scan.csv") lines of cells and header), $(elapsed)"
