@@ -8,8 +8,9 @@
 #   tests/golden/golden.sh CARDAN list                    the names
 #
 # Sizes, frame counts and periods are cut down with --set so that all of them take well under a
-# minute; scenes without [[output]] get a small animation and a figure. kseries_scan's scanmap is
-# replaced by one that computes its (cut-down) scan instead of reading out/kseries_scan/scan.csv. Excluded:
+# minute; scenes without [[output]] get a small animation and a figure. kseries_scan's (and
+# kseries_point_mass_scan's) scanmap is replaced by one that computes its (cut-down) scan instead
+# of reading its scan.csv. Excluded:
 # scenes/hard/zero_inertia_link2.toml, whose runs must stop (singular mass matrix) by design.
 set -euo pipefail
 
@@ -38,11 +39,18 @@ scene_args() {
     kseries) printf '%s\n' scenes/kseries.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
       'sweep.values=[33.0, 36.0]' 'output[0].width=300' 'output[0].height=200' 'output[0].dpi=30' \
       'output[0].indicator_periods=40' ;;
+    kseries_point_mass) printf '%s\n' scenes/kseries_point_mass.toml simulation.t_end=4 poincare.periods=40 poincare.transient=5 \
+      'sweep.values=[33.0, 36.0]' 'output[0].width=300' 'output[0].height=200' 'output[0].dpi=30' \
+      'output[0].indicator_periods=40' ;;
     paper_fig2) printf '%s\n' scenes/paper_fig2.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
       'output[0].width=330' 'output[0].height=100' 'output[0].dpi=30' ;;
     paper_fig4) printf '%s\n' scenes/paper_fig4.toml simulation.t_end=20 poincare.periods=40 poincare.transient=5 \
       'output[0].width=300' 'output[0].height=220' 'output[0].dpi=30' ;;
     kseries_scan) printf '%s\n' scenes/kseries_scan.toml scan.periods=60 \
+      'scan.x={key="model.link[*].stiffness", values=[33.0, 35.0, 37.0]}' \
+      'scan.y={key="initial.phi[1]", values=[0.001, 0.1, 0.2, 0.3]}' \
+      'output=[{name="scanmap", kind="scanmap", width=300, height=200, dpi=60, markers=[[35.0, 0.1]]}]' ;;
+    kseries_point_mass_scan) printf '%s\n' scenes/kseries_point_mass_scan.toml scan.periods=60 \
       'scan.x={key="model.link[*].stiffness", values=[33.0, 35.0, 37.0]}' \
       'scan.y={key="initial.phi[1]", values=[0.001, 0.1, 0.2, 0.3]}' \
       'output=[{name="scanmap", kind="scanmap", width=300, height=200, dpi=60, markers=[[35.0, 0.1]]}]' ;;
@@ -57,7 +65,7 @@ scene_args() {
   esac
 }
 
-names="double swing double_overlay single kseries kseries_scan paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+names="double swing double_overlay single kseries kseries_scan kseries_point_mass kseries_point_mass_scan paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
 
 if [ "$mode" = list ]; then
   echo $names
