@@ -93,6 +93,7 @@ class Indicators {
       runs::ScanOptions so;
       so.threads = options_.sweep_threads;
       computed_ = scan_data(spec_, runs::run_scan(spec_, so), runs::verdict_threshold(spec_.scan->settings()));
+      integrations_ += static_cast<int>(computed_->values.size());
       if (!options_.quiet)
         std::fprintf(stderr, "cardan: %s: scan of %zu cells (%.2f s)\n", spec_.name.c_str(), computed_->values.size(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -101,16 +102,21 @@ class Indicators {
   }
 
   // The indicator of each sweep value, for a sheet whose label names {verdict} or {indicator}.
-  void label_sheet(const OutputSpec& o, plot::FigureData& data) const {
+  void label_sheet(const OutputSpec& o, plot::FigureData& data) {
     const std::vector<chaos::IndicatorValue> v = runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads);
+    integrations_ += static_cast<int>(v.size());
     for (std::size_t i = 0; i < data.sweep.size() && i < v.size(); ++i) data.sweep[i].indicator = plot::Verdict{v[i].value, v[i].chaotic};
   }
+
+  // The runs of the variational system so far (one per labelled sweep value or computed cell).
+  int integrations() const { return integrations_; }
 
  private:
   const SceneSpec& spec_;
   const SceneRenderOptions& options_;
   std::optional<plot::ScanData> computed_;
   std::map<std::string, plot::ScanData> files_;   // by `from`
+  int integrations_ = 0;                           // of the variational system, one per value or cell
 };
 
 // The grids an animation reads: its frames and its overlay panels' samples.
@@ -286,6 +292,10 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
     }
     if (options.on_animation) options.on_animation(aplan, s, encode, bytes);
   }
+  result.indicator_integrations = indicators.integrations();
+  if (options.verbose && result.indicator_integrations > 0)
+    std::fprintf(stderr, "cardan: debug: %s: indicator integrations (with tangent dynamics): %d\n", spec.name.c_str(),
+                 result.indicator_integrations);
   return result;
 }
 

@@ -48,6 +48,7 @@ struct SceneRender {
   std::vector<std::string> skipped;          // png_only: "<output>: why", outputs that write no PNG
   gl::ContextInfo gl;                        // the context the pixels came from
   int integrations = 0;                      // of the scene and its sweep
+  int indicator_integrations = 0;            // with tangent dynamics: sheet labels, computed scans
 };
 
 // What every output of the scene needs from the runs (all of them, whatever --only picks).
