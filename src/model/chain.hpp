@@ -29,10 +29,22 @@ using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S>
 using Mat3 = Eigen::Matrix<S, 3, 3>;
 
-// a . b. For double, Eigen's dot, whose association follows its SIMD packets (for SSE2,
-// (a0 b0 + a1 b1) + a2 b2); for duals, the value is that same double dot of the values, so the
-// value parts stay bit for bit those of the double code.
-inline double dot(const Vec3<double>& a, const Vec3<double>& b) { return a.dot(b); }
+// The type of the model's parameters next to a scalar S: double for doubles and for duals (the
+// parameters are constants, without derivatives); lanes carry one model per lane (lanes.hpp).
+template <class S>
+struct ParamOf {
+  using type = double;
+};
+template <class S>
+using Param = typename ParamOf<S>::type;
+
+// a . b = (a0 b0 + a1 b1) + a2 b2, written out so that the association does not depend on how
+// Eigen packs a dot for the instruction set (lanes.hpp associates the same way); for duals, the
+// value is that same double dot of the values, so the value parts stay bit for bit those of the
+// double code.
+inline double dot(const Vec3<double>& a, const Vec3<double>& b) {
+  return a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
+}
 template <class S>
 S dot(const Vec3<S>& a, const Vec3<S>& b) {
   S r = a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
@@ -56,7 +68,7 @@ struct Sym3 {
     return *this;
   }
   // this += m (|d|^2 1 - d d^T): a point mass m at offset d (parallel axes).
-  void add_point(double m, const Vec3<S>& d) {
+  void add_point(const Param<S>& m, const Vec3<S>& d) {
     const S mx = m * d.x(), my = m * d.y(), mz = m * d.z();
     xx += my * d.y() + mz * d.z();
     yy += mx * d.x() + mz * d.z();
@@ -77,11 +89,17 @@ struct Sym3 {
   }
 };
 
-// R diag(I) R^T; for I1 = I2 it is I1 1 + (I3 - I1) z z^T with z = R e3.
-template <class S>
-inline Sym3<S> rotated_inertia(const Mat3<S>& R, const Eigen::Vector3d& I) {
+// Whether a link is axisymmetric (I1 = I2): a branch of the dynamics, so part of what the lanes
+// of one ensemble must share (lane_model.hpp).
+inline bool axisymmetric(const Link& link) { return link.inertia.x() == link.inertia.y(); }
+
+// R diag(I) R^T for the inertia I of `link` (a Link, or the lanes' links of lane_model.hpp); for
+// I1 = I2 it is I1 1 + (I3 - I1) z z^T with z = R e3.
+template <class S, class L>
+inline Sym3<S> rotated_inertia(const Mat3<S>& R, const L& link) {
+  const auto& I = link.inertia;
   Sym3<S> s{};
-  if (I.x() == I.y()) {
+  if (axisymmetric(link)) {
     const Vec3<S> z = R.col(2), dz = (I.z() - I.x()) * z;
     s.xx = I.x() + dz.x() * z.x(), s.yy = I.x() + dz.y() * z.y(), s.zz = I.x() + dz.z() * z.z();
     s.xy = dz.x() * z.y(), s.xz = dz.x() * z.z(), s.yz = dz.y() * z.z();
@@ -124,10 +142,11 @@ struct Chain {
   // Fills link[] and axes at (q, q', t). Rates = true (dynamics, energies) gives the rates and
   // inertias but not the poses' rotations (world_R_link, world_R_parent); Rates = false gives
   // poses only, with qd unused. NL > 0 fixes the number of links at compile time (so the loops
-  // unroll); NL = 0 takes it from the model. Defined in forward.hpp; kinematics.cpp holds the
-  // double instances, tangent.cpp instantiates the dual ones.
-  template <int NL, bool Rates>
-  void forward(const Model& model, const S* q, const S* qd, double t);
+  // unroll); NL = 0 takes it from the model. The model is a Model with t a double, or for lanes
+  // a LaneModel with a time per lane (lane_model.hpp). Defined in forward.hpp; kinematics.cpp
+  // holds the double instances, tangent.cpp instantiates the dual ones, the lane kernels theirs.
+  template <int NL, bool Rates, class ModelT, class Time>
+  void forward(const ModelT& model, const S* q, const S* qd, Time t);
 };
 
 // R <- R * Rot_axis(angle) about local axis `col` (0 = x, 1 = y, 2 = z), in place; c, s are

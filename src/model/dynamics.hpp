@@ -26,11 +26,20 @@ using MatrixX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>
 using VectorX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
 
 namespace detail {
+// How the factorisations and the closed form report a pivot at rounding level for one state
+// (doubles, and duals by their values): thrown at once. Lanes record it per lane instead
+// (lane_model.hpp), and their other lanes go on.
+struct ThrowSingular {
+  void operator()(bool ok, int dof, double pivot, double scale) const {
+    if (!ok) throw SingularMassMatrix(dof, pivot, scale);
+  }
+};
+
 // Links l..N as one body about the joint point P_l, and their bias wrenches (equations.hpp).
 // Scratch: the backward pass sets every field before it is read.
 template <class S>
 struct Composite {
-  double mass;           // a constant of the model, not of the state
+  Param<S> mass;         // a constant of the model, not of the state
   Vec3<S> first_moment;  // sum m (C - P_l)
   Sym3<S> inertia;       // about P_l
   Vec3<S> force;         // bias force sum

@@ -29,9 +29,10 @@ namespace cardan::detail {
 
 // M (row-major, 2N x 2N) and f at (q, q', t) into plain arrays, from the chain's kinematics at
 // that state (filled here) and the composites c[0..N-1] (scratch); the drive row too when
-// drive_row is given. NL > 0 fixes the number of links at compile time.
-template <class S, int NL>
-void equations_n(const Model& model, Chain<S>& chain, Composite<S>* c, const S* q, const S* qd, double t, S* M,
+// drive_row is given. NL > 0 fixes the number of links at compile time. The model and t as for
+// Chain::forward: a Model and a double, or lanes' models and times.
+template <class S, int NL, class ModelT, class Time>
+void equations_n(const ModelT& model, Chain<S>& chain, Composite<S>* c, const S* q, const S* qd, Time t, S* M,
                  S* f, S* drive_row, S* drive_bias) {
   const int n = NL > 0 ? NL : model.links(), dofs = 2 * n;
   chain.template forward<NL, true>(model, q, qd, t);
@@ -39,7 +40,7 @@ void equations_n(const Model& model, Chain<S>& chain, Composite<S>* c, const S* 
   // Backward pass: composites of links l..N about P_l. Kept per link for the mass matrix.
   for (int l = n - 1; l >= 0; --l) {
     const LinkKinematics<S>& k = chain.link[l];
-    const Link& L = model.link[l];
+    const auto& L = model.link[l];
     Composite<S>& here = c[l];
     const Vec3<S> r = k.p_com - k.p_joint;
     Vec3<S> acc = k.a_com_bias;
@@ -90,7 +91,7 @@ void equations_n(const Model& model, Chain<S>& chain, Composite<S>* c, const S* 
         M[k * dofs + j] = m;
       }
     }
-    const Link& L = model.link[k / 2];
+    const auto& L = model.link[k / 2];
     f[k] = -dot(ak.a, c[k / 2].moment) - L.stiffness * q[k] - L.damping * qd[k];
   }
   if (drive_row) {

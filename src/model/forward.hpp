@@ -35,13 +35,13 @@ inline void for_each_axis(F&& f) {
 }
 
 // Chain::forward for registry entry KI.
-template <class S, int NL, bool Rates, std::size_t KI>
-void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, double t) {
+template <class S, int NL, bool Rates, std::size_t KI, class ModelT, class Time>
+void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, Time t) {
   const int n = NL > 0 ? NL : model.links();
   Mat3<S> R = Mat3<S>::Identity();
   Vec3<S> w = Vec3<S>::Zero(), alpha = Vec3<S>::Zero();
   Vec3<S> P = Vec3<S>::Zero(), vP = Vec3<S>::Zero(), aP = Vec3<S>::Zero();
-  const double psi = model.drive_angle(t);
+  const auto psi = model.drive_angle(t);
 
   // Link i: its joint's axes, then its points and rates.
   auto link_step = [&](int i, auto first) {
@@ -73,14 +73,14 @@ void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, do
         }
       }
     });
-    const Link& L = model.link[i];
+    const auto& L = model.link[i];
     const Vec3<S> z = R.col(2);
     k.p_joint = P;
     k.p_com = P - L.com * z;
     k.p_end = P - L.length * z;
     if constexpr (!Rates) k.world_R_link = R;
     if constexpr (Rates) {
-      k.inertia_world = rotated_inertia(R, L.inertia);
+      k.inertia_world = rotated_inertia(R, L);
       const Vec3<S> u = w.cross(z), tz = alpha.cross(z) + w.cross(u);
       k.w = w;
       k.alpha_bias = alpha;
@@ -96,8 +96,8 @@ void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, do
 }
 
 template <class S>
-template <int NL, bool Rates>
-void Chain<S>::forward(const Model& model, const S* q, const S* qd, double t) {
+template <int NL, bool Rates, class ModelT, class Time>
+void Chain<S>::forward(const ModelT& model, const S* q, const S* qd, Time t) {
   const auto key = static_cast<std::size_t>(model.joint->key);
   [&]<std::size_t... KI>(std::index_sequence<KI...>) {
     ((key == KI ? forward_as<S, NL, Rates, KI>(*this, model, q, qd, t) : void()), ...);

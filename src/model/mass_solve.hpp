@@ -7,6 +7,9 @@
 // with the 2 x 2 inverses in closed form: two divisions where LDL^T needs four in sequence.
 // The pivots are those of LDL^T: A00, det A / A00, S00, det S / S00.
 // Otherwise LDL^T, whose pivots D_j are Cholesky's squared diagonal, without the square roots.
+//
+// Written for T = double or lane vectors (lanes.hpp), with the same operations; a pivot check
+// goes to `fail` (ThrowSingular for doubles; lanes record the lanes that fail, and go on).
 #pragma once
 
 #include <algorithm>
@@ -18,36 +21,40 @@
 namespace cardan::detail {
 
 // The 2 x 2 block factors of a 4 x 4 mass matrix.
+template <class T>
 struct Block4Factor {
-  double a00, a01, a11, b00, b01, b10, b11;
-  double ia;                 // 1 / det A
-  double x00, x01, x10, x11; // A^-1 B
-  double s00, s01, s11;      // S = C - B^T A^-1 B
-  double is;                 // 1 / det S
+  T a00, a01, a11, b00, b01, b10, b11;
+  T ia;                 // 1 / det A
+  T x00, x01, x10, x11; // A^-1 B
+  T s00, s01, s11;      // S = C - B^T A^-1 B
+  T is;                 // 1 / det S
 
-  void factor(int, const double* M) {
+  template <class Fail = ThrowSingular>
+  void factor(int, const T* M, Fail&& fail = {}) {
+    using std::abs;
+    using std::max;
     a00 = M[0], a01 = M[1], a11 = M[5];
     b00 = M[2], b01 = M[3], b10 = M[6], b11 = M[7];
-    const double c00 = M[10], c01 = M[11], c11 = M[15];
-    const double scale = std::max(std::max(std::abs(a00), std::abs(a11)), std::max(std::abs(c00), std::abs(c11)));
-    const double tiny = 1e-10 * scale;
-    const double det_a = a00 * a11 - a01 * a01;
-    if (!(a00 > tiny)) throw SingularMassMatrix(0, a00, scale);
-    if (!(det_a > tiny * a00)) throw SingularMassMatrix(1, det_a / a00, scale);
+    const T c00 = M[10], c01 = M[11], c11 = M[15];
+    const T scale = max(max(abs(a00), abs(a11)), max(abs(c00), abs(c11)));
+    const T tiny = 1e-10 * scale;
+    const T det_a = a00 * a11 - a01 * a01;
+    fail(a00 > tiny, 0, a00, scale);
+    fail(det_a > tiny * a00, 1, det_a / a00, scale);
     ia = 1.0 / det_a;
     x00 = (a11 * b00 - a01 * b10) * ia, x01 = (a11 * b01 - a01 * b11) * ia;
     x10 = (a00 * b10 - a01 * b00) * ia, x11 = (a00 * b11 - a01 * b01) * ia;
     s00 = c00 - (b00 * x00 + b10 * x10), s01 = c01 - (b00 * x01 + b10 * x11), s11 = c11 - (b01 * x01 + b11 * x11);
-    const double det_s = s00 * s11 - s01 * s01;
-    if (!(s00 > tiny)) throw SingularMassMatrix(2, s00, scale);
-    if (!(det_s > tiny * s00)) throw SingularMassMatrix(3, det_s / s00, scale);
+    const T det_s = s00 * s11 - s01 * s01;
+    fail(s00 > tiny, 2, s00, scale);
+    fail(det_s > tiny * s00, 3, det_s / s00, scale);
     is = 1.0 / det_s;
   }
   // b <- M^-1 b.
-  void solve(int, double* b) const {
-    const double y0 = (a11 * b[0] - a01 * b[1]) * ia, y1 = (a00 * b[1] - a01 * b[0]) * ia;
-    const double r0 = b[2] - (b00 * y0 + b10 * y1), r1 = b[3] - (b01 * y0 + b11 * y1);
-    const double z0 = (s11 * r0 - s01 * r1) * is, z1 = (s00 * r1 - s01 * r0) * is;
+  void solve(int, T* b) const {
+    const T y0 = (a11 * b[0] - a01 * b[1]) * ia, y1 = (a00 * b[1] - a01 * b[0]) * ia;
+    const T r0 = b[2] - (b00 * y0 + b10 * y1), r1 = b[3] - (b01 * y0 + b11 * y1);
+    const T z0 = (s11 * r0 - s01 * r1) * is, z1 = (s00 * r1 - s01 * r0) * is;
     b[0] = y0 - (x00 * z0 + x01 * z1);
     b[1] = y1 - (x10 * z0 + x11 * z1);
     b[2] = z0;
@@ -56,50 +63,53 @@ struct Block4Factor {
 };
 
 // LDL^T of an n x n mass matrix; ND > 0 fixes n at compile time.
-template <int ND>
+template <class T, int ND>
 struct LdltFactor {
-  double L[16 * 16], D_inv[16];
+  T L[16 * 16], D_inv[16];
 
-  void factor(int n_runtime, const double* M) {
+  template <class Fail = ThrowSingular>
+  void factor(int n_runtime, const T* M, Fail&& fail = {}) {
+    using std::abs;
+    using std::max;
     const int n = ND > 0 ? ND : n_runtime;
-    double D[16], v[16];
-    double scale = 0;
-    for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(M[i * n + i]));
-    const double tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
+    T D[16], v[16];
+    T scale = 0.0;
+    for (int i = 0; i < n; ++i) scale = max(scale, abs(M[i * n + i]));
+    const T tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
     for (int j = 0; j < n; ++j) {
-      double d = M[j * n + j];
+      T d = M[j * n + j];
       for (int k = 0; k < j; ++k) {
         v[k] = L[j * 16 + k] * D[k];
         d -= L[j * 16 + k] * v[k];
       }
-      if (!(d > tiny)) throw SingularMassMatrix(j, d, scale);
+      fail(d > tiny, j, d, scale);
       D[j] = d;
       D_inv[j] = 1.0 / d;
       for (int i = j + 1; i < n; ++i) {
-        double s = M[i * n + j];
+        T s = M[i * n + j];
         for (int k = 0; k < j; ++k) s -= L[i * 16 + k] * v[k];
         L[i * 16 + j] = s * D_inv[j];
       }
     }
   }
   // b <- M^-1 b (n as given to factor).
-  void solve(int n_runtime, double* b) const {
+  void solve(int n_runtime, T* b) const {
     const int m = ND > 0 ? ND : n_runtime;
     for (int i = 0; i < m; ++i) {
-      double s = b[i];
+      T s = b[i];
       for (int k = 0; k < i; ++k) s -= L[i * 16 + k] * b[k];
       b[i] = s;
     }
     for (int i = m - 1; i >= 0; --i) {
-      double s = b[i] * D_inv[i];
+      T s = b[i] * D_inv[i];
       for (int k = i + 1; k < m; ++k) s -= L[k * 16 + i] * b[k];
       b[i] = s;
     }
   }
 };
 
-// The factor for ND dofs (ND = 0: any number).
-template <int ND>
-using MassFactor = std::conditional_t<ND == 4, Block4Factor, LdltFactor<ND>>;
+// The factor for ND dofs (ND = 0: any number) on T.
+template <int ND, class T = double>
+using MassFactor = std::conditional_t<ND == 4, Block4Factor<T>, LdltFactor<T, ND>>;
 
 }  // namespace cardan::detail
