@@ -23,6 +23,20 @@ if(CARDAN_SANITIZE)
   target_link_options(cardan_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The width-4 lanes of ensembles (docs/ensembles.md): a few units compiled with -mavx2 (which does
+# not enable FMA; -ffp-contract=off stays), called only on CPUs that have AVX2. The rest of the
+# build keeps the baseline instruction set.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx2 CARDAN_COMPILER_HAS_AVX2)
+if(CARDAN_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(CARDAN_AVX2_LANES ON)
+else()
+  set(CARDAN_AVX2_LANES OFF)
+endif()
+# Eigen's fixed-size types keep the alignment of the other units there (16 bytes, not AVX's 32).
+set(CARDAN_AVX2_OPTIONS -mavx2)
+set(CARDAN_AVX2_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus REQUIRED)

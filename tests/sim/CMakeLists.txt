@@ -7,6 +7,7 @@ add_executable(cardan_tests_sim
   test_reference.cpp
   test_hard.cpp
   test_map_compare.cpp
+  test_lanes.cpp
 )
 target_link_libraries(cardan_tests_sim PRIVATE cardan_test_main cardan_runs cardan_integrate cardan_output cardan_io Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_sim PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,3 +21,9 @@ add_test(NAME cardan_sweep_merge_cli
 add_test(NAME cardan_integrity_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integrity_test.sh $<TARGET_FILE:cardan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cardan_integrity_cli PROPERTIES TIMEOUT 300)
+
+# The AVX2 lane units export no code but their factories (lanes_symbols_test.sh says why).
+if(CARDAN_AVX2_LANES)
+  add_test(NAME cardan_lanes_avx2_symbols
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_OBJECTS:cardan_model_avx2>)
+endif()

@@ -1,0 +1,69 @@
+// The dynamics of W trajectories at once, one per lane of a vector register: x' = F(x, t) for W
+// states, each with its own Model and its own time, lane l bit for bit what Dynamics gives for
+// lane l alone (docs/ensembles.md says why). The integrator's ensembles (integrate/ensemble.hpp)
+// step their lanes with it.
+//
+// Widths: 2 (SSE2 pairs, in every x86-64 build; GCC's generic vectors elsewhere) and 4 (AVX2,
+// compiled in one unit with -mavx2 and picked only when the CPU has AVX2). The lanes of one
+// evaluator share the branches of the dynamics (LaneShape), not the numbers.
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include "model/chain.hpp"
+#include "model/model.hpp"
+
+namespace cardan {
+
+inline constexpr int kMaxLanes = 4;
+
+// What the models of one evaluator's lanes share: the branches the dynamics take (the number of
+// links, the kinematics, the closed form, which links have I1 = I2). Masses, lengths, inertias,
+// stiffnesses, damping, gravity, omega and psi0 may differ from lane to lane.
+struct LaneShape {
+  int links = 0;
+  Kinematics kinematics = Kinematics::gimbal;
+  bool closed_form = false;
+  std::array<bool, detail::kMaxLinks> axisymmetric{};
+
+  static LaneShape of(const Model& model);
+  bool operator==(const LaneShape&) const = default;
+};
+
+// The first pivot check a lane failed, as SingularMassMatrix carries it.
+struct LanePivot {
+  int dof = 0;
+  double pivot = 0, scale = 0;
+};
+
+// W lanes' dynamics; one per thread (it holds scratch).
+class LaneDynamics {
+ public:
+  virtual ~LaneDynamics() = default;
+  int width() const { return width_; }
+  const LaneShape& shape() const { return shape_; }
+
+  // Lane l's model from now on; it must be of this evaluator's shape (LaneShape::of).
+  virtual void set_model(int lane, const Model& model) = 0;
+  // dxdt = F(x, t) in every lane: entry m of lane l at x[m W + l] (4N entries per lane, the layout
+  // of dxdt too), lane l's time t[l]. Bit l of the result is set when lane l's mass matrix is
+  // singular, with its first failed pivot in pivots[l] (where Dynamics would have thrown); every
+  // other lane is exact.
+  virtual unsigned evaluate(const double* x, const double* t, double* dxdt, LanePivot* pivots) = 0;
+
+ protected:
+  LaneDynamics(int width, const LaneShape& shape) : width_(width), shape_(shape) {}
+
+ private:
+  int width_;
+  LaneShape shape_;
+};
+
+// Whether this machine runs `width` lanes: 2 always, 4 on a CPU with AVX2 (in an x86-64 build).
+bool lanes_available(int width);
+
+// An evaluator of `width` (2 or 4, available) lanes for models of `shape`.
+std::unique_ptr<LaneDynamics> make_lane_dynamics(int width, const LaneShape& shape);
+
+}  // namespace cardan

@@ -1,0 +1,141 @@
+// The lane evaluator of lane_dynamics.hpp for one width and instruction set, written once: the
+// translation units lanes_sse2.cpp and lanes_avx2.cpp instantiate it with a Tag of their own
+// (lanes.hpp says why). Internal to src/model.
+//
+// A LaneModel holds the lanes' models as lanes (lane l of every parameter is model l's), with the
+// shape they share, and answers what the dynamics templates ask of a Model (links(), link[i],
+// gravity, omega, drive_angle(t), joint). The evaluation is Dynamics::accelerations, step for
+// step: the closed form, or equations_n and the factor of mass_solve.hpp for the same number of
+// links; a failed pivot is recorded per lane (LaneFailures) where the scalar code throws.
+#pragma once
+
+#include <array>
+
+#include "model/closed_form.hpp"
+#include "model/dynamics.hpp"
+#include "model/equations.hpp"
+#include "model/forward.hpp"
+#include "model/lane_dynamics.hpp"
+#include "model/lanes.hpp"
+#include "model/mass_solve.hpp"
+
+namespace cardan::detail {
+
+template <class V>
+struct LaneLink {
+  V mass, length, com;
+  Vec3<V> inertia;
+  V stiffness, damping;
+  bool axisymmetric;  // the same in every lane (LaneShape)
+};
+
+template <class V>
+inline bool axisymmetric(const LaneLink<V>& link) {
+  return link.axisymmetric;
+}
+
+template <class V>
+struct LaneModel {
+  int n = 0;
+  const JointKinematics* joint = nullptr;
+  bool use_closed_form = false;
+  V gravity, omega, psi0;
+  std::array<LaneLink<V>, kMaxLinks> link;
+
+  explicit LaneModel(const LaneShape& shape)
+      : n(shape.links), joint(&joint_kinematics(shape.kinematics)), use_closed_form(shape.closed_form) {
+    for (int i = 0; i < n; ++i) link[i].axisymmetric = shape.axisymmetric[i];
+  }
+  int links() const { return n; }
+  int dofs() const { return 2 * n; }
+  // Model::drive_angle, lane by lane.
+  V drive_angle(const V& t) const { return omega * t + psi0; }
+
+  // Lane l takes the numbers of `m` (of this shape).
+  void set(int l, const Model& m) {
+    gravity.set(l, m.gravity);
+    omega.set(l, m.omega);
+    psi0.set(l, m.psi0);
+    for (int i = 0; i < n; ++i) {
+      const Link& s = m.link[i];
+      LaneLink<V>& d = link[i];
+      d.mass.set(l, s.mass);
+      d.length.set(l, s.length);
+      d.com.set(l, s.com);
+      for (int c = 0; c < 3; ++c) d.inertia[c].set(l, s.inertia[c]);
+      d.stiffness.set(l, s.stiffness);
+      d.damping.set(l, s.damping);
+    }
+  }
+};
+
+// The pivot checks of the lanes: the first failure of each lane, in the order the scalar code
+// checks (and would throw at).
+template <class V>
+struct LaneFailures {
+  unsigned failed = 0;
+  LanePivot* pivots;
+
+  void operator()(const typename V::Mask& ok, int dof, const V& pivot, const V& scale) {
+    for (int l = 0; l < V::width; ++l) {
+      if (ok[l] || (failed >> l & 1u)) continue;
+      failed |= 1u << l;
+      pivots[l] = {dof, pivot[l], scale[l]};
+    }
+  }
+};
+
+template <int W, class Tag>
+class LaneDynamicsFor final : public LaneDynamics {
+ public:
+  using V = Lanes<W, Tag>;
+
+  explicit LaneDynamicsFor(const LaneShape& shape) : LaneDynamics(W, shape), model_(shape) {}
+
+  void set_model(int lane, const Model& model) override { model_.set(lane, model); }
+
+  unsigned evaluate(const double* x, const double* t, double* dxdt, LanePivot* pivots) override {
+    const int dofs = model_.dofs();
+    V state[4 * kMaxLinks], qdd[2 * kMaxLinks];
+    for (int i = 0; i < 2 * dofs; ++i) state[i] = V::load(x + i * W);
+    for (int i = 0; i < dofs; ++i) state[dofs + i].store(dxdt + i * W);
+    LaneFailures<V> fail{0, pivots};
+    const V time = V::load(t);
+    if (model_.use_closed_form) {
+      closed_form(model_, state, state + 2, qdd, fail);
+    } else {
+      switch (model_.links()) {
+        case 1: accelerations<1>(state, time, qdd, fail); break;
+        case 2: accelerations<2>(state, time, qdd, fail); break;
+        case 3: accelerations<3>(state, time, qdd, fail); break;
+        default: accelerations<0>(state, time, qdd, fail); break;
+      }
+    }
+    for (int i = 0; i < dofs; ++i) qdd[i].store(dxdt + (dofs + i) * W);
+    return fail.failed;
+  }
+
+ private:
+  // Dynamics::accelerations_n on lanes. Flattened: every call inside is inlined, so the lanes stay
+  // in registers (GCC's heuristics leave the kinematics' helpers out of line on lanes).
+  template <int NL>
+  [[gnu::flatten]] void accelerations(const V* state, const V& t, V* qdd, LaneFailures<V>& fail) {
+    const int dofs = model_.dofs();
+    V M[16 * 16];
+    equations_n<V, NL>(model_, chain_, composites_.data(), state, state + dofs, t, M, qdd, nullptr, nullptr);
+    MassFactor<2 * NL, V> factor;
+    factor.factor(dofs, M, fail);
+    factor.solve(dofs, qdd);
+  }
+
+  LaneModel<V> model_;
+  Chain<V> chain_;
+  std::array<Composite<V>, kMaxLinks> composites_;
+};
+
+// The evaluators of the two instruction sets (lanes_sse2.cpp, lanes_avx2.cpp); the caller owns
+// the result.
+LaneDynamics* new_lane_dynamics_sse2(const LaneShape& shape);
+LaneDynamics* new_lane_dynamics_avx2(const LaneShape& shape);
+
+}  // namespace cardan::detail

@@ -1,0 +1,12 @@
+// The lane evaluator of width 2 in the build's baseline instruction set (SSE2 on x86-64).
+#include "model/lane_model.hpp"
+
+namespace cardan::detail {
+
+namespace {
+struct Baseline {};
+}  // namespace
+
+LaneDynamics* new_lane_dynamics_sse2(const LaneShape& shape) { return new LaneDynamicsFor<2, Baseline>(shape); }
+
+}  // namespace cardan::detail

@@ -1,0 +1,173 @@
+// Lane evaluators (model/lane_dynamics.hpp) against the scalar Dynamics, bit for bit: random
+// chains of 1 to 4 links, both kinematics, with and without damping, axisymmetric or not (the
+// closed form too), a different model, state and time in every lane; angles beyond pi/4 and
+// large drive angles take libm lane by lane. A singular lane is reported with the pivot the
+// scalar code throws, and leaves the others exact. Width 4 runs only on CPUs with AVX2.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "helpers.hpp"
+#include "model/dynamics.hpp"
+#include "model/lane_dynamics.hpp"
+#include "model/lanes.hpp"
+
+using namespace cardan;
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::vector<int> widths_here() {
+  std::vector<int> w{2};
+  if (lanes_available(4)) {
+    w.push_back(4);
+  } else {
+    WARN("this CPU has no AVX2: width 4 is skipped");
+  }
+  return w;
+}
+
+// W lanes of models of one shape, states and times; returns the number of entries compared.
+int compare_lanes(int width, std::mt19937_64& rng, int links, Kinematics kin, bool axisymmetric, bool damped) {
+  std::vector<Model> models;
+  for (int l = 0; l < width; ++l) models.push_back(test::random_model(rng, links, kin, axisymmetric, damped));
+  const LaneShape shape = LaneShape::of(models[0]);
+  for (const Model& m : models) REQUIRE(LaneShape::of(m) == shape);
+  auto lanes = make_lane_dynamics(width, shape);
+  for (int l = 0; l < width; ++l) lanes->set_model(l, models[l]);
+
+  const int n = models[0].state_size();
+  std::uniform_real_distribution<double> wide(-2.5, 2.5), time(0.0, 5e5);
+  int compared = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> x(static_cast<std::size_t>(n * width)), t(width), dx(x.size());
+    std::vector<std::vector<double>> xs;
+    for (int l = 0; l < width; ++l) {
+      std::vector<double> xl = test::random_state(rng, models[l]);
+      if (trial % 3 == 1)
+        for (int i = 0; i < models[l].dofs(); ++i) xl[i] = wide(rng);  // past pi/4: libm's sincos
+      t[l] = trial % 2 ? time(rng) : 0.01 * trial;
+      for (int i = 0; i < n; ++i) x[i * width + l] = xl[i];
+      xs.push_back(xl);
+    }
+    LanePivot pivots[kMaxLanes];
+    const unsigned singular = lanes->evaluate(x.data(), t.data(), dx.data(), pivots);
+    REQUIRE(singular == 0u);
+    for (int l = 0; l < width; ++l) {
+      Dynamics dyn(models[l]);
+      std::vector<double> want(n);
+      dyn(xs[l], want, t[l]);
+      for (int i = 0; i < n; ++i) {
+        INFO("width " << width << ", " << links << " links, lane " << l << ", entry " << i << ": " << dx[i * width + l]
+                      << " vs " << want[i]);
+        CHECK(same_bits(dx[i * width + l], want[i]));
+        ++compared;
+      }
+    }
+  }
+  return compared;
+}
+
+}  // namespace
+
+TEST_CASE("lane evaluations are bit for bit the scalar dynamics of each lane", "[lanes]") {
+  std::mt19937_64 rng(101);
+  for (int width : widths_here()) {
+    int compared = 0;
+    for (int links = 1; links <= 4; ++links)
+      for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke})
+        for (bool axisymmetric : {false, true})
+          for (bool damped : {false, true}) compared += compare_lanes(width, rng, links, kin, axisymmetric, damped);
+    CHECK(compared > 10000);
+  }
+}
+
+TEST_CASE("the closed form of one axisymmetric gimbal link runs in lanes too", "[lanes]") {
+  std::mt19937_64 rng(102);
+  const Model m = test::random_model(rng, 1, Kinematics::gimbal, true);
+  REQUIRE(m.closed_form());
+  for (int width : widths_here()) CHECK(compare_lanes(width, rng, 1, Kinematics::gimbal, true, true) > 0);
+}
+
+TEST_CASE("a singular lane reports the scalar code's pivot and leaves the other lanes exact", "[lanes]") {
+  // Link 2 without inertia at phi_2 = 90 deg: theta_2 no longer moves the chain.
+  ModelSpec spec;
+  spec.omega = 0.5;
+  for (int i = 0; i < 2; ++i) spec.links.push_back(LinkSpec{1.0, 1.0, 0.5, {0.1, 0.1, 0.05}, false, 1.0, 0.0, 0.1});
+  spec.links[1].inertia = {0.0, 0.0, 0.0};
+  const Model model = Model::compile(spec);
+  for (int width : widths_here()) {
+    auto lanes = make_lane_dynamics(width, LaneShape::of(model));
+    const int n = model.state_size();
+    std::vector<double> x(static_cast<std::size_t>(n * width)), t(width, 0.3), dx(x.size());
+    std::vector<std::vector<double>> xs(width, std::vector<double>{0.1, 0.2, 0.3, -0.2, 0.0, 0.1, 0.2, 0.0});
+    xs[1][2] = 1.5707963267948966;  // lane 1 singular
+    for (int l = 0; l < width; ++l) {
+      lanes->set_model(l, model);
+      for (int i = 0; i < n; ++i) x[i * width + l] = xs[l][i];
+    }
+    LanePivot pivots[kMaxLanes];
+    const unsigned singular = lanes->evaluate(x.data(), t.data(), dx.data(), pivots);
+    CHECK(singular == 2u);
+    Dynamics dyn(model);
+    std::vector<double> want(n);
+    try {
+      dyn(xs[1], want, 0.3);
+      FAIL("the scalar dynamics did not throw");
+    } catch (const SingularMassMatrix& e) {
+      CHECK(pivots[1].dof == e.dof);
+      CHECK(same_bits(pivots[1].pivot, e.pivot));
+      CHECK(same_bits(pivots[1].scale, e.scale));
+    }
+    for (int l = 0; l < width; ++l) {
+      if (l == 1) continue;
+      dyn(xs[l], want, 0.3);
+      for (int i = 0; i < n; ++i) CHECK(same_bits(dx[i * width + l], want[i]));
+    }
+  }
+}
+
+TEST_CASE("lanes' sin_cos is the scalar sin_cos in every lane", "[lanes][sincos]") {
+  using L2 = Lanes<2>;
+  std::mt19937_64 rng(103);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  const double edge = detail::kQuarterPi;
+  std::vector<double> xs = {0.0, -0.0, edge, -edge, std::nextafter(edge, 1.0), std::nextafter(-edge, -1.0), 1e5,
+                            -3.0, INFINITY, -INFINITY, std::nan(""), 1e-300, 5e-324};
+  for (int i = 0; i < 20000; ++i) xs.push_back(i % 5 ? u(rng) : std::ldexp(u(rng), -(i % 40)));
+  for (std::size_t i = 0; i + 2 <= xs.size(); i += 2) {
+    const L2 x = L2::load(&xs[i]);
+    L2 s, c;
+    sin_cos(x, s, c);
+    for (int l = 0; l < 2; ++l) {
+      double ws, wc;
+      detail::sin_cos(xs[i + l], ws, wc);
+      INFO("x = " << xs[i + l]);
+      CHECK(same_bits(s[l], ws));
+      CHECK(same_bits(c[l], wc));
+    }
+  }
+}
+
+TEST_CASE("lanes' abs, max, min and comparisons choose as the scalar functions do", "[lanes]") {
+  using L2 = Lanes<2>;
+  const std::vector<double> v = {0.0, -0.0, 1.0, -1.0, std::nan(""), INFINITY, -INFINITY, 5e-324};
+  for (double a : v)
+    for (double b : v) {
+      const double pa[2] = {a, b}, pb[2] = {b, a};
+      const L2 x = L2::load(pa), y = L2::load(pb);
+      const L2 mx = max(x, y), mn = min(x, y), ab = abs(x);
+      for (int l = 0; l < 2; ++l) {
+        INFO(pa[l] << " and " << pb[l]);
+        CHECK(same_bits(mx[l], std::max(pa[l], pb[l])));
+        CHECK(same_bits(mn[l], std::min(pa[l], pb[l])));
+        CHECK(same_bits(ab[l], std::abs(pa[l])));
+        CHECK(((x < y)[l] != 0) == (pa[l] < pb[l]));
+        CHECK(((x <= y)[l] != 0) == (pa[l] <= pb[l]));
+        CHECK(((x == y)[l] != 0) == (pa[l] == pb[l]));
+      }
+    }
+}
