@@ -1,6 +1,7 @@
 add_library(cardan_integrate
   integrate.cpp
   errors.cpp
+  run_checks.cpp
   poincare.cpp
   time_grid.cpp
   map_compare.cpp

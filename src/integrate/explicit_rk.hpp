@@ -20,6 +20,10 @@
 // (whose last stage is f(x_new, t + h)). So a rejected step costs one evaluation less, and an FSAL
 // pair with s stages costs s - 1 per step. A stepper holds scratch and that cache, so use one per
 // system and per thread, and call reset() before reusing it on another system.
+//
+// The arithmetic of a step (StageArithmetic) is written once for T = double or lane vectors
+// (model/lanes.hpp), and the controller (control) once for one trajectory, so that the ensemble's
+// lanes (ensemble.hpp) step exactly as this stepper does, each lane as its own trajectory.
 #pragma once
 
 #include <algorithm>
@@ -35,11 +39,154 @@
 
 namespace cardan::rk {
 
+inline constexpr std::size_t kMaxState = 32;  // 4 x 8 links
+
 struct StepControl {
   double safety = 0.9;   // factor on the optimal step ratio
   double fac_min = 0.2;  // smallest ratio h_new / h
   double fac_max = 10.0; // largest ratio h_new / h
   double beta = 0.0;     // Lund (PI) stabilisation; 0 is the standard controller
+};
+
+// What the controller remembers between the steps of one trajectory.
+struct ControllerState {
+  bool rejected = false;  // the last step tried was rejected
+  double err_old = 1e-4;  // E of the last accepted step (at least 1e-4)
+};
+
+// The controller's verdict on a step of size h whose error norm is err: accepted or not, and the
+// next step size (see the top of the file).
+struct Verdict {
+  bool accepted;
+  double dt;
+};
+inline Verdict control(const StepControl& c, int embedded_order, double err, double h, ControllerState& state) {
+  const double expo = -(1.0 / (embedded_order + 1) - 0.75 * c.beta);
+  if (err <= 1.0) {
+    double factor = c.fac_max;
+    if (err > 0.0) {
+      factor = c.safety * std::pow(err, expo);
+      if (c.beta != 0.0) factor *= std::pow(state.err_old, c.beta);
+      factor = std::min(c.fac_max, std::max(c.fac_min, factor));
+    }
+    if (state.rejected) factor = std::min(1.0, factor);
+    state.rejected = false;
+    state.err_old = std::max(err, 1e-4);
+    return {true, h * factor};
+  }
+  const double factor = std::isfinite(err) ? std::max(c.fac_min, c.safety * std::pow(err, expo)) : c.fac_min;
+  state.rejected = true;
+  return {false, h * factor};
+}
+
+// 0 where `zero` holds, else v (lanes.hpp has it for lanes and their mask).
+inline double zero_where(bool zero, double v) { return zero ? 0.0 : v; }
+
+// The arithmetic of one step of a tableau on n entries of T: the stage arguments, the solution
+// and the error norm, from the stages k[0..s-1] (arrays of n). Every entry is computed alone, the
+// same operations for T = double and for lanes.
+template <class Tableau, class T>
+struct StageArithmetic {
+  static constexpr int stages = Tableau::stages;
+
+  // Whether stage i is evaluated at x_new (the FSAL stage) instead of the scratch argument.
+  static constexpr bool at_x_new(int i) { return Tableau::fsal && i == stages - 1; }
+
+  // Stages 1 .. s-1 of a step from (x, t) of size h, k[0] = f(x, t) given: each argument into
+  // x_new (at_x_new) or tmp, then eval(i, t + c_i h) fills k[i]; a tableau without FSAL ends with
+  // x_new = x + h sum b_j k_j. The stage loop is unrolled so that every tableau weight is a
+  // compile-time constant: the zero weights vanish and each stage is a few short loops.
+  template <class Eval>
+  static void rest_of_step(T* const* k, std::size_t n, const T* x, const T& t, const T& h, T* x_new, T* tmp,
+                           Eval&& eval) {
+    [&]<int... I>(std::integer_sequence<int, I...>) {
+      (
+          [&] {
+            constexpr int i = I + 1;
+            combine<i>(k, n, Tableau::c[i], x, h, at_x_new(i) ? x_new : tmp);
+            eval(i, t + Tableau::c[i] * h);
+          }(),
+          ...);
+    }(std::make_integer_sequence<int, stages - 1>{});
+    if constexpr (!Tableau::fsal) combine<kRowB>(k, n, 1.0, x, h, x_new);
+  }
+
+  // The error norm E of the step from x to x_new of size h (see the top of the file). The
+  // 0 * k_1 term keeps a non-finite first stage in E (a NaN E is a rejection).
+  static T error_norm(const T* const* k, std::size_t n, const T* x, const T* x_new, const T& h, double atol,
+                      double rtol) {
+    using std::abs;
+    using std::max;
+    using std::sqrt;
+    if constexpr (requires { Tableau::e5; Tableau::e3; }) {
+      T d5[kMaxState], d3[kMaxState];
+      differences<kRowE5>(k, n, d5);
+      differences<kRowE3>(k, n, d3);
+      T s5 = 0.0, s3 = 0.0;
+      for (std::size_t m = 0; m < n; ++m) {
+        const T sc = atol + rtol * max(abs(x[m]), abs(x_new[m]));
+        const T e5 = (0.0 * k[0][m] + d5[m]) / sc;
+        const T e3 = (0.0 * k[0][m] + d3[m]) / sc;
+        s5 += e5 * e5;
+        s3 += e3 * e3;
+      }
+      return zero_where((s5 == 0.0) & (s3 == 0.0), abs(h) * s5 / sqrt((s5 + 0.01 * s3) * static_cast<double>(n)));
+    } else {
+      T d[kMaxState];
+      differences<kRowE>(k, n, d);
+      T s = 0.0;
+      for (std::size_t m = 0; m < n; ++m) {
+        const T sc = atol + rtol * max(abs(x[m]), abs(x_new[m]));
+        const T em = h * (0.0 * k[0][m] + d[m]) / sc;
+        s += em * em;
+      }
+      return sqrt(s / static_cast<double>(n));
+    }
+  }
+
+ private:
+  // Weight rows by number: a[i] for i < stages, then b and the error rows.
+  static constexpr int kRowB = stages, kRowE = stages + 1, kRowE5 = stages + 2, kRowE3 = stages + 3;
+  template <int R>
+  static constexpr const std::array<double, stages>& row() {
+    if constexpr (R < stages) return Tableau::a[R];
+    else if constexpr (R == kRowB) return Tableau::b;
+    else if constexpr (R == kRowE) return Tableau::e;
+    else if constexpr (R == kRowE5) return Tableau::e5;
+    else return Tableau::e3;
+  }
+
+  // out = x + h sum_{j < count} w_j k_j, written as x + h (wsum k_1 + sum_{j>1} w_j (k_j - k_1)) with
+  // wsum = sum_j w_j exactly (c_i, 1 or 0): the rounding of large coefficients (Vern6's reach 176)
+  // then multiplies k_j - k_1 = O(h) and not k_j, so it does not leave an O(h) consistency defect.
+  // The weights are row<R>().
+  template <int R>
+  static void combine(const T* const* k, std::size_t n, double wsum, const T* x, const T& h, T* out) {
+    T s[kMaxState];
+    differences<R>(k, n, s);
+    const T* k1 = k[0];
+    for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * (wsum * k1[m] + s[m]);
+  }
+
+  // s[m] = sum_{0 < j < count(R)} w_j (k_j[m] - k_1[m]) with w = row<R>(), j ascending, zero
+  // weights skipped: the rounding is that of a plain loop over j for each m.
+  template <int R>
+  static void differences(const T* const* k, std::size_t n, T* s) {
+    constexpr const std::array<double, stages>& w = row<R>();
+    constexpr int count = R < stages ? R : stages;
+    for (std::size_t m = 0; m < n; ++m) s[m] = 0.0;
+    const T* k1 = k[0];
+    [&]<int... J>(std::integer_sequence<int, J...>) {
+      (
+          [&] {
+            if constexpr (J + 1 < count && w[J + 1] != 0.0) {
+              const T* kj = k[J + 1];
+              for (std::size_t m = 0; m < n; ++m) s[m] += w[J + 1] * (kj[m] - k1[m]);
+            }
+          }(),
+          ...);
+    }(std::make_integer_sequence<int, stages - 1>{});
+  }
 };
 
 template <class Tableau>
@@ -51,8 +198,8 @@ class EmbeddedRungeKutta {
   using time_type = double;
   using order_type = unsigned short;
   using stepper_category = boost::numeric::odeint::controlled_stepper_tag;
+  using Arithmetic = StageArithmetic<Tableau, double>;
   static constexpr int stages = Tableau::stages;
-  static constexpr std::size_t kMaxState = 32;  // 4 x 8 links
 
   EmbeddedRungeKutta(double atol, double rtol, StepControl control = {})
       : atol_(atol), rtol_(rtol), control_(control) {}
@@ -67,26 +214,11 @@ class EmbeddedRungeKutta {
     stages_from(sys, x, t, h);
     const double err = error_norm(x, h);
     last_error_ = err;
-    const double expo = -(1.0 / (Tableau::embedded_order + 1) - 0.75 * control_.beta);
-    if (err <= 1.0) {
-      double factor = control_.fac_max;
-      if (err > 0.0) {
-        factor = control_.safety * std::pow(err, expo);
-        if (control_.beta != 0.0) factor *= std::pow(err_old_, control_.beta);
-        factor = std::min(control_.fac_max, std::max(control_.fac_min, factor));
-      }
-      if (rejected_) factor = std::min(1.0, factor);
-      rejected_ = false;
-      err_old_ = std::max(err, 1e-4);
-      accept(x, t, h);
-      dt = h * factor;
-      return boost::numeric::odeint::success;
-    }
-    const double factor = std::isfinite(err) ? std::max(control_.fac_min, control_.safety * std::pow(err, expo))
-                                             : control_.fac_min;
-    rejected_ = true;
-    dt = h * factor;
-    return boost::numeric::odeint::fail;
+    const Verdict v = control(control_, Tableau::embedded_order, err, h, controller_);
+    dt = v.dt;
+    if (!v.accepted) return boost::numeric::odeint::fail;
+    accept(x, t, h);
+    return boost::numeric::odeint::success;
   }
 
   // One step of fixed size h without control (convergence tests); x and t advance.
@@ -100,8 +232,7 @@ class EmbeddedRungeKutta {
   // Forgets the cached first stage (before using the stepper on another system).
   void reset() {
     have_k0_ = false;
-    rejected_ = false;
-    err_old_ = 1e-4;
+    controller_ = {};
   }
 
   // The error norm E of the last step tried.
@@ -125,95 +256,17 @@ class EmbeddedRungeKutta {
       t0_ = t;
       have_k0_ = true;
     }
-    // The stage loop is unrolled so that every tableau weight is a compile-time constant: the
-    // zero weights vanish and each stage is a few short loops over the state.
-    [&]<int... I>(std::integer_sequence<int, I...>) {
-      (stage<I + 1>(sys, x, t, h), ...);
-    }(std::make_integer_sequence<int, stages - 1>{});
-    if constexpr (!Tableau::fsal) combine<kRowB>(1.0, x, h, x_new_);
+    double* k[stages];
+    for (int i = 0; i < stages; ++i) k[i] = k_[i].data();
+    Arithmetic::rest_of_step(k, n, x.data(), t, h, x_new_.data(), tmp_.data(), [&](int i, double ti) {
+      sys(static_cast<const state_type&>(Arithmetic::at_x_new(i) ? x_new_ : tmp_), k_[i], ti);
+    });
   }
 
-  template <int I, class System>
-  void stage(System& sys, const state_type& x, double t, double h) {
-    // The FSAL stage is evaluated at x_new itself.
-    state_type& arg = (Tableau::fsal && I == stages - 1) ? x_new_ : tmp_;
-    combine<I>(Tableau::c[I], x, h, arg);
-    sys(static_cast<const state_type&>(arg), k_[I], t + Tableau::c[I] * h);
-  }
-
-  // Weight rows by number: a[i] for i < stages, then b and the error rows.
-  static constexpr int kRowB = stages, kRowE = stages + 1, kRowE5 = stages + 2, kRowE3 = stages + 3;
-  template <int R>
-  static constexpr const std::array<double, stages>& row() {
-    if constexpr (R < stages) return Tableau::a[R];
-    else if constexpr (R == kRowB) return Tableau::b;
-    else if constexpr (R == kRowE) return Tableau::e;
-    else if constexpr (R == kRowE5) return Tableau::e5;
-    else return Tableau::e3;
-  }
-
-  // out = x + h sum_{j < count} w_j k_j, written as x + h (wsum k_1 + sum_{j>1} w_j (k_j - k_1)) with
-  // wsum = sum_j w_j exactly (c_i, 1 or 0): the rounding of large coefficients (Vern6's reach 176)
-  // then multiplies k_j - k_1 = O(h) and not k_j, so it does not leave an O(h) consistency defect.
-  // The weights are row<R>().
-  template <int R>
-  void combine(double wsum, const state_type& x, double h, state_type& out) const {
-    const std::size_t n = x.size();
-    double s[kMaxState];
-    differences<R>(n, s);
-    const double* k1 = k_[0].data();
-    for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * (wsum * k1[m] + s[m]);
-  }
-
-  // s[m] = sum_{0 < j < count(R)} w_j (k_j[m] - k_1[m]) with w = row<R>(), j ascending, zero
-  // weights skipped: the rounding is that of a plain loop over j for each m.
-  template <int R>
-  void differences(std::size_t n, double* s) const {
-    constexpr const std::array<double, stages>& w = row<R>();
-    constexpr int count = R < stages ? R : stages;
-    for (std::size_t m = 0; m < n; ++m) s[m] = 0.0;
-    const double* k1 = k_[0].data();
-    [&]<int... J>(std::integer_sequence<int, J...>) {
-      (
-          [&] {
-            if constexpr (J + 1 < count && w[J + 1] != 0.0) {
-              const double* kj = k_[J + 1].data();
-              for (std::size_t m = 0; m < n; ++m) s[m] += w[J + 1] * (kj[m] - k1[m]);
-            }
-          }(),
-          ...);
-    }(std::make_integer_sequence<int, stages - 1>{});
-  }
-
-  // The error norm E of the step just computed (see the top of the file). The 0 * k_1 term keeps
-  // a non-finite first stage in E (a NaN E is a rejection).
   double error_norm(const state_type& x, double h) const {
-    const std::size_t n = x.size();
-    if constexpr (requires { Tableau::e5; Tableau::e3; }) {
-      double d5[kMaxState], d3[kMaxState];
-      differences<kRowE5>(n, d5);
-      differences<kRowE3>(n, d3);
-      double s5 = 0.0, s3 = 0.0;
-      for (std::size_t m = 0; m < n; ++m) {
-        const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
-        const double e5 = (0.0 * k_[0][m] + d5[m]) / sc;
-        const double e3 = (0.0 * k_[0][m] + d3[m]) / sc;
-        s5 += e5 * e5;
-        s3 += e3 * e3;
-      }
-      if (s5 == 0.0 && s3 == 0.0) return 0.0;
-      return std::abs(h) * s5 / std::sqrt((s5 + 0.01 * s3) * static_cast<double>(n));
-    } else {
-      double d[kMaxState];
-      differences<kRowE>(n, d);
-      double s = 0.0;
-      for (std::size_t m = 0; m < n; ++m) {
-        const double sc = atol_ + rtol_ * std::max(std::abs(x[m]), std::abs(x_new_[m]));
-        const double em = h * (0.0 * k_[0][m] + d[m]) / sc;
-        s += em * em;
-      }
-      return std::sqrt(s / static_cast<double>(n));
-    }
+    const double* k[stages];
+    for (int i = 0; i < stages; ++i) k[i] = k_[i].data();
+    return Arithmetic::error_norm(k, x.size(), x.data(), x_new_.data(), h, atol_, rtol_);
   }
 
   // Moves (x, t) to the step's end and keeps f(x_new) as the next first stage for FSAL tableaus.
@@ -232,13 +285,12 @@ class EmbeddedRungeKutta {
 
   double atol_, rtol_;
   StepControl control_;
+  ControllerState controller_;
   std::array<state_type, stages> k_;
   state_type x_new_, tmp_, x0_;
   double t0_ = 0.0;
   bool have_k0_ = false;
-  bool rejected_ = false;
   double last_error_ = 0.0;
-  double err_old_ = 1e-4;
 };
 
 }  // namespace cardan::rk
