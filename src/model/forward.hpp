@@ -34,6 +34,10 @@ inline void for_each_axis(F&& f) {
   }(std::make_index_sequence<stack_of<KI, First>().size()>{});
 }
 
+// sin and cos of the drive angle psi: sin_cos for a Model; lanes' models have them ready for the
+// lanes' times (lane_model.hpp).
+inline void drive_sin_cos(const Model&, double psi, double& s, double& c) { sin_cos(psi, s, c); }
+
 // Chain::forward for registry entry KI.
 template <class S, int NL, bool Rates, std::size_t KI, class ModelT, class Time>
 void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, Time t) {
@@ -59,7 +63,11 @@ void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, T
           w += ax.a * rate;
         }
         std::remove_cvref_t<decltype(angle)> sn, cs;
-        sin_cos(angle, sn, cs);
+        if constexpr (c == JointCoord::psi) {
+          drive_sin_cos(model, angle, sn, cs);
+        } else {
+          sin_cos(angle, sn, cs);
+        }
         rotate_local(R, col, cs, sn);
       };
       if constexpr (c == JointCoord::psi) {

@@ -7,9 +7,17 @@
 // gravity, omega, drive_angle(t), joint). The evaluation is Dynamics::accelerations, step for
 // step: the closed form, or equations_n and the factor of mass_solve.hpp for the same number of
 // links; a failed pivot is recorded per lane (LaneFailures) where the scalar code throws.
+//
+// The drive angle is past pi/4 almost always, so its sin_cos is libm's, one call per lane and
+// evaluation. Those calls are made before the vector code (where each would spill every live
+// register), and a lane whose drive angle has the same bits as at its last evaluation keeps its
+// sin and cos (the stages at c = 1 and the next step's first stage share their time): sin_cos is
+// a function of the angle alone, so the values are those the scalar code computes again.
 #pragma once
 
 #include <array>
+#include <bit>
+#include <cstdint>
 
 #include "model/closed_form.hpp"
 #include "model/dynamics.hpp"
@@ -35,21 +43,47 @@ inline bool axisymmetric(const LaneLink<V>& link) {
 }
 
 template <class V>
+struct LaneModel;
+// The drive's sin and cos, as LaneModel::prepare_drive left them for this evaluation.
+template <class V>
+inline void drive_sin_cos(const LaneModel<V>& model, const V&, V& s, V& c) {
+  s = model.drive_sin;
+  c = model.drive_cos;
+}
+
+template <class V>
 struct LaneModel {
   int n = 0;
   const JointKinematics* joint = nullptr;
   bool use_closed_form = false;
   V gravity, omega, psi0;
   std::array<LaneLink<V>, kMaxLinks> link;
+  V drive_sin = 0.0, drive_cos = 1.0;              // of the drive angle of the lanes' times
+  std::array<std::uint64_t, V::width> drive_bits;  // that angle's bits, per lane (0 at first)
 
   explicit LaneModel(const LaneShape& shape)
       : n(shape.links), joint(&joint_kinematics(shape.kinematics)), use_closed_form(shape.closed_form) {
     for (int i = 0; i < n; ++i) link[i].axisymmetric = shape.axisymmetric[i];
+    drive_bits.fill(std::bit_cast<std::uint64_t>(0.0));
   }
   int links() const { return n; }
   int dofs() const { return 2 * n; }
   // Model::drive_angle, lane by lane.
   V drive_angle(const V& t) const { return omega * t + psi0; }
+
+  // drive_sin and drive_cos for the drive angles at times t.
+  void prepare_drive(const V& t) {
+    const V psi = drive_angle(t);
+    for (int l = 0; l < V::width; ++l) {
+      const auto bits = std::bit_cast<std::uint64_t>(psi[l]);
+      if (bits == drive_bits[l]) continue;
+      double s, c;
+      sin_cos(psi[l], s, c);
+      drive_sin.set(l, s);
+      drive_cos.set(l, c);
+      drive_bits[l] = bits;
+    }
+  }
 
   // Lane l takes the numbers of `m` (of this shape).
   void set(int l, const Model& m) {
@@ -77,8 +111,10 @@ struct LaneFailures {
   LanePivot* pivots;
 
   void operator()(const typename V::Mask& ok, int dof, const V& pivot, const V& scale) {
+    const unsigned bad = ~lane_bits<V::width>(ok) & ((1u << V::width) - 1);
+    if (!bad) return;
     for (int l = 0; l < V::width; ++l) {
-      if (ok[l] || (failed >> l & 1u)) continue;
+      if (!(bad >> l & 1u) || (failed >> l & 1u)) continue;
       failed |= 1u << l;
       pivots[l] = {dof, pivot[l], scale[l]};
     }
@@ -95,37 +131,40 @@ class LaneDynamicsFor final : public LaneDynamics {
   void set_model(int lane, const Model& model) override { model_.set(lane, model); }
 
   unsigned evaluate(const double* x, const double* t, double* dxdt, LanePivot* pivots) override {
-    const int dofs = model_.dofs();
+    const V time = V::load(t);
+    if (model_.use_closed_form) return evaluate_n<1, true>(x, time, dxdt, pivots);
+    model_.prepare_drive(time);
+    switch (model_.links()) {
+      case 1: return evaluate_n<1, false>(x, time, dxdt, pivots);
+      case 2: return evaluate_n<2, false>(x, time, dxdt, pivots);
+      case 3: return evaluate_n<3, false>(x, time, dxdt, pivots);
+      default: return evaluate_n<0, false>(x, time, dxdt, pivots);
+    }
+  }
+
+ private:
+  // Dynamics::operator() and accelerations on lanes: dxdt = (q', q''), q'' by the closed form or by
+  // equations_n and the factor of mass_solve.hpp. NL > 0 fixes the number of links. Flattened:
+  // every call inside is inlined, so the lanes stay in registers (GCC's heuristics leave the
+  // kinematics' helpers out of line on lanes).
+  template <int NL, bool ClosedForm>
+  [[gnu::flatten]] unsigned evaluate_n(const double* x, const V& t, double* dxdt, LanePivot* pivots) {
+    const int dofs = NL > 0 ? 2 * NL : model_.dofs();
     V state[4 * kMaxLinks], qdd[2 * kMaxLinks];
     for (int i = 0; i < 2 * dofs; ++i) state[i] = V::load(x + i * W);
     for (int i = 0; i < dofs; ++i) state[dofs + i].store(dxdt + i * W);
     LaneFailures<V> fail{0, pivots};
-    const V time = V::load(t);
-    if (model_.use_closed_form) {
+    if constexpr (ClosedForm) {
       closed_form(model_, state, state + 2, qdd, fail);
     } else {
-      switch (model_.links()) {
-        case 1: accelerations<1>(state, time, qdd, fail); break;
-        case 2: accelerations<2>(state, time, qdd, fail); break;
-        case 3: accelerations<3>(state, time, qdd, fail); break;
-        default: accelerations<0>(state, time, qdd, fail); break;
-      }
+      V M[16 * 16];
+      equations_n<V, NL>(model_, chain_, composites_.data(), state, state + dofs, t, M, qdd, nullptr, nullptr);
+      MassFactor<2 * NL, V> factor;
+      factor.factor(dofs, M, fail);
+      factor.solve(dofs, qdd);
     }
     for (int i = 0; i < dofs; ++i) qdd[i].store(dxdt + (dofs + i) * W);
     return fail.failed;
-  }
-
- private:
-  // Dynamics::accelerations_n on lanes. Flattened: every call inside is inlined, so the lanes stay
-  // in registers (GCC's heuristics leave the kinematics' helpers out of line on lanes).
-  template <int NL>
-  [[gnu::flatten]] void accelerations(const V* state, const V& t, V* qdd, LaneFailures<V>& fail) {
-    const int dofs = model_.dofs();
-    V M[16 * 16];
-    equations_n<V, NL>(model_, chain_, composites_.data(), state, state + dofs, t, M, qdd, nullptr, nullptr);
-    MassFactor<2 * NL, V> factor;
-    factor.factor(dofs, M, fail);
-    factor.solve(dofs, qdd);
   }
 
   LaneModel<V> model_;

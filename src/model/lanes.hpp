@@ -68,7 +68,6 @@ struct Lanes {
 
   Lanes& operator+=(const Lanes& o) { v += o.v; return *this; }
   Lanes& operator-=(const Lanes& o) { v -= o.v; return *this; }
-  Lanes& operator*=(const Lanes& o) { v *= o.v; return *this; }
 
   friend Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes(a.v + b.v); }
   friend Lanes operator-(const Lanes& a, const Lanes& b) { return Lanes(a.v - b.v); }
@@ -88,7 +87,6 @@ struct Lanes {
   friend Mask operator<(const Lanes& a, const Lanes& b) { return a.v < b.v; }
   friend Mask operator<=(const Lanes& a, const Lanes& b) { return a.v <= b.v; }
   friend Mask operator>(const Lanes& a, const Lanes& b) { return a.v > b.v; }
-  friend Mask operator>=(const Lanes& a, const Lanes& b) { return a.v >= b.v; }
   friend Mask operator==(const Lanes& a, const Lanes& b) { return a.v == b.v; }
 
  private:
@@ -105,6 +103,21 @@ inline Lanes<W, Tag> select(const typename Lanes<W, Tag>::Mask& m, const Lanes<W
   return Lanes<W, Tag>(m ? a.v : b.v);
 }
 
+// Bit l set where lane l of a mask is.
+template <int W, class Mask>
+inline unsigned lane_bits(const Mask& m) {
+#if defined(__AVX__)
+  if constexpr (W == 4) return static_cast<unsigned>(__builtin_ia32_movmskpd256(std::bit_cast<detail::LaneVector<4>::type>(m)));
+#endif
+#if defined(__SSE2__)
+  if constexpr (W == 2) return static_cast<unsigned>(__builtin_ia32_movmskpd(std::bit_cast<detail::LaneVector<2>::type>(m)));
+#endif
+  unsigned bits = 0;
+  for (int l = 0; l < W; ++l)
+    if (m[l]) bits |= 1u << l;
+  return bits;
+}
+
 // 0 where the mask is set, else v.
 template <int W, class Tag>
 inline Lanes<W, Tag> zero_where(const typename Lanes<W, Tag>::Mask& zero, const Lanes<W, Tag>& v) {
@@ -118,15 +131,10 @@ inline Lanes<W, Tag> abs(const Lanes<W, Tag>& x) {
   using Vec = typename Lanes<W, Tag>::Vec;
   return Lanes<W, Tag>(std::bit_cast<Vec>(std::bit_cast<Mask>(x.v) & 0x7fffffffffffffffLL));
 }
-// std::max(a, b) is (a < b) ? b : a, std::min(a, b) is (b < a) ? b : a: the same choice on NaN and
-// on signed zeros.
+// std::max(a, b) is (a < b) ? b : a: the same choice on NaN and on signed zeros.
 template <int W, class Tag>
 inline Lanes<W, Tag> max(const Lanes<W, Tag>& a, const Lanes<W, Tag>& b) {
   return Lanes<W, Tag>(a.v < b.v ? b.v : a.v);
-}
-template <int W, class Tag>
-inline Lanes<W, Tag> min(const Lanes<W, Tag>& a, const Lanes<W, Tag>& b) {
-  return Lanes<W, Tag>(b.v < a.v ? b.v : a.v);
 }
 template <int W, class Tag>
 inline Lanes<W, Tag> sqrt(const Lanes<W, Tag>& x) {

@@ -152,18 +152,17 @@ TEST_CASE("lanes' sin_cos is the scalar sin_cos in every lane", "[lanes][sincos]
   }
 }
 
-TEST_CASE("lanes' abs, max, min and comparisons choose as the scalar functions do", "[lanes]") {
+TEST_CASE("lanes' abs, max and comparisons choose as the scalar functions do", "[lanes]") {
   using L2 = Lanes<2>;
   const std::vector<double> v = {0.0, -0.0, 1.0, -1.0, std::nan(""), INFINITY, -INFINITY, 5e-324};
   for (double a : v)
     for (double b : v) {
       const double pa[2] = {a, b}, pb[2] = {b, a};
       const L2 x = L2::load(pa), y = L2::load(pb);
-      const L2 mx = max(x, y), mn = min(x, y), ab = abs(x);
+      const L2 mx = max(x, y), ab = abs(x);
       for (int l = 0; l < 2; ++l) {
         INFO(pa[l] << " and " << pb[l]);
         CHECK(same_bits(mx[l], std::max(pa[l], pb[l])));
-        CHECK(same_bits(mn[l], std::min(pa[l], pb[l])));
         CHECK(same_bits(ab[l], std::abs(pa[l])));
         CHECK(((x < y)[l] != 0) == (pa[l] < pb[l]));
         CHECK(((x <= y)[l] != 0) == (pa[l] <= pb[l]));
