@@ -15,11 +15,18 @@
 
 namespace cardan::rk {
 
+// dop853.f's default controller: safety 0.9, step ratio within [0.333, 6] (fac1, fac2), no
+// Lund stabilisation (beta = 0).
+inline constexpr StepControl hairer_dop853_control{0.9, 0.333, 6.0};
+// scipy's solve_ivp controller: safety 0.9, step ratio within [0.2, 10].
+inline constexpr StepControl scipy_control{0.9, 0.2, 10.0};
+
 struct Dop853Tableau {
   static constexpr int stages = 12;
   static constexpr int order = 8;
   static constexpr int embedded_order = 7;  // the combined estimate behaves as h^8
   static constexpr bool fsal = false;
+  static constexpr StepControl control = hairer_dop853_control;
   static constexpr std::array<double, stages> c = {
       0.0,
       0.526001519587677318785587544488e-01,
@@ -84,17 +91,8 @@ struct Dop853Tableau {
       0.3341791187130174790297318841, 0.8192320648511571246570742613e-1, -0.2235530786388629525884427845e-1};
 };
 
-// dop853.f's default controller: safety 0.9, step ratio within [0.333, 6] (fac1, fac2), no
-// Lund stabilisation (beta = 0).
-inline constexpr StepControl hairer_dop853_control{0.9, 0.333, 6.0};
-// scipy's solve_ivp controller: safety 0.9, step ratio within [0.2, 10].
-inline constexpr StepControl scipy_control{0.9, 0.2, 10.0};
-
-// DOP853 as an odeint controlled stepper (try_step on std::vector<double>).
-class Dop853 : public EmbeddedRungeKutta<Dop853Tableau> {
- public:
-  Dop853(double atol, double rtol, StepControl control = hairer_dop853_control)
-      : EmbeddedRungeKutta<Dop853Tableau>(atol, rtol, control) {}
-};
+// DOP853 as an odeint controlled stepper (try_step on std::vector<double>), with dop853.f's
+// controller unless told otherwise.
+using Dop853 = EmbeddedRungeKutta<Dop853Tableau>;
 
 }  // namespace cardan::rk

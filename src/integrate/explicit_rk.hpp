@@ -48,6 +48,17 @@ struct StepControl {
   double beta = 0.0;     // Lund (PI) stabilisation; 0 is the standard controller
 };
 
+// The controller of a tableau's stepper: its `control` member when it has one (DOP853's), else
+// the standard one.
+template <class Tableau>
+constexpr StepControl default_control() {
+  if constexpr (requires { Tableau::control; }) {
+    return Tableau::control;
+  } else {
+    return {};
+  }
+}
+
 // What the controller remembers between the steps of one trajectory.
 struct ControllerState {
   bool rejected = false;  // the last step tried was rejected
@@ -201,7 +212,7 @@ class EmbeddedRungeKutta {
   using Arithmetic = StageArithmetic<Tableau, double>;
   static constexpr int stages = Tableau::stages;
 
-  EmbeddedRungeKutta(double atol, double rtol, StepControl control = {})
+  EmbeddedRungeKutta(double atol, double rtol, StepControl control = default_control<Tableau>())
       : atol_(atol), rtol_(rtol), control_(control) {}
 
   static constexpr order_type order() { return Tableau::order; }

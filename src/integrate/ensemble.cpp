@@ -1,0 +1,410 @@
+// The ensemble driver: blocks of lanes, each lane one trajectory run as Loop::controlled runs it
+// (integrate.cpp).
+//
+// A block holds W lanes of one shape (model/lane_dynamics.hpp's LaneShape) and one method. A
+// round is one trial step of every lane at once: each busy lane at its own (t, h), h cut to land
+// on its next stop; then per lane, in the scalar loop's order, the controller's verdict
+// (rk::control) on its error norm, and on acceptance the state check, the step count and the
+// observations of the stops it reached; a rejected lane only takes its smaller step size, and
+// tries again in the next round with the others. A member that ends frees its lane, which takes
+// the next member of its shape (from the block's queue, or the source); a lane with none left
+// shadows a busy lane's state and model, frozen, so that its arithmetic stays that of a real
+// state and never asks for a fresh first stage, and its results are ignored.
+//
+// Workers (ensemble_workers): a worker of width W runs one member per lane, so with few members
+// the lanes are filled first and the rest goes to narrower workers: jobs / W workers of width W,
+// and the remainder to one worker of the smallest width that holds it (9 members on 4 lanes:
+// 4, 4, 1); while there are fewer workers than cores, the widest is split in two (4 members on
+// 2 cores: 2, 2), since one member alone is fastest on a core of its own; no more members than
+// cores run one per core. With many members (more than 4 workers a core) W-wide workers refill
+// their lanes, as many as balanced_workers gives for the blocks. The bytes do not depend on any
+// of it.
+#include "integrate/ensemble.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <deque>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "integrate/lane_stepper.hpp"
+#include "integrate/poincare.hpp"
+#include "integrate/run_checks.hpp"
+#include "model/lane_dynamics.hpp"
+
+namespace cardan {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The step controller and the order of its error estimate: those of the method's scalar stepper.
+struct LaneMethod {
+  rk::StepControl control;
+  int embedded_order;
+};
+template <class Tableau>
+LaneMethod lane_method_of() {
+  return {rk::default_control<Tableau>(), Tableau::embedded_order};
+}
+LaneMethod lane_method(Method m) {
+  switch (m) {
+    case Method::verner65: return lane_method_of<rk::Vern6Tableau>();
+    case Method::verner87: return lane_method_of<rk::Vern8Tableau>();
+    case Method::verner98: return lane_method_of<rk::Vern9Tableau>();
+    case Method::dop853: return lane_method_of<rk::Dop853Tableau>();
+    default: throw std::logic_error("ensemble: the method does not run in lanes");
+  }
+}
+
+detail::LaneStepper* new_stepper(int width, Method method, LaneDynamics& dynamics, int n, const IntegratorSpec& spec) {
+#if defined(CARDAN_HAVE_AVX2_LANES)
+  if (width == 4) return detail::new_lane_stepper_avx2(method, dynamics, n, spec.atol, spec.rtol);
+#endif
+  if (width != 2) throw std::logic_error("ensemble: no lane stepper of this width");
+  return detail::new_lane_stepper_sse2(method, dynamics, n, spec.atol, spec.rtol);
+}
+
+// What integrate_at checks of its arguments before it runs, with its messages.
+void check_arguments(const IntegratorSpec& spec, const EnsembleMember& m) {
+  if (m.x0.size() != static_cast<std::size_t>(m.model->state_size()))
+    throw std::invalid_argument("integrate_at: the state has the wrong size");
+  if (!(spec.rtol > 0) || !(spec.atol > 0)) throw std::invalid_argument("integrator: rtol and atol must be > 0");
+  if (!(spec.dt > 0)) throw std::invalid_argument("integrator.dt: must be > 0");
+}
+
+// One member through integrate_at.
+void run_alone(const IntegratorSpec& spec, EnsembleMember& m) {
+  RunStats stats;
+  try {
+    stats = integrate_at(*m.model, spec, m.x0, m.t0, m.count, m.time, m.observe);
+  } catch (...) {
+    m.finish(RunStats{}, std::current_exception());
+    return;
+  }
+  m.finish(stats, nullptr);
+}
+
+// One trajectory in a lane: Loop::controlled's variables.
+struct Lane {
+  bool busy = false;
+  EnsembleMember member;
+  std::optional<detail::RunChecks> checks;
+  rk::ControllerState controller;
+  double t = 0, dt = 0, target = 0;
+  std::int64_t next = 0;             // the next stop
+  std::int64_t evaluations = 0;
+  Clock::time_point start;
+  std::vector<double> x;             // the state at t
+  // A lane without a member: the time and step it repeats.
+  double idle_t = 0, idle_h = 0;
+  bool shadowing = false;
+};
+
+struct Block {
+  LaneShape shape;
+  Method method;
+  LaneMethod control;
+  int width, n;
+  std::unique_ptr<LaneDynamics> dynamics;
+  std::unique_ptr<detail::LaneStepper> stepper;
+  std::array<Lane, kMaxLanes> lanes;
+  std::deque<EnsembleMember> queue;
+
+  bool busy() const {
+    for (int l = 0; l < width; ++l)
+      if (lanes[l].busy) return true;
+    return false;
+  }
+  bool has_free_lane() const {
+    for (int l = 0; l < width; ++l)
+      if (!lanes[l].busy) return true;
+    return false;
+  }
+};
+
+class Ensemble {
+ public:
+  Ensemble(const IntegratorSpec& spec, const MemberSource& next, int width) : spec_(spec), next_(next), width_(width) {}
+
+  void run() {
+    for (;;) {
+      refill();
+      bool stepped = false;
+      for (auto& b : blocks_) {
+        if (!b->busy()) continue;
+        round(*b);
+        stepped = true;
+      }
+      if (!stepped && source_done_) return;  // nothing busy, so nothing queued either (refill took it)
+    }
+  }
+
+ private:
+  // Takes one member from the source: runs it alone when it cannot run in lanes, else queues it
+  // for the block of its shape and method. False when the source is done.
+  bool pull() {
+    EnsembleMember m;
+    if (source_done_ || !next_(m)) {
+      source_done_ = true;
+      return false;
+    }
+    const Method method = resolve_method(*m.model, spec_.method);
+    if (!runs_in_lanes(method)) {
+      run_alone(spec_, m);
+      return true;
+    }
+    block_for(LaneShape::of(*m.model), method, m.model->state_size()).queue.push_back(std::move(m));
+    return true;
+  }
+
+  Block& block_for(const LaneShape& shape, Method method, int n) {
+    for (auto& b : blocks_)
+      if (b->shape == shape && b->method == method) return *b;
+    auto b = std::make_unique<Block>();
+    b->shape = shape;
+    b->method = method;
+    b->control = lane_method(method);
+    b->width = width_;
+    b->n = n;
+    b->dynamics = make_lane_dynamics(width_, shape);
+    b->stepper.reset(new_stepper(width_, method, *b->dynamics, n, spec_));
+    blocks_.push_back(std::move(b));
+    return *blocks_.back();
+  }
+
+  // Free lanes take queued members, pulling from the source while a lane of some block is free
+  // and its queue empty (at most a few members a call, so that one thread does not take from the
+  // others members it has no lane for); then idle lanes shadow busy ones.
+  void refill() {
+    for (int pulls = 0;; ++pulls) {
+      bool room = blocks_.empty();
+      for (auto& b : blocks_) {
+        for (int l = 0; l < b->width && !b->queue.empty(); ++l) {
+          if (b->lanes[l].busy) continue;
+          EnsembleMember m = std::move(b->queue.front());
+          b->queue.pop_front();
+          start(*b, l, std::move(m));
+        }
+        room = room || (b->has_free_lane() && b->queue.empty());
+      }
+      if (!room || pulls == 2 * width_ || !pull()) break;
+    }
+    for (auto& b : blocks_) shadow_idle(*b);
+  }
+
+  // A member starts in lane l: integrate_at's argument checks and first state check, its stops
+  // at t0; it may end there.
+  void start(Block& b, int l, EnsembleMember&& m) {
+    Lane& lane = b.lanes[l];
+    lane.member = std::move(m);
+    lane.busy = true;
+    lane.shadowing = false;
+    lane.start = Clock::now();
+    lane.evaluations = 0;
+    try {
+      check_arguments(spec_, lane.member);
+      lane.checks.emplace(*lane.member.model, spec_);
+      lane.checks->check_state(lane.member.x0, lane.member.t0);
+    } catch (...) {
+      end(b, l, std::current_exception());
+      return;
+    }
+    b.dynamics->set_model(l, *lane.member.model);
+    b.stepper->load(l, lane.member.x0.data());
+    lane.x = lane.member.x0;
+    lane.t = lane.member.t0;
+    lane.dt = spec_.dt;
+    lane.controller = {};
+    lane.next = 0;
+    reach_stops(b, l);
+  }
+
+  // Observes the stops the lane has reached (all with t >= stop); ends it after its last.
+  void reach_stops(Block& b, int l) {
+    Lane& lane = b.lanes[l];
+    const EnsembleMember& m = lane.member;
+    try {
+      while (lane.next < m.count) {
+        lane.target = m.time(lane.next);
+        if (lane.t < lane.target) return;
+        m.observe(lane.t, lane.x);
+        ++lane.next;
+      }
+    } catch (...) {
+      end(b, l, std::current_exception());
+      return;
+    }
+    end(b, l, nullptr);
+  }
+
+  // The member of lane l ends, with its stats or its error; the lane is free.
+  void end(Block& b, int l, std::exception_ptr error) {
+    Lane& lane = b.lanes[l];
+    lane.busy = false;
+    RunStats stats;
+    if (!error) {
+      stats = lane.checks->stats;
+      stats.rhs_evals = lane.evaluations;
+      stats.seconds = std::chrono::duration<double>(Clock::now() - lane.start).count();
+    }
+    EnsembleMember m = std::move(lane.member);
+    lane.member = {};
+    lane.checks.reset();
+    m.finish(stats, error);
+  }
+
+  // Idle lanes take the state, model, time and step of a busy lane, once.
+  void shadow_idle(Block& b) {
+    int busy = -1;
+    for (int l = 0; l < b.width && busy < 0; ++l)
+      if (b.lanes[l].busy) busy = l;
+    if (busy < 0) return;
+    const Lane& src = b.lanes[busy];
+    for (int l = 0; l < b.width; ++l) {
+      Lane& lane = b.lanes[l];
+      if (lane.busy || lane.shadowing) continue;
+      b.dynamics->set_model(l, *src.member.model);
+      b.stepper->load(l, src.x.data());
+      lane.idle_t = src.t;
+      lane.idle_h = src.dt;
+      lane.shadowing = true;
+    }
+  }
+
+  // One trial step of every lane of the block, and each busy lane's verdict (Loop::controlled).
+  void round(Block& b) {
+    const int W = b.width;
+    double t[kMaxLanes], h[kMaxLanes], err[kMaxLanes];
+    bool cut[kMaxLanes] = {};
+    for (int l = 0; l < W; ++l) {
+      const Lane& lane = b.lanes[l];
+      if (!lane.busy) {
+        t[l] = lane.idle_t;
+        h[l] = lane.idle_h;
+        continue;
+      }
+      const double step = std::min(lane.dt, lane.target - lane.t);
+      cut[l] = step < lane.dt;
+      t[l] = lane.t;
+      h[l] = step;
+    }
+    unsigned singular = 0;
+    detail::LaneSingular where[kMaxLanes];
+    const unsigned fresh = b.stepper->step(t, h, err, singular, where);
+
+    unsigned accepted = 0;
+    double next_dt[kMaxLanes] = {};
+    for (int l = 0; l < W; ++l) {
+      Lane& lane = b.lanes[l];
+      if (!lane.busy) continue;
+      const unsigned bit = 1u << l;
+      if (singular & bit) {
+        const SingularMassMatrix e(where[l].pivot.dof, where[l].pivot.pivot, where[l].pivot.scale);
+        end(b, l, std::make_exception_ptr(detail::singular_error(*lane.member.model, e, where[l].x, where[l].t)));
+        continue;
+      }
+      lane.evaluations += b.stepper->stages() - 1 + ((fresh & bit) ? 1 : 0);
+      const rk::Verdict v = rk::control(b.control.control, b.control.embedded_order, err[l], h[l], lane.controller);
+      if (v.accepted) {
+        accepted |= bit;
+        next_dt[l] = v.dt;
+        continue;
+      }
+      ++lane.checks->stats.rejected;
+      lane.dt = v.dt;
+      try {
+        lane.checks->check_dt(lane.t, lane.dt);
+      } catch (...) {
+        end(b, l, std::current_exception());
+      }
+    }
+    b.stepper->accept(accepted);
+    for (int l = 0; l < W; ++l) {
+      if (!(accepted >> l & 1u)) continue;
+      Lane& lane = b.lanes[l];
+      const double t_new = lane.t + h[l];
+      b.stepper->read(l, lane.x.data());
+      try {
+        lane.checks->check_state(lane.x, t_new);
+        lane.t = cut[l] ? lane.target : t_new;
+        lane.dt = cut[l] ? std::max(lane.dt, next_dt[l]) : next_dt[l];
+        lane.checks->count_step(lane.t);
+      } catch (...) {
+        end(b, l, std::current_exception());
+        continue;
+      }
+      reach_stops(b, l);
+    }
+  }
+
+  const IntegratorSpec& spec_;
+  const MemberSource& next_;
+  int width_;
+  bool source_done_ = false;
+  std::vector<std::unique_ptr<Block>> blocks_;
+};
+
+// The smallest width of 1, 2 and `lanes` that holds `members`.
+int width_for(int members, int lanes) {
+  if (members <= 1) return 1;
+  if (members <= 2 && lanes >= 2) return 2;
+  return lanes;
+}
+
+}  // namespace
+
+bool runs_in_lanes(Method method) {
+  switch (method) {
+    case Method::verner65:
+    case Method::verner87:
+    case Method::verner98:
+    case Method::dop853: return true;
+    default: return false;
+  }
+}
+
+int ensemble_lanes() {
+  const char* env = std::getenv("CARDAN_LANES");
+  if (!env || !*env) return lanes_available(4) ? 4 : 2;
+  const std::string v = env;
+  if (v != "1" && v != "2" && v != "4")
+    throw std::invalid_argument("CARDAN_LANES=" + v + ": the lane width is 1, 2 or 4");
+  const int w = std::stoi(v);
+  if (w > 1 && !lanes_available(w))
+    throw std::invalid_argument("CARDAN_LANES=" + v + ": this CPU has no AVX2, so it runs lanes of 1 or 2");
+  return w;
+}
+
+std::vector<int> ensemble_workers(int cores, std::size_t jobs, int lanes) {
+  cores = std::max(1, cores);
+  if (lanes <= 1 || jobs <= static_cast<std::size_t>(cores)) {
+    const int n = lanes <= 1 ? balanced_workers(cores, jobs) : static_cast<int>(jobs);
+    return std::vector<int>(static_cast<std::size_t>(std::max(1, n)), 1);
+  }
+  const std::size_t blocks = (jobs + static_cast<std::size_t>(lanes) - 1) / static_cast<std::size_t>(lanes);
+  if (blocks > static_cast<std::size_t>(4 * cores)) return std::vector<int>(static_cast<std::size_t>(balanced_workers(cores, blocks)), lanes);
+  std::vector<int> widths(jobs / static_cast<std::size_t>(lanes), lanes);
+  if (const int rest = static_cast<int>(jobs % static_cast<std::size_t>(lanes))) widths.push_back(width_for(rest, lanes));
+  while (static_cast<int>(widths.size()) < cores && widths.front() > 1) {
+    const int half = widths.front() / 2;
+    widths.front() = half;
+    widths.insert(widths.begin(), half);
+    std::sort(widths.begin(), widths.end(), std::greater<>());
+  }
+  return widths;
+}
+
+void integrate_ensemble(const IntegratorSpec& spec, const MemberSource& next, int lanes) {
+  if (lanes <= 1) {
+    for (EnsembleMember m; next(m); m = {}) run_alone(spec, m);
+    return;
+  }
+  if (!lanes_available(lanes)) throw std::invalid_argument("ensemble: " + std::to_string(lanes) + " lanes do not run here");
+  Ensemble(spec, next, lanes).run();
+}
+
+}  // namespace cardan

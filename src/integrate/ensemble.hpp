@@ -1,0 +1,65 @@
+// Ensembles: many trajectories integrated together on one thread, one per lane of a vector
+// register (4 doubles with AVX2, 2 with SSE2), for sweep values now and scan cells later
+// (docs/ensembles.md).
+//
+// The dynamics and the Runge-Kutta stages run on lane vectors (model/lane_dynamics.hpp,
+// lane_stepper.hpp), while each lane keeps what the scalar stepping loop keeps for one
+// trajectory: its time, step size, controller, cached first stage, stop times and checks. A lane
+// whose step is rejected tries again alone (its new step size), the others go on; a lane whose
+// trajectory ends (its last stop, or an error) takes the next member. So every member's
+// observations, stats and error are bit for bit those of integrate_at for it alone, whatever the
+// lane width, the other members or the thread.
+//
+// Lanes need one of cardan's explicit embedded Runge-Kutta pairs (runs_in_lanes); members of
+// other methods are integrated one at a time by integrate_at on the same thread.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "integrate/integrate.hpp"
+#include "model/model.hpp"
+#include "scene/spec.hpp"
+
+namespace cardan {
+
+// One trajectory: what integrate_at takes, and what to do when it ends.
+struct EnsembleMember {
+  std::shared_ptr<const Model> model;
+  std::vector<double> x0;
+  double t0 = 0;
+  std::int64_t count = 0;                      // stops
+  std::function<double(std::int64_t)> time;    // stop i of count, ascending, >= t0
+  Observer observe;                            // at each stop, as integrate_at
+  // Called once when the member ends: its stats and no error, or an empty RunStats and the error
+  // that stopped it (integrate_at's exception; what was observed before stays observed). Must not throw.
+  std::function<void(const RunStats&, std::exception_ptr)> finish;
+};
+
+// Fills in the next member and returns true, or returns false when none is left. Ensembles on
+// several threads may share one source: it must be safe to call from them at once.
+using MemberSource = std::function<bool(EnsembleMember&)>;
+
+// Whether a (resolved) method runs in lanes: verner65, verner87, verner98 and dop853 (so also
+// "auto" where it means verner87). The others (rk4, adams_bashforth_moulton, dopri5, cash_karp54,
+// fehlberg78, bulirsch_stoer, rosenbrock4) run one trajectory at a time.
+bool runs_in_lanes(Method method);
+
+// The lane width ensembles take: CARDAN_LANES (1, 2 or 4) when it is set, else the widest this
+// machine runs (4 on a CPU with AVX2, else 2). Throws std::invalid_argument naming CARDAN_LANES
+// when it is not 1, 2 or 4, or asks for a width this CPU cannot run.
+int ensemble_lanes();
+
+// The lane width of each worker for `jobs` members of about equal length on `cores` cores with
+// at most `lanes` lanes each (ensemble.cpp explains the choice). Width 1 workers run members one
+// at a time.
+std::vector<int> ensemble_workers(int cores, std::size_t jobs, int lanes);
+
+// Integrates every member `next` gives, on this thread, `lanes` (1, 2 or 4, available) at a time.
+void integrate_ensemble(const IntegratorSpec& spec, const MemberSource& next, int lanes);
+
+}  // namespace cardan
