@@ -1,8 +1,12 @@
 #include "runs/runs.hpp"
 
+#include <atomic>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
+#include "integrate/ensemble.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
 
@@ -56,56 +60,63 @@ SceneRuns::SceneRuns(const SceneSpec& scene)
   if (scene.sweep) sweep_parameter_ = Parameter::resolve(scene, scene.sweep->key);
 }
 
-Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vector<double>& x0,
-                            const PointNeeds& needs) const {
+struct SceneRuns::PointRun {
   Record r;
+  std::vector<double> x0;
+  std::vector<double> strobe_grid;
+  bool strobe = false, section = false;
+  std::size_t reached = 0;  // stops observed
+};
+
+SceneRuns::PointRun SceneRuns::plan_point(std::shared_ptr<const Model> model, const std::vector<double>& x0,
+                                          const PointNeeds& needs) const {
+  PointRun p;
+  Record& r = p.r;
   r.model = model;
   r.width = model->state_size();
+  p.x0 = x0;
   const std::optional<PoincareSpec>& map = scene_.poincare;
   if (needs.map && !map) throw std::invalid_argument(scene_.file.string() + ": the output needs a [poincare] table");
-  const bool strobe = needs.map && map->kind == MapKind::strobe;
-  const bool section = needs.map && map->kind == MapKind::section;
+  p.strobe = needs.map && map->kind == MapKind::strobe;
+  p.section = needs.map && map->kind == MapKind::section;
 
   // The stops: every grid, and the strobe times of the map (the transient too: the map is the
   // same whatever else the run stops on, it only drops those points).
-  std::vector<double> stops;
-  for (const Grid& g : needs.grids) stops = merge_times(stops, g);
-  std::vector<double> strobe_grid;
-  if (strobe) {
-    strobe_grid = map_strobe_times(*model, *map);
-    stops = merge_times(stops, strobe_grid);
+  for (const Grid& g : needs.grids) r.stops = merge_times(r.stops, g);
+  if (p.strobe) {
+    p.strobe_grid = map_strobe_times(*model, *map);
+    r.stops = merge_times(r.stops, p.strobe_grid);
   }
-  if (section) r.map.width = 2 + r.width;
+  if (p.section) r.map.width = 2 + r.width;
+  r.states.reserve(r.stops.size() * static_cast<std::size_t>(r.width));
+  if (!r.stops.empty()) ++r.integrations;
+  return p;
+}
+
+void SceneRuns::complete_point(PointRun& p, const RunStats& stats, std::exception_ptr error) const {
+  Record& r = p.r;
+  const std::optional<PoincareSpec>& map = scene_.poincare;
   try {
-    if (!stops.empty()) {
-      r.stops = stops;
-      r.states.reserve(stops.size() * static_cast<std::size_t>(r.width));
-      std::size_t reached = 0;
-      ++r.integrations;
-      try {
-        const RunStats st = integrate_at(*model, scene_.integrator, x0, 0.0, stops, [&](double, std::span<const double> x) {
-          r.states.insert(r.states.end(), x.begin(), x.end());
-          ++reached;
-        });
-        r.stats = st;
-      } catch (...) {
-        r.stops.resize(reached);   // what was recorded before the trouble stays
-        throw;
-      }
-      if (strobe) {
+    if (error) {
+      r.stops.resize(p.reached);  // what was recorded before the trouble stays
+      std::rethrow_exception(error);
+    }
+    if (!r.stops.empty()) {
+      r.stats = stats;
+      if (p.strobe) {
         r.map.width = 2 + r.width;
-        const std::vector<std::size_t> at = r.rows(strobe_grid);
+        const std::vector<std::size_t> at = r.rows(p.strobe_grid);
         r.map.rows.reserve(static_cast<std::size_t>((map->periods - map->transient) * r.map.width));
         for (std::int64_t n = map->transient; n < map->periods; ++n) {
           const std::size_t i = at[static_cast<std::size_t>(n)];
-          r.map.add(n, strobe_grid[static_cast<std::size_t>(n)], r.state(i));
+          r.map.add(n, p.strobe_grid[static_cast<std::size_t>(n)], r.state(i));
         }
         r.map.stats = r.stats;
       }
     }
-    if (section) {
+    if (p.section) {
       ++r.integrations;
-      const RunStats st = poincare_map(*model, scene_.integrator, *map, x0,
+      const RunStats st = poincare_map(*r.model, scene_.integrator, *map, p.x0,
                                        [&](std::int64_t n, double t, std::span<const double> x) { r.map.add(n, t, x); });
       r.map.stats = st;
       r.stats.steps += st.steps;
@@ -117,7 +128,95 @@ Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vecto
     r.error = e.what();
     r.failure = std::current_exception();
   }
-  return r;
+}
+
+Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vector<double>& x0,
+                            const PointNeeds& needs) const {
+  PointRun p = plan_point(std::move(model), x0, needs);
+  if (p.r.stops.empty()) {
+    complete_point(p, {}, nullptr);
+    return std::move(p.r);
+  }
+  RunStats stats;
+  std::exception_ptr error;
+  try {
+    stats = integrate_at(*p.r.model, scene_.integrator, x0, 0.0, p.r.stops, [&](double, std::span<const double> x) {
+      p.r.states.insert(p.r.states.end(), x.begin(), x.end());
+      ++p.reached;
+    });
+  } catch (...) {
+    error = std::current_exception();
+  }
+  complete_point(p, stats, error);
+  return std::move(p.r);
+}
+
+void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Results& out) const {
+  const std::vector<std::size_t> values = shard_values(scene_.sweep->values.size(), options.shard);
+  std::vector<PointRun> points(values.size());
+  std::mutex progress_mutex;
+  std::size_t finished = 0;
+  auto done = [&] {
+    if (!options.progress) return;
+    std::lock_guard lock(progress_mutex);
+    options.progress(++finished, values.size());
+  };
+  // Each value's point is planned by the worker that takes it; a value whose model or plan fails
+  // records its error and is done at once, one without stops (a section map alone) runs at once.
+  std::atomic<std::size_t> next{0};
+  const MemberSource source = [&](EnsembleMember& m) {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= values.size()) return false;
+      PointRun& p = points[k];
+      try {
+        ModelSpec spec = scene_.model;
+        InitialSpec init = scene_.initial;
+        sweep_parameter_->apply(spec, init, scene_.sweep->values[values[k]]);
+        auto model = std::make_shared<const Model>(Model::compile(spec));
+        p = plan_point(model, initial_state(*model, init), needs);
+      } catch (const std::exception& e) {
+        p.r.error = e.what();
+        p.r.failure = std::current_exception();
+        done();
+        continue;
+      }
+      if (p.r.stops.empty()) {
+        complete_point(p, {}, nullptr);
+        done();
+        continue;
+      }
+      m.model = p.r.model;
+      m.x0 = p.x0;
+      m.t0 = 0.0;
+      m.count = static_cast<std::int64_t>(p.r.stops.size());
+      m.time = [&p](std::int64_t i) { return p.r.stops[static_cast<std::size_t>(i)]; };
+      m.observe = [&p](double, std::span<const double> x) {
+        p.r.states.insert(p.r.states.end(), x.begin(), x.end());
+        ++p.reached;
+      };
+      m.finish = [&, k](const RunStats& stats, std::exception_ptr error) {
+        complete_point(points[k], stats, error);
+        done();
+      };
+      return true;
+    }
+  };
+  const int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
+  const bool laneable = runs_in_lanes(resolve_method(*model_, scene_.integrator.method));
+  const std::vector<int> widths =
+      options.threads > 0 ? std::vector<int>(static_cast<std::size_t>(options.threads), laneable ? lanes : 1)
+                          : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), values.size(),
+                                             laneable ? lanes : 1);
+  run_parallel(widths.size(), static_cast<int>(widths.size()),
+               [&](std::size_t w) { integrate_ensemble(scene_.integrator, source, widths[w]); });
+  out.sweep.resize(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    Record& r = out.sweep[k];
+    r = std::move(points[k].r);
+    r.index = values[k];
+    r.value = scene_.sweep->values[values[k]];
+  }
 }
 
 Results SceneRuns::run(const RunPlan& plan, const RunOptions& options) const {
@@ -126,28 +225,7 @@ Results SceneRuns::run(const RunPlan& plan, const RunOptions& options) const {
   const bool sweep_wanted = plan.sweep.map || !plan.sweep.grids.empty();
   if (sweep_wanted && !scene_.sweep) throw std::invalid_argument(scene_.file.string() + ": the output needs a [sweep] table");
   if (sweep_wanted) {
-    const std::vector<std::size_t> values = shard_values(scene_.sweep->values.size(), options.shard);
-    out.sweep.resize(values.size());
-    run_parallel(
-        values.size(), options.threads,
-        [&](std::size_t k) {
-          const std::size_t i = values[k];
-          const double v = scene_.sweep->values[i];
-          Record& r = out.sweep[k];
-          try {
-            ModelSpec m = scene_.model;
-            InitialSpec init = scene_.initial;
-            sweep_parameter_->apply(m, init, v);
-            auto model = std::make_shared<const Model>(Model::compile(m));
-            r = run_point(model, initial_state(*model, init), plan.sweep);
-          } catch (const std::exception& e) {
-            r.error = e.what();
-            r.failure = std::current_exception();
-          }
-          r.index = i;
-          r.value = v;
-        },
-        options.progress);
+    run_sweep(plan.sweep, options, out);
     for (const Record& r : out.sweep) {
       out.integrations += r.integrations;
       if (!options.keep_going && r.failure) {

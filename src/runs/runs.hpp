@@ -10,6 +10,10 @@
 // on what the plan holds, never on the thread count, so the bytes do not either.
 //
 // A section map is located on dopri5's dense output, not at stops: it is a second integration.
+//
+// Sweep values are integrated as ensembles (integrate/ensemble.hpp): with an explicit embedded
+// Runge-Kutta pair, one value per vector lane on each worker thread, and each value's record is
+// bit for bit what a run of that value alone records.
 #pragma once
 
 #include <cstdint>
@@ -79,7 +83,8 @@ struct Shard {
 };
 
 struct RunOptions {
-  int threads = 0;                  // sweep workers (0: balanced_workers over all cores)
+  int threads = 0;                  // sweep workers (0: ensemble_workers over all cores)
+  int lanes = 0;                    // sweep values per worker at once (0: ensemble_lanes(), CARDAN_LANES)
   Shard shard;                      // the sweep values to run
   bool keep_going = false;          // a sweep value that fails is recorded with its error (else rethrown)
   std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
@@ -113,6 +118,16 @@ class SceneRuns {
   Record run_point(std::shared_ptr<const Model> model, const std::vector<double>& x0, const PointNeeds& needs) const;
 
  private:
+  struct PointRun;
+  // A point's record before its integrations: its stops, and which maps it cuts; throws when the
+  // needs ask for a map the scene has no [poincare] table for.
+  PointRun plan_point(std::shared_ptr<const Model> model, const std::vector<double>& x0, const PointNeeds& needs) const;
+  // What follows the point's integration on its stops (or the whole point when it has none): the
+  // strobe map cut from the stops, the section map's own integration; or the error that stopped it.
+  void complete_point(PointRun& p, const RunStats& stats, std::exception_ptr error) const;
+  // The sweep values of a shard into out.sweep, as ensembles on the workers.
+  void run_sweep(const PointNeeds& needs, const RunOptions& options, Results& out) const;
+
   const SceneSpec& scene_;
   std::shared_ptr<const Model> model_;
   std::vector<double> x0_;

@@ -8,6 +8,7 @@ add_executable(cardan_tests_sim
   test_hard.cpp
   test_map_compare.cpp
   test_lanes.cpp
+  test_ensemble.cpp
 )
 target_link_libraries(cardan_tests_sim PRIVATE cardan_test_main cardan_runs cardan_integrate cardan_output cardan_io Catch2::Catch2 cardan_options)
 target_compile_definitions(cardan_tests_sim PRIVATE CARDAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -25,5 +26,11 @@ set_tests_properties(cardan_integrity_cli PROPERTIES TIMEOUT 300)
 # The AVX2 lane units export no code but their factories (lanes_symbols_test.sh says why).
 if(CARDAN_AVX2_LANES)
   add_test(NAME cardan_lanes_avx2_symbols
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_OBJECTS:cardan_model_avx2>)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_OBJECTS:cardan_model_avx2>
+                   $<TARGET_OBJECTS:cardan_integrate_avx2>)
 endif()
+
+# `cardan sweep` at CARDAN_LANES=1, 2 and 4: the same bytes (skipped, 77, without AVX2 for width 4).
+add_test(NAME cardan_ensemble_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_cli_test.sh $<TARGET_FILE:cardan>)
+set_tests_properties(cardan_ensemble_cli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
