@@ -9,6 +9,7 @@ add_executable(cardan
   bench_rhs.cpp
   bench_workprecision.cpp
   bench_maps.cpp
+  bench_ensemble.cpp
   cmd_slurm.cpp
 )
 target_link_libraries(cardan PRIVATE cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate

@@ -4,6 +4,8 @@
 //                                      and tolerance against a far tighter reference
 //   cardan bench SCENE --maps          the scene's Poincare maps at its tolerance against maps at a
 //                                      --tighten times tighter one: point by point, region, density
+//   cardan bench --ensemble [SCENE]    a sweep's throughput on one thread, one value at a time
+//                                      against values in vector lanes (bench_ensemble.cpp)
 #pragma once
 
 #include <string>
@@ -22,6 +24,7 @@ struct BenchOptions {
   std::string json, csv, plot;
   int repeats = 5;
   bool maps = false;             // --maps: the Poincare maps against a tighter tolerance
+  bool ensemble = false;         // --ensemble: sweep throughput, lanes against one value at a time
   double tighten = 100;
   int replicas = 1;
   int bins = 16;
@@ -31,6 +34,7 @@ struct BenchOptions {
 void run_rhs_bench(const BenchOptions& o);
 void run_workprecision_bench(const BenchOptions& o);
 void run_maps_bench(const BenchOptions& o);
+void run_ensemble_bench(const BenchOptions& o);
 
 // The median of a sample (the middle value, or the mean of the two middle ones).
 double median(std::vector<double> v);

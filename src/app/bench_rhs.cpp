@@ -1,6 +1,8 @@
 // `cardan bench --rhs`: thread-CPU time of one right-hand-side evaluation q, q' -> q'' of the
-// paper's chain for 1, 2 and 5 links, both kinematics, the closed form too, and of the tangent
-// dynamics (F, J V) for 1, 2 and 4N tangent vectors and the full Jacobian (medians of repeats).
+// paper's chain for 1, 2 and 5 links, both kinematics, the closed form too, of the tangent
+// dynamics (F, J V) for 1, 2 and 4N tangent vectors and the full Jacobian, and per lane of the
+// lane evaluators (model/lane_dynamics.hpp) of widths 1 (the scalar Dynamics), 2 and 4 for the
+// double link (medians of repeats).
 #include <algorithm>
 #include <cstdio>
 #include <random>
@@ -11,6 +13,7 @@
 #include "io/system.hpp"
 #include "io/version.hpp"
 #include "model/dynamics.hpp"
+#include "model/lane_dynamics.hpp"
 
 namespace cardan::app {
 
@@ -111,6 +114,72 @@ PairTiming ns_per_tangent(const Model& model, int K, int repeats) {
   return ns_per_call_pair(repeats, std::max(4000, 200000 / (1 + cols)), plain, tangent);
 }
 
+// Lanes: ns per evaluation per lane for each width (1: the scalar Dynamics), timed in turn within
+// each repeat on the same 64 random states (W different states and times per call), with the
+// median of the per-repeat ratios of the scalar time to each width's.
+struct LaneTiming {
+  int width;
+  double ns_per_lane;
+  double speedup;  // scalar ns per evaluation / this width's ns per lane
+};
+std::vector<LaneTiming> ns_per_lane(const Model& model, int repeats) {
+  std::vector<int> widths{1};
+  for (int w : {2, 4})
+    if (lanes_available(w)) widths.push_back(w);
+  const int n = model.state_size();
+  const auto states = random_vectors(n, 64, 7);
+  Dynamics dyn(model);
+  std::vector<double> dx(n);
+  std::vector<std::unique_ptr<LaneDynamics>> lanes(widths.size());
+  std::vector<std::vector<double>> packed(widths.size());
+  for (std::size_t k = 1; k < widths.size(); ++k) {
+    const int w = widths[k];
+    lanes[k] = make_lane_dynamics(w, LaneShape::of(model));
+    for (int l = 0; l < w; ++l) lanes[k]->set_model(l, model);
+    // 64 groups of w states, lane-minor: group g holds states g, g + 1, ..., g + w - 1 (mod 64).
+    packed[k].resize(static_cast<std::size_t>(64 * n * w));
+    for (int g = 0; g < 64; ++g)
+      for (int l = 0; l < w; ++l)
+        for (int i = 0; i < n; ++i) packed[k][static_cast<std::size_t>((g * n + i) * w + l)] = states[(g + l) & 63][i];
+  }
+  const int evals = 200000;
+  std::vector<std::vector<double>> ns(widths.size()), ratios(widths.size());
+  double sink = 0;
+  std::vector<double> out(static_cast<std::size_t>(n * kMaxLanes));
+  for (int r = 0; r < repeats + 1; ++r) {
+    std::vector<double> here(widths.size());
+    for (std::size_t k = 0; k < widths.size(); ++k) {
+      const int w = widths[k];
+      const int calls = evals / w;
+      const double t0 = io::thread_cpu_seconds();
+      if (w == 1) {
+        for (int i = 0; i < calls; ++i) {
+          dyn(states[i & 63], dx, 0.001 * i);
+          sink += dx[n - 1];
+        }
+      } else {
+        double t[kMaxLanes];
+        LanePivot pivots[kMaxLanes];
+        for (int i = 0; i < calls; ++i) {
+          for (int l = 0; l < w; ++l) t[l] = 0.001 * (i * w + l);
+          lanes[k]->evaluate(&packed[k][static_cast<std::size_t>((i & 63) * n * w)], t, out.data(), pivots);
+          sink += out[static_cast<std::size_t>(n * w - 1)];
+        }
+      }
+      here[k] = (io::thread_cpu_seconds() - t0) * 1e9 / (static_cast<double>(calls) * w);
+    }
+    if (r == 0) continue;  // the first pass warms caches and clocks
+    for (std::size_t k = 0; k < widths.size(); ++k) {
+      ns[k].push_back(here[k]);
+      ratios[k].push_back(here[0] / here[k]);
+    }
+  }
+  if (sink == 42.0) std::fprintf(stderr, " ");
+  std::vector<LaneTiming> result;
+  for (std::size_t k = 0; k < widths.size(); ++k) result.push_back({widths[k], median(ns[k]), median(ratios[k])});
+  return result;
+}
+
 }  // namespace
 
 double median(std::vector<double> v) {
@@ -170,6 +239,24 @@ void run_rhs_bench(const BenchOptions& o) {
     std::printf("%6d  %-9s %-12s %4s %12.1f %8.2f %6d\n", r.links, r.kinematics.c_str(),
                 r.closed_form ? "closed form" : "general", k, r.ns, r.ratio, 1 + r.tangents);
   }
+  std::printf("\nlanes: W trajectories per evaluation, one per vector lane (docs/ensembles.md), the double link;\n"
+              "ns per evaluation per lane (thread CPU time, median of %d runs), and the median ratio of the\n"
+              "scalar evaluation's time to it (timed in turn); width 1 is the scalar Dynamics\n",
+              o.repeats);
+  std::printf("%-9s %6s %12s %9s\n", "kinematics", "width", "ns/lane", "speedup");
+  struct LaneRow {
+    std::string kinematics;
+    LaneTiming timing;
+  };
+  std::vector<LaneRow> lane_rows;
+  for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
+    const Model model = Model::compile(paper_chain(2, kin));
+    for (const LaneTiming& t : ns_per_lane(model, o.repeats)) {
+      lane_rows.push_back({std::string(model.joint->name), t});
+      std::printf("%-9s %6d %12.1f %9.2f\n", model.joint->name.data(), t.width, t.ns_per_lane, t.speedup);
+    }
+  }
+  if (!lanes_available(4)) std::printf("(width 4 needs AVX2, which this CPU lacks)\n");
   if (!o.json.empty()) {
     io::Json doc;
     io::Provenance p;
@@ -187,6 +274,13 @@ void run_rhs_bench(const BenchOptions& o) {
                                 {"jacobian", r.jacobian},
                                 {"ns_per_eval", r.ns},
                                 {"ratio_to_plain", r.ratio}});
+    doc["lanes"] = io::Json::array();
+    for (const auto& r : lane_rows)
+      doc["lanes"].push_back({{"links", 2},
+                              {"kinematics", r.kinematics},
+                              {"width", r.timing.width},
+                              {"ns_per_lane", r.timing.ns_per_lane},
+                              {"speedup", r.timing.speedup}});
     io::write_json(o.json, doc);
   }
 }

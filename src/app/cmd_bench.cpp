@@ -1,4 +1,4 @@
-// `cardan bench`: the command line of the three benchmarks (bench.hpp).
+// `cardan bench`: the command line of the four benchmarks (bench.hpp).
 #include "app/bench.hpp"
 #include "app/commands.hpp"
 
@@ -10,13 +10,17 @@ void add_bench_command(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  cardan bench --rhs --json out/rhs.json\n"
+      "  cardan bench --ensemble\n"
+      "  cardan bench scenes/kseries.toml --ensemble --set poincare.periods=2000\n"
       "  cardan bench scenes/double.toml --methods dopri5,fehlberg78 --tolerances 1e-8,1e-10 --json out/wp.json\n"
       "  cardan bench scenes/double.toml --plot out/double/workprecision.png\n"
       "  cardan bench scenes/kseries.toml --maps --set poincare.periods=4000 --json out/kseries/maps.json\n"
       "--maps exits with status 1 if any map disagrees with its tighter twin, 2 if none does but some are\n"
       "inconclusive (a rerun at the tight tolerance differs as much: run longer).");
   cmd->add_option("scene", o->scene.scene, "Scene to run (work-precision and --maps)")->check(CLI::ExistingFile);
-  cmd->add_flag("--rhs", o->rhs, "Time one right-hand-side evaluation for 1, 2 and 5 links");
+  cmd->add_flag("--rhs", o->rhs, "Time one right-hand-side evaluation for 1, 2 and 5 links, and per lane");
+  cmd->add_flag("--ensemble", o->ensemble,
+                "A sweep's throughput on one thread at lane widths 1, 2 and 4 (SCENE, or the built-in k-series)");
   cmd->add_option("--methods", o->methods, "Methods to compare (default: all)")->delimiter(',');
   cmd->add_option("--tolerances", o->tolerances, "rtol = atol values for adaptive methods")->delimiter(',');
   cmd->add_option("--dts", o->dts, "Step sizes for fixed-step methods, s")->delimiter(',');
@@ -37,6 +41,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->scene.quiet, "No progress or warnings");
   cmd->callback([o] {
     if (o->rhs) return run_rhs_bench(*o);
+    if (o->ensemble) return run_ensemble_bench(*o);
     if (o->scene.scene.empty()) throw UsageError(o->maps ? "--maps needs a SCENE with a [poincare] table" : "give a SCENE for work-precision, or --rhs");
     if (o->maps) return run_maps_bench(*o);
     run_workprecision_bench(*o);
