@@ -31,7 +31,7 @@ struct LaneSingular {
 class LaneStepper {
  public:
   virtual ~LaneStepper() = default;
-  int width() const { return width_; }
+  // Stages per step (a step evaluates all but the first, which it may reuse).
   int stages() const { return stages_; }
 
   // Lane l starts at x (n entries) and forgets its first stage.
@@ -48,10 +48,10 @@ class LaneStepper {
   virtual void accept(unsigned accepted) = 0;
 
  protected:
-  LaneStepper(int width, int stages) : width_(width), stages_(stages) {}
+  explicit LaneStepper(int stages) : stages_(stages) {}
 
  private:
-  int width_, stages_;
+  int stages_;
 };
 
 template <int W, class Tag, class Tableau>
@@ -62,7 +62,7 @@ class LaneStepperFor final : public LaneStepper {
   static constexpr int kStages = Tableau::stages;
 
   LaneStepperFor(LaneDynamics& dynamics, int n, double atol, double rtol)
-      : LaneStepper(W, kStages), dynamics_(dynamics), n_(n), atol_(atol), rtol_(rtol) {
+      : LaneStepper(kStages), dynamics_(dynamics), n_(n), atol_(atol), rtol_(rtol) {
     for (int m = 0; m < n; ++m) x_[m] = x0_[m] = x_new_[m] = tmp_[m] = 0.0;
     for (auto& k : k_)
       for (int m = 0; m < n; ++m) k[m] = 0.0;

@@ -23,7 +23,8 @@
 
 namespace cardan::detail {
 
-// The scalar S is double, or a dual number (dual.hpp) to carry derivatives through the same code.
+// The scalar S is double, or a dual number (dual.hpp) to carry derivatives through the same code,
+// or lanes (lanes.hpp) to carry several trajectories through it at once.
 template <class S>
 using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S>

@@ -18,7 +18,8 @@
 // The drive torque is the same projection on the drive axis psi_1 (MODEL.md).
 //
 // Written once for a scalar S: double (dynamics.cpp), or a dual number for exact tangents
-// (tangent.cpp). Internal to src/model.
+// (tangent.cpp), or lanes of several trajectories with a model each (lane_model.hpp). Internal
+// to src/model.
 #pragma once
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 // The definition of Chain<S>::forward (chain.hpp): the forward kinematics, walking the joints'
 // axis stacks of the registry (joint_kinematics.hpp). Internal to src/model: kinematics.cpp
-// instantiates it for double, tangent.cpp for dual numbers.
+// instantiates it for double, tangent.cpp for dual numbers, the lane evaluators for lanes
+// (lane_model.hpp).
 #pragma once
 
 #include <cstddef>

@@ -41,8 +41,6 @@ struct LanePivot {
 class LaneDynamics {
  public:
   virtual ~LaneDynamics() = default;
-  int width() const { return width_; }
-  const LaneShape& shape() const { return shape_; }
 
   // Lane l's model from now on; it must be of this evaluator's shape (LaneShape::of).
   virtual void set_model(int lane, const Model& model) = 0;
@@ -51,13 +49,6 @@ class LaneDynamics {
   // singular, with its first failed pivot in pivots[l] (where Dynamics would have thrown); every
   // other lane is exact.
   virtual unsigned evaluate(const double* x, const double* t, double* dxdt, LanePivot* pivots) = 0;
-
- protected:
-  LaneDynamics(int width, const LaneShape& shape) : width_(width), shape_(shape) {}
-
- private:
-  int width_;
-  LaneShape shape_;
 };
 
 // Whether this machine runs `width` lanes: 2 always, 4 on a CPU with AVX2 (in an x86-64 build).

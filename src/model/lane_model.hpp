@@ -126,7 +126,7 @@ class LaneDynamicsFor final : public LaneDynamics {
  public:
   using V = Lanes<W, Tag>;
 
-  explicit LaneDynamicsFor(const LaneShape& shape) : LaneDynamics(W, shape), model_(shape) {}
+  explicit LaneDynamicsFor(const LaneShape& shape) : model_(shape) {}
 
   void set_model(int lane, const Model& model) override { model_.set(lane, model); }
 
