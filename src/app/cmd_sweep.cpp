@@ -87,11 +87,14 @@ void add_sweep_command(CLI::App& app) {
       "  cardan sweep scenes/kseries.toml --threads 2\n"
       "  cardan sweep scenes/kseries.toml --shard 1/2 && cardan sweep scenes/kseries.toml --shard 2/2\n"
       "  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-*-of-2.csv\n"
-      "Each value's points are those of a run of that value alone, for any --threads and sharding.");
+      "Each value's points are those of a run of that value alone, for any --threads, sharding and\n"
+      "CARDAN_LANES (docs/ensembles.md).");
   add_scene_args(cmd, o->scene);
   cmd->add_option("--out", o->out, "Output CSV (default out/<scene>/sweep.csv, or sweep.shard-I-of-N.csv)");
   add_threads(cmd, o->scene.threads,
-              "Worker threads (default: all cores, more workers when that evens out the rounds: 9 values on 2 cores run as 3)");
+              "Worker threads, each integrating values in vector lanes (4 with AVX2, 2 with SSE2, CARDAN_LANES=1|2|4 "
+              "forces it) (default: all cores, the lanes filled first: 9 values on 2 cores run as workers of 4, 4 "
+              "and 1 lanes)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (values I-1, I-1+N, ...), for job arrays");
   cmd->callback([o] { run_sweep_command(*o); });
 

@@ -9,6 +9,7 @@
 #include "integrate/ensemble.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
+#include "model/lane_dynamics.hpp"
 
 namespace cardan::runs {
 
@@ -203,6 +204,8 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
     }
   };
   const int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
+  if (lanes > 1 && !lanes_available(lanes))
+    throw std::invalid_argument("runs: " + std::to_string(lanes) + " lanes do not run on this CPU");
   const bool laneable = runs_in_lanes(resolve_method(*model_, scene_.integrator.method));
   const std::vector<int> widths =
       options.threads > 0 ? std::vector<int>(static_cast<std::size_t>(options.threads), laneable ? lanes : 1)
