@@ -33,9 +33,7 @@ if(CARDAN_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 else()
   set(CARDAN_AVX2_LANES OFF)
 endif()
-# Eigen's fixed-size types keep the alignment of the other units there (16 bytes, not AVX's 32).
 set(CARDAN_AVX2_OPTIONS -mavx2)
-set(CARDAN_AVX2_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -37,6 +37,8 @@
 
 namespace cardan {
 
+detail::LaneStepper::~LaneStepper() = default;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

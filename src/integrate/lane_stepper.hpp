@@ -30,7 +30,8 @@ struct LaneSingular {
 
 class LaneStepper {
  public:
-  virtual ~LaneStepper() = default;
+  // Defined in ensemble.cpp, so that the class's code is compiled there and not in the AVX2 unit.
+  virtual ~LaneStepper();
   // Stages per step (a step evaluates all but the first, which it may reuse).
   int stages() const { return stages_; }
 

@@ -9,6 +9,8 @@
 
 namespace cardan {
 
+LaneDynamics::~LaneDynamics() = default;
+
 LaneShape LaneShape::of(const Model& model) {
   LaneShape s;
   s.links = model.links();

@@ -18,6 +18,11 @@ namespace cardan {
 
 inline constexpr int kMaxLanes = 4;
 
+// The AVX2 units see Eigen with AVX's 32-byte alignment, the others with SSE2's 16, so what they
+// share must not hold an Eigen type whose alignment that changes (a Vector3d has none).
+static_assert(alignof(Link) == alignof(double) && alignof(Model) == alignof(void*),
+              "Model and Link must keep the same layout in the AVX2 units and the others");
+
 // What the models of one evaluator's lanes share: the branches the dynamics take (the number of
 // links, the kinematics, the closed form, which links have I1 = I2). Masses, lengths, inertias,
 // stiffnesses, damping, gravity, omega and psi0 may differ from lane to lane.
@@ -40,7 +45,8 @@ struct LanePivot {
 // W lanes' dynamics; one per thread (it holds scratch).
 class LaneDynamics {
  public:
-  virtual ~LaneDynamics() = default;
+  // Defined in lane_dynamics.cpp, so that the class's code is compiled there and not in the AVX2 unit.
+  virtual ~LaneDynamics();
 
   // Lane l's model from now on; it must be of this evaluator's shape (LaneShape::of).
   virtual void set_model(int lane, const Model& model) = 0;
