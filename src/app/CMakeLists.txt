@@ -3,6 +3,8 @@ add_executable(cardan
   cli.cpp
   cmd_simulate.cpp
   cmd_sweep.cpp
+  cmd_lyapunov.cpp
+  cmd_scan.cpp
   cmd_hash.cpp
   cmd_info.cpp
   cmd_bench.cpp
@@ -10,9 +12,10 @@ add_executable(cardan
   bench_workprecision.cpp
   bench_maps.cpp
   bench_ensemble.cpp
+  bench_lyapunov.cpp
   cmd_slurm.cpp
 )
-target_link_libraries(cardan PRIVATE cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
+target_link_libraries(cardan PRIVATE cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
                       cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 # The commands that draw (and --gl), only with GL.
 if(CARDAN_WITH_GL)

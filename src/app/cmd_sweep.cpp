@@ -1,11 +1,12 @@
 // `cardan sweep`: the Poincare map of every value of a scene's [sweep], in parallel, shardable;
-// `cardan merge`: join shard files into the file an unsharded run writes, byte for byte, after
-// checking that every part belongs (output/sweep_csv.hpp).
+// `cardan merge`: join shard files (of a sweep or a scan) into the file an unsharded run writes,
+// byte for byte, after checking that every part belongs (output/merge.hpp).
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
+#include "output/merge.hpp"
 #include "output/sweep_csv.hpp"
 #include "runs/runs.hpp"
 
@@ -51,25 +52,32 @@ void run_sweep_command(const SweepOptions& o) {
   if (o.scene.verbose) std::fprintf(stderr, "cardan: debug: %s: integrations: %d\n", spec.name.c_str(), results.integrations);
 
   std::vector<std::size_t> indices;
-  for (const auto& r : results.sweep) indices.push_back(r.index);
-  output::write_sweep_csv(file.stream(), spec, output::sweep_provenance(spec, shard, indices), results.sweep);
-  int failed = 0;
-  for (const auto& r : results.sweep)
+  std::string stopped;
+  for (const auto& r : results.sweep) {
+    indices.push_back(r.index);
     if (r.failed()) {
-      ++failed;
       std::fprintf(stderr, "cardan: sweep: %s = %s: %s\n", spec.sweep->key.c_str(), format_number(r.value).c_str(),
                    r.error.c_str());
+      stopped += (stopped.empty() ? "" : ",") + std::to_string(r.index);
     }
-  file.commit();
+  }
+  io::Provenance provenance = output::sweep_provenance(spec, shard, indices);
+  // A sweep with values that stopped early is kept for a look, under "<path>.partial", and says so
+  // in its record: merge refuses it by that line, not by guessing from its row counts.
+  if (!stopped.empty()) provenance.set("incomplete", "values " + stopped + " stopped early");
+  output::write_sweep_csv(file.stream(), spec, provenance, results.sweep);
+  const std::filesystem::path written = stopped.empty() ? path : std::filesystem::path(path.string() + ".partial");
+  file.commit(written);
   if (!o.scene.quiet) {
     std::int64_t points = 0, evals = 0;
     for (const auto& r : results.sweep) points += r.map.count(), evals += r.stats.rhs_evals;
     std::fprintf(stderr, "cardan: %s: %zu values, %lld points, %lld rhs evaluations -> %s\n", spec.name.c_str(),
-                 results.sweep.size(), static_cast<long long>(points), static_cast<long long>(evals), path.string().c_str());
+                 results.sweep.size(), static_cast<long long>(points), static_cast<long long>(evals),
+                 written.string().c_str());
   }
-  if (failed)
-    throw std::runtime_error(std::to_string(failed) + " sweep value(s) stopped early; their points so far are in " +
-                             path.string() + ", which `cardan merge` refuses");
+  if (!stopped.empty())
+    throw std::runtime_error("sweep values " + stopped + " stopped early (above); every value's points up to its stop are in " +
+                             written.string() + ", marked incomplete; " + path.string() + " is not written");
 }
 
 struct MergeOptions {
@@ -99,17 +107,19 @@ void add_sweep_command(CLI::App& app) {
   cmd->callback([o] { run_sweep_command(*o); });
 
   auto m = std::make_shared<MergeOptions>();
-  CLI::App* merge = app.add_subcommand("merge", "Join sweep shard files into the file an unsharded run writes");
+  CLI::App* merge = app.add_subcommand("merge", "Join sweep or scan shard files into the file an unsharded run writes");
   merge->footer(
-      "Every part must come from the same scene (fingerprint), cardan build and value list, every\n"
-      "value must be in exactly one part with all of its points, and every row whole; else merge\n"
+      "The parts' header says which kind they are (a sweep's or a scan's). Every part must come from\n"
+      "the same scene (fingerprint), cardan build and value list (a scan: the same axes), every\n"
+      "value (cell) must be in exactly one part with all of its rows, and every row whole; else merge\n"
       "names the file, the line and the reason, exits 1 and writes nothing.\n"
-      "Example:\n  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-1-of-2.csv out/kseries/sweep.shard-2-of-2.csv");
+      "Examples:\n  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-1-of-2.csv out/kseries/sweep.shard-2-of-2.csv\n"
+      "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-4.csv");
   merge->add_option("out", m->out, "Merged CSV to write")->required();
   merge->add_option("parts", m->parts, "Shard files")->required()->check(CLI::ExistingFile);
   merge->callback([m] {
     std::vector<std::filesystem::path> parts(m->parts.begin(), m->parts.end());
-    output::merge_sweep_parts(m->out, parts);
+    output::merge_parts(m->out, parts);
   });
 }
 

@@ -1,6 +1,5 @@
 add_library(cardan_integrate
   integrate.cpp
-  errors.cpp
   run_checks.cpp
   ensemble.cpp
   lane_steppers_sse2.cpp

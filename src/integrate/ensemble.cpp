@@ -305,8 +305,10 @@ class Ensemble {
       if (!lane.busy) continue;
       const unsigned bit = 1u << l;
       if (singular & bit) {
-        const SingularMassMatrix e(where[l].pivot.dof, where[l].pivot.pivot, where[l].pivot.scale);
-        end(b, l, std::make_exception_ptr(detail::singular_error(*lane.member.model, e, where[l].x, where[l].t)));
+        // What Dynamics throws there for this lane alone.
+        const LanePivot& p = where[l].pivot;
+        const detail::LostPivot lost(p.dof, p.pivot, p.diagonal, p.scale);
+        end(b, l, std::make_exception_ptr(SingularMassMatrix(*lane.member.model, lost, where[l].x, where[l].t)));
         continue;
       }
       lane.evaluations += b.stepper->stages() - 1 + ((fresh & bit) ? 1 : 0);

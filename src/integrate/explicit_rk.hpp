@@ -39,7 +39,12 @@
 
 namespace cardan::rk {
 
-inline constexpr std::size_t kMaxState = 32;  // 4 x 8 links
+// The most entries a scalar step takes: x of 8 links (32) with 32 tangent vectors and three
+// quadratures (src/chaos). The scratch of a step lives on the stack, sized by this.
+inline constexpr std::size_t kMaxState = 32 * 33 + 3;
+// The most entries a step on lanes takes: x of 8 links (ensembles step trajectories, not
+// extended systems), so that lane scratch stays small.
+inline constexpr std::size_t kMaxLaneState = 32;
 
 struct StepControl {
   double safety = 0.9;   // factor on the optimal step ratio
@@ -93,10 +98,10 @@ inline Verdict control(const StepControl& c, int embedded_order, double err, dou
 // 0 where `zero` holds, else v (lanes.hpp has it for lanes and their mask).
 inline double zero_where(bool zero, double v) { return zero ? 0.0 : v; }
 
-// The arithmetic of one step of a tableau on n entries of T: the stage arguments, the solution
-// and the error norm, from the stages k[0..s-1] (arrays of n). Every entry is computed alone, the
-// same operations for T = double and for lanes.
-template <class Tableau, class T>
+// The arithmetic of one step of a tableau on n <= MaxN entries of T: the stage arguments, the
+// solution and the error norm, from the stages k[0..s-1] (arrays of n). Every entry is computed
+// alone, the same operations for T = double and for lanes.
+template <class Tableau, class T, std::size_t MaxN = kMaxState>
 struct StageArithmetic {
   static constexpr int stages = Tableau::stages;
 
@@ -130,7 +135,7 @@ struct StageArithmetic {
     using std::max;
     using std::sqrt;
     if constexpr (requires { Tableau::e5; Tableau::e3; }) {
-      T d5[kMaxState], d3[kMaxState];
+      T d5[MaxN], d3[MaxN];
       differences<kRowE5>(k, n, d5);
       differences<kRowE3>(k, n, d3);
       T s5 = 0.0, s3 = 0.0;
@@ -143,7 +148,7 @@ struct StageArithmetic {
       }
       return zero_where((s5 == 0.0) & (s3 == 0.0), abs(h) * s5 / sqrt((s5 + 0.01 * s3) * static_cast<double>(n)));
     } else {
-      T d[kMaxState];
+      T d[MaxN];
       differences<kRowE>(k, n, d);
       T s = 0.0;
       for (std::size_t m = 0; m < n; ++m) {
@@ -173,7 +178,7 @@ struct StageArithmetic {
   // The weights are row<R>().
   template <int R>
   static void combine(const T* const* k, std::size_t n, double wsum, const T* x, const T& h, T* out) {
-    T s[kMaxState];
+    T s[MaxN];
     differences<R>(k, n, s);
     const T* k1 = k[0];
     for (std::size_t m = 0; m < n; ++m) out[m] = x[m] + h * (wsum * k1[m] + s[m]);

@@ -3,8 +3,8 @@
 // odeint's integrate functions accept a NaN error estimate as a pass (the comparison with the
 // tolerance is false) and let step sizes collapse (odeint-v2 #79). Here every accepted state is
 // checked, step sizes are bounded below by dt_min, steps are counted against max_steps, and a
-// singular mass matrix inside the right-hand side becomes a NumericalError with the stage's
-// time and link.
+// singular mass matrix inside the right-hand side stops the run as the dynamics report it (a
+// NumericalError with the stage's time and link).
 //
 // Samples are taken at exactly the requested times:
 //   - adaptive steppers stop on each sample time (the step is cut to land on it);
@@ -27,6 +27,7 @@
 #include "integrate/rosenbrock.hpp"
 #include "integrate/run_checks.hpp"
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan {
 
@@ -35,19 +36,16 @@ using State = std::vector<double>;
 
 namespace {
 
-// The ODE system odeint sees: counts nothing itself, turns rank loss into a NumericalError.
-// Dyn is Dynamics (x = (q, q')) or a system that extends the state (the variational equations of
-// model/variational.hpp): both name their model and count their evaluations.
+// The ODE system odeint sees, by reference (the evaluator holds scratch space): counts nothing
+// itself. Dyn is Dynamics (x = (q, q')) or a system that extends the state (the variational
+// equations of model/variational.hpp): both count their evaluations, and a singular mass matrix
+// leaves either as a SingularMassMatrix, a NumericalError with the stage's time and link.
 template <class Dyn>
 struct System {
   const Dyn* dyn;
   template <class S>
   void operator()(const S& x, S& dxdt, double t) const {
-    try {
-      (*dyn)(x, dxdt, t);
-    } catch (const SingularMassMatrix& e) {
-      throw detail::singular_error(dyn->model(), e, &x[0], t);
-    }
+    (*dyn)(x, dxdt, t);
   }
 };
 
@@ -330,14 +328,25 @@ RunStats run(const Model& model, const IntegratorSpec& spec, Dyn dyn, std::vecto
   return loop.stats;
 }
 
+// An ExtendedSystem as the loop's Dyn: names its model, counts its evaluations.
+struct Extended {
+  const ExtendedSystem* system;
+  mutable std::int64_t evaluations = 0;
+  const Model& model() const { return system->model(); }
+  template <class S>
+  void operator()(const S& s, S& ds, double t) const {
+    system->rhs(&s[0], &ds[0], t);
+    ++evaluations;
+  }
+};
+
 }  // namespace
 
 Method resolve_method(const Model& model, Method method) {
   if (method != Method::automatic) return method;
-  for (const Link& l : model.link) {
-    const double J = l.inertia.x() + l.mass * l.com * l.com;
-    if (J > 0 && std::sqrt(l.stiffness / J) > 300.0) return Method::rosenbrock4;
-  }
+  // The loader's rule (scene/chain_limits.hpp), so its step bound counts for the method run.
+  for (const Link& l : model.link)
+    if (stiff_spring(l.stiffness, l.inertia.x() + l.mass * l.com * l.com)) return Method::rosenbrock4;
   return Method::verner87;
 }
 
@@ -366,6 +375,14 @@ RunStats integrate_at(const Model& model, const IntegratorSpec& spec, std::vecto
   if (x0.size() != static_cast<std::size_t>(model.state_size()))
     throw std::invalid_argument("integrate_at: the state has the wrong size");
   return run(model, spec, Dynamics(model), std::move(x0), t0, count, time, observe);
+}
+
+RunStats integrate_extended_at(const ExtendedSystem& system, const IntegratorSpec& spec, std::vector<double> s0,
+                               double t0, std::int64_t count, const std::function<double(std::int64_t)>& time,
+                               const Observer& observe) {
+  if (s0.size() != system.state_size() || system.state_size() < static_cast<std::size_t>(system.model().state_size()))
+    throw std::invalid_argument("integrate_extended_at: the state has the wrong size");
+  return run(system.model(), spec, Extended{&system}, std::move(s0), t0, count, time, observe);
 }
 
 RunStats section_crossings(const Model& model, const IntegratorSpec& spec, std::vector<double> x0, double t0,

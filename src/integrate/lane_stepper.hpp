@@ -21,11 +21,14 @@
 
 namespace cardan::detail {
 
+// Every lane holds a model's x = (q, q'), 4 entries a link.
+static_assert(rk::kMaxLaneState >= static_cast<std::size_t>(4 * kMaxLinks), "lane scratch smaller than a chain's state");
+
 // Where a lane's mass matrix was singular within a step: the stage's time and state, the pivot.
 struct LaneSingular {
   double t = 0;
   LanePivot pivot;
-  double x[rk::kMaxState] = {};
+  double x[rk::kMaxLaneState] = {};
 };
 
 class LaneStepper {
@@ -59,7 +62,7 @@ template <int W, class Tag, class Tableau>
 class LaneStepperFor final : public LaneStepper {
  public:
   using V = Lanes<W, Tag>;
-  using Arithmetic = rk::StageArithmetic<Tableau, V>;
+  using Arithmetic = rk::StageArithmetic<Tableau, V, rk::kMaxLaneState>;
   static constexpr int kStages = Tableau::stages;
 
   LaneStepperFor(LaneDynamics& dynamics, int n, double atol, double rtol)
@@ -144,8 +147,8 @@ class LaneStepperFor final : public LaneStepper {
   LaneDynamics& dynamics_;
   int n_;
   double atol_, rtol_;
-  V x_[rk::kMaxState], x0_[rk::kMaxState], x_new_[rk::kMaxState], tmp_[rk::kMaxState];
-  V k_[kStages][rk::kMaxState];
+  V x_[rk::kMaxLaneState], x0_[rk::kMaxLaneState], x_new_[rk::kMaxLaneState], tmp_[rk::kMaxLaneState];
+  V k_[kStages][rk::kMaxLaneState];
   V t0_ = 0.0, t_end_ = 0.0;
   unsigned have_k0_ = 0;
 };

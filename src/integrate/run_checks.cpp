@@ -2,31 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 namespace cardan::detail {
 
 std::string dof_name(int dof) {
   return std::string(dof % 2 == 0 ? "phi_" : "theta_") + std::to_string(dof / 2 + 1);
-}
-
-NumericalError singular_error(const Model& model, const SingularMassMatrix& e, const double* q, double t) {
-  const int link = e.dof / 2;
-  const double phi_deg = q[2 * link] * 180 / std::numbers::pi;
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "singular mass matrix: %s no longer moves the chain (pivot %.3g of scale %.3g, phi_%d = %.6f deg)",
-                dof_name(e.dof).c_str(), e.pivot, e.scale, link + 1, phi_deg);
-  std::string hint;
-  const Link& L = model.link[link];
-  if (L.inertia.z() == 0) {
-    hint = "link " + std::to_string(link + 1) +
-           " has zero inertia, so at phi = +-90 deg theta turns it about its own axis without moving any mass: "
-           "a true singularity of the model. Give the link its inertia (e.g. inertia = \"cylinder\")";
-  } else {
-    hint = "the joint is at gimbal lock (phi = +-90 deg); use kinematics = \"hooke\" or start away from it";
-  }
-  return NumericalError(t, link + 1, buf, hint);
 }
 
 RunChecks::RunChecks(const Model& model, const IntegratorSpec& spec) : model_(model), spec_(spec) {
@@ -47,6 +27,13 @@ void RunChecks::check_state(std::span<const double> x, double t) const {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
       const int dofs = model_.dofs();
+      if (static_cast<int>(i) >= 2 * dofs) {
+        throw NumericalError(t, 0,
+                             "the extended state became non-finite (entry " + std::to_string(i) +
+                                 ", a tangent vector or quadrature beyond x, is " + std::to_string(x[i]) + ")",
+                             "the linearised flow outgrew the double range between renormalisations, or the "
+                             "step-size control lost it: tighten rtol");
+      }
       const int dof = static_cast<int>(i) % dofs;
       const std::string name = std::string(static_cast<int>(i) >= dofs ? "d" : "").append(dof_name(dof));
       throw NumericalError(t, dof / 2 + 1, "the state became non-finite (" + name + " is " + std::to_string(x[i]) + ")",

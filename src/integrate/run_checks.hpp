@@ -1,6 +1,7 @@
-// The checks every run makes, one trajectory each: a non-finite state, a link without axial
-// inertia reaching its singular angle, the step budget, a step below dt_min, and a singular mass
-// matrix named by its time, link and cause. The scalar stepping loop (integrate.cpp) and every
+// The checks every run makes, one trajectory each: a non-finite state (x, or an extended state's
+// entries beyond it), a link without axial inertia reaching its singular angle, the step budget,
+// a step below dt_min. (A singular mass matrix inside a stage is the dynamics' own
+// SingularMassMatrix, model/dynamics.hpp.) The scalar stepping loop (integrate.cpp) and every
 // lane of an ensemble (ensemble.cpp) run the same checks, so a lane stops where, and with the
 // message, a run of its trajectory alone stops. Internal to src/integrate.
 #pragma once
@@ -16,9 +17,6 @@ namespace cardan::detail {
 
 // "phi_2", "theta_1", ... for dof 2, 1, ...
 std::string dof_name(int dof);
-
-// The NumericalError of a singular mass matrix at (q, t).
-NumericalError singular_error(const Model& model, const SingularMassMatrix& e, const double* q, double t);
 
 class RunChecks {
  public:

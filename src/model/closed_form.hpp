@@ -1,4 +1,4 @@
-// One axisymmetric gimbal link: the corrected Eq. (5) of MODEL.md, from the Lagrangian
+// One axisymmetric gimbal link: the corrected Eq. (5) of docs/model.md, from the Lagrangian
 //   T = 1/2 J1 (phi'^2 + cos^2(phi) theta'^2) + 1/2 I3 (omega - theta' sin(phi))^2,  J1 = I1 + m e^2,
 //   V = m g e (-cos phi cos theta),  U = k/2 (phi^2 + theta^2),
 // with joint damping -c phi', -c theta':
@@ -15,6 +15,7 @@
 
 #include "model/dual.hpp"
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan::detail {
 
@@ -29,7 +30,7 @@ template <class S, class ModelT, class Fail = ThrowSingular>
   const Param<S> mge = L.mass * model.gravity * L.com, w = model.omega;
   const S sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
   const S m22 = J1 * cp * cp + I3 * sp * sp;
-  fail(value_of(m22) > 1e-10 * J1, 1, value_of(m22), J1);
+  fail(value_of(m22) > mass_pivot_floor * J1, 1, value_of(m22), value_of(m22), J1);
   qdd[0] = (-L.stiffness * phi - mge * sp * ct - dtheta * cp * (I3 * w + (J1 - I3) * dtheta * sp) -
             L.damping * dphi) / J1;
   qdd[1] = (-L.stiffness * theta - mge * cp * st + dphi * ((J1 - I3) * dtheta * 2 * sp * cp + I3 * w * cp) -

@@ -36,10 +36,10 @@ struct LaneShape {
   bool operator==(const LaneShape&) const = default;
 };
 
-// The first pivot check a lane failed, as SingularMassMatrix carries it.
+// The first pivot check a lane failed, as detail::LostPivot carries it.
 struct LanePivot {
   int dof = 0;
-  double pivot = 0, scale = 0;
+  double pivot = 0, diagonal = 0, scale = 0;
 };
 
 // W lanes' dynamics; one per thread (it holds scratch).

@@ -117,13 +117,13 @@ struct LaneFailures {
   unsigned failed = 0;
   LanePivot* pivots;
 
-  void operator()(const typename V::Mask& ok, int dof, const V& pivot, const V& scale) {
+  void operator()(const typename V::Mask& ok, int dof, const V& pivot, const V& diagonal, const V& scale) {
     const unsigned bad = ~lane_bits<V::width>(ok) & ((1u << V::width) - 1);
     if (!bad) return;
     for (int l = 0; l < V::width; ++l) {
       if (!(bad >> l & 1u) || (failed >> l & 1u)) continue;
       failed |= 1u << l;
-      pivots[l] = {dof, pivot[l], scale[l]};
+      pivots[l] = {dof, pivot[l], diagonal[l], scale[l]};
     }
   }
 };

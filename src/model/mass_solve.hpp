@@ -1,6 +1,7 @@
 // Solving M x = b for the symmetric positive definite mass matrix (row-major n x n, n <= 16):
 // factor once, then solve for any number of right-hand sides (tangent.cpp solves 1 + K). Throws
-// SingularMassMatrix on a pivot at rounding level. Internal to src/model.
+// detail::LostPivot on a pivot below mass_pivot_floor of the largest diagonal entry. Internal to
+// src/model.
 //
 // Two links (n = 4): block elimination on the links' 2 x 2 blocks, M = [A B; B^T C]:
 //   y = A^-1 b1,  S = C - B^T A^-1 B,  x2 = S^-1 (b2 - B^T y),  x1 = y - A^-1 B x2,
@@ -9,7 +10,8 @@
 // Otherwise LDL^T, whose pivots D_j are Cholesky's squared diagonal, without the square roots.
 //
 // Written for T = double or lane vectors (lanes.hpp), with the same operations; a pivot check
-// goes to `fail` (ThrowSingular for doubles; lanes record the lanes that fail, and go on).
+// goes to `fail` (ThrowSingular, which throws the LostPivot, for doubles; lanes record the lanes
+// that fail, and go on).
 #pragma once
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <type_traits>
 
 #include "model/dynamics.hpp"
+#include "scene/chain_limits.hpp"
 
 namespace cardan::detail {
 
@@ -37,17 +40,17 @@ struct Block4Factor {
     b00 = M[2], b01 = M[3], b10 = M[6], b11 = M[7];
     const T c00 = M[10], c01 = M[11], c11 = M[15];
     const T scale = max(max(abs(a00), abs(a11)), max(abs(c00), abs(c11)));
-    const T tiny = 1e-10 * scale;
+    const T tiny = mass_pivot_floor * scale;
     const T det_a = a00 * a11 - a01 * a01;
-    fail(a00 > tiny, 0, a00, scale);
-    fail(det_a > tiny * a00, 1, det_a / a00, scale);
+    fail(a00 > tiny, 0, a00, a00, scale);
+    fail(det_a > tiny * a00, 1, det_a / a00, a11, scale);
     ia = 1.0 / det_a;
     x00 = (a11 * b00 - a01 * b10) * ia, x01 = (a11 * b01 - a01 * b11) * ia;
     x10 = (a00 * b10 - a01 * b00) * ia, x11 = (a00 * b11 - a01 * b01) * ia;
     s00 = c00 - (b00 * x00 + b10 * x10), s01 = c01 - (b00 * x01 + b10 * x11), s11 = c11 - (b01 * x01 + b11 * x11);
     const T det_s = s00 * s11 - s01 * s01;
-    fail(s00 > tiny, 2, s00, scale);
-    fail(det_s > tiny * s00, 3, det_s / s00, scale);
+    fail(s00 > tiny, 2, s00, c00, scale);
+    fail(det_s > tiny * s00, 3, det_s / s00, c11, scale);
     is = 1.0 / det_s;
   }
   // b <- M^-1 b.
@@ -75,14 +78,14 @@ struct LdltFactor {
     T D[16], v[16];
     T scale = 0.0;
     for (int i = 0; i < n; ++i) scale = max(scale, abs(M[i * n + i]));
-    const T tiny = 1e-10 * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
+    const T tiny = mass_pivot_floor * scale;  // |phi - 90 deg| ~ 1e-5 rad for a point mass
     for (int j = 0; j < n; ++j) {
       T d = M[j * n + j];
       for (int k = 0; k < j; ++k) {
         v[k] = L[j * 16 + k] * D[k];
         d -= L[j * 16 + k] * v[k];
       }
-      fail(d > tiny, j, d, scale);
+      fail(d > tiny, j, d, M[j * n + j], scale);
       D[j] = d;
       D_inv[j] = 1.0 / d;
       for (int i = j + 1; i < n; ++i) {

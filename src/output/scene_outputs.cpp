@@ -1,6 +1,8 @@
 #include "output/scene_outputs.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -8,11 +10,13 @@
 #include "output/figure_file.hpp"
 #include "output/frame_fan_out.hpp"
 #include "output/png_sequence.hpp"
+#include "output/scan_csv.hpp"
 #include "output/video_sink.hpp"
 #include "plot/figure_output.hpp"
 #include "plot/gl_plot.hpp"
 #include "plot/overlay.hpp"
 #include "runs/runs.hpp"
+#include "runs/scan.hpp"
 #include "scene/canonical.hpp"
 
 namespace cardan::output {
@@ -44,6 +48,70 @@ bool selected(const OutputSpec& o, const SceneRenderOptions& options) {
   // workprecision figures are drawn by `cardan bench`, which measures the methods.
   return !(o.kind == OutputKind::figure && o.figure.kind == FigureKind::workprecision && options.only.empty());
 }
+
+// The cells of a scan as a scanmap draws them.
+plot::ScanData scan_data(const SceneSpec& scene, const std::vector<runs::ScanCell>& cells, double threshold) {
+  const ScanSpec& scan = *scene.scan;
+  plot::ScanData d;
+  d.x_key = scan.x.key;
+  d.y_key = scan.y.key;
+  d.x_values = scan.x.values;
+  d.y_values = scan.y.values;
+  for (const runs::ScanCell& c : cells) {
+    d.values.push_back(c.value);
+    d.chaotic.push_back(c.chaotic);
+  }
+  d.indicator = scan.indicator;
+  d.threshold = threshold;
+  d.periods = scan.periods;
+  return d;
+}
+
+// What the chosen figures need of the chaos indicator, computed (or read) once: the scene's
+// scan (for scanmaps without `from`), and each sheet's panel indicators.
+class Indicators {
+ public:
+  Indicators(const SceneSpec& spec, const SceneRenderOptions& options) : spec_(spec), options_(options) {}
+
+  // Reads (and checks against the scene's [scan]) the scan file of every scanmap among
+  // `outputs` that has one, so that a stale file stops the render before anything is drawn.
+  void read_files(const std::vector<const OutputSpec*>& outputs) {
+    for (const OutputSpec* o : outputs)
+      if (o->kind == OutputKind::figure && o->figure.kind == FigureKind::scanmap && !o->figure.from.empty() &&
+          !files_.count(o->figure.from)) {
+        const ScanFile f = read_scene_scan(spec_, o->figure.from);
+        files_.emplace(o->figure.from, scan_data(spec_, f.cells, f.threshold));
+      }
+  }
+
+  // The scan a scanmap draws: its `from` file (read_files), else the scene's scan, computed on
+  // the first call.
+  plot::ScanData scan(const OutputSpec& o) {
+    if (!o.figure.from.empty()) return files_.at(o.figure.from);
+    if (!computed_) {
+      const auto start = std::chrono::steady_clock::now();
+      runs::ScanOptions so;
+      so.threads = options_.sweep_threads;
+      computed_ = scan_data(spec_, runs::run_scan(spec_, so), runs::verdict_threshold(spec_.scan->settings()));
+      if (!options_.quiet)
+        std::fprintf(stderr, "cardan: %s: scan of %zu cells (%.2f s)\n", spec_.name.c_str(), computed_->values.size(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return *computed_;
+  }
+
+  // The indicator of each sweep value, for a sheet whose label names {verdict} or {indicator}.
+  void label_sheet(const OutputSpec& o, plot::FigureData& data) const {
+    const std::vector<chaos::IndicatorValue> v = runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads);
+    for (std::size_t i = 0; i < data.sweep.size() && i < v.size(); ++i) data.sweep[i].indicator = plot::Verdict{v[i].value, v[i].chaotic};
+  }
+
+ private:
+  const SceneSpec& spec_;
+  const SceneRenderOptions& options_;
+  std::optional<plot::ScanData> computed_;
+  std::map<std::string, plot::ScanData> files_;   // by `from`
+};
 
 // The grids an animation reads: its frames and its overlay panels' samples.
 void declare_animation(const SceneSpec& scene, const OutputSpec& o, runs::RunPlan& plan) {
@@ -81,6 +149,10 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
                                                                         : ": no [[output]] to render"));
   }
 
+  // A scanmap's scan file is read and checked first: a stale one stops the render before it runs.
+  Indicators indicators(spec, options);
+  indicators.read_files(chosen);
+
   // One plan from every output of the scene (not only the chosen), so --only changes no bytes.
   runs::RunPlan plan = scene_run_plan(spec);
   for (const OutputSpec* o : chosen)
@@ -92,7 +164,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   result.gl = context.info();
   for (const OutputSpec* o : chosen)
     if (o->kind == OutputKind::animation)
-      render::check_animation_size(*o, context.info().max_renderbuffer_size, context.info().max_samples);
+      render::check_animation_size(*o, context.info().max_renderbuffer_size, context.info().max_samples, options.threads);
 
   const runs::SceneRuns scene_runs(spec);
   runs::RunOptions ro;
@@ -129,7 +201,10 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
       }
       std::vector<FigureSink*> raw;
       for (const auto& sink : sinks) raw.push_back(sink.get());
-      const plot::Figure f = plot::build_figure(spec, *o, plot::figure_data(spec, *o, results));
+      plot::FigureData data = plot::figure_data(spec, *o, results);
+      if (o->figure.kind == FigureKind::scanmap) data.scan = indicators.scan(*o);
+      if (o->figure.kind == FigureKind::sheet && o->figure.panel_indicator) indicators.label_sheet(*o, data);
+      const plot::Figure f = plot::build_figure(spec, *o, data);
       write_figure(f, raw, p, [&](const FigureSink& sink, double seconds) {
         (sink.path().extension() == ".png" ? result.files : result.others).push_back(sink.path());
         if (!options.quiet) std::fprintf(stderr, "cardan: %s (%s, %.2f s)\n", sink.path().string().c_str(), size_text(sink.path()).c_str(), seconds);
@@ -182,10 +257,9 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
 
     render::RenderOptions rop;
     rop.progress = options.progress;
-    rop.context = &context;
-    if (overlay) rop.overlay = [&](std::int64_t frame, double, image::Rgba8& pixels) { overlay->draw(frame, pixels); };
+    if (overlay) rop.overlay = [&](std::int64_t frame, double) { overlay->draw(frame); };
     render::AnimationStats s = render::render_animation(aplan, states, sink, rop);
-    s.renderer = context.info().renderer;
+    s.renderer = context.info().renderer + " on " + context.info().backend;
     double encode = 0;
     std::uint64_t bytes = 0;
     std::string where;

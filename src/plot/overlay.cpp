@@ -1,7 +1,14 @@
 // Overlay panels (overlay.hpp): the animation's record -> samples (t, x) in time order, and the
 // strobe points -> per frame, the samples with t <= t_frame (binary search) -> a small
-// Figure (or a text DrawList) -> GlPlotter on the overlay's context -> RGBA8 panel -> blended
-// over the frame: out = (p a + f (255 - a) + 127) / 255 per channel, a the panel's alpha.
+// Figure (or a text DrawList) -> GlPlotter::draw_onto the frame's own framebuffer, in the
+// panel's rectangle: the panel's background and then each of its strokes, points and glyphs
+// blended over the frame by the GL (out = src a + dst (1 - a) per channel, in llvmpipe's 8-bit
+// fixed point), the same bytes on every run. A growing series (phase with no window: the thinned
+// trace, whose points but the last are final; the strobe points) goes into a panel-sized layer
+// as it grows (background, then each new piece of the series, premultiplied), composited over the
+// frame (out = layer + dst (1 - layer alpha)) before the rest of the panel: the trace's last
+// segment, the marker, axes and text. Drawing the pieces in turn gives the layer's bytes drawing
+// them at once gives, so the frames do not depend on the order they are drawn in.
 #include "plot/overlay.hpp"
 
 #include <algorithm>
@@ -11,10 +18,12 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "gl/gl.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
 #include "model/energy.hpp"
@@ -24,7 +33,6 @@
 #include "plot/gl_plot.hpp"
 #include "plot/layout.hpp"
 #include "text/text.hpp"
-#include "gl/context.hpp"
 
 namespace cardan::plot {
 
@@ -93,27 +101,56 @@ std::pair<double, double> padded_range(const std::vector<double>& v) {
   return {lo - pad, hi + pad};
 }
 
-// Blends a panel (top row first; colour over its own translucent background, alpha the
-// coverage) into the frame (bottom row first) with its top-left corner at (x0, y0) from the top.
-// `premultiplied`: the panel was drawn on a clear (0, 0, 0, 0) background, its colour already
-// carries its alpha.
-void blend(const image::Rgba8& panel, int x0, int y0, image::Rgba8& frame, bool premultiplied) {
-  for (int y = 0; y < panel.height; ++y) {
-    const int fy = frame.height - 1 - (y0 + y);   // the frame is bottom row first
-    if (fy < 0 || fy >= frame.height) continue;
-    for (int x = 0; x < panel.width; ++x) {
-      const int fx = x0 + x;
-      if (fx < 0 || fx >= frame.width) continue;
-      const std::uint8_t* p = &panel.pixels[(static_cast<std::size_t>(y) * panel.width + x) * 4];
-      std::uint8_t* f = &frame.pixels[(static_cast<std::size_t>(fy) * frame.width + fx) * 4];
-      const unsigned a = p[3];
-      if (a == 0) continue;
-      for (int c = 0; c < 3; ++c)
-        f[c] = static_cast<std::uint8_t>(premultiplied ? std::min(255u, p[c] + (f[c] * (255 - a) + 127) / 255)
-                                                       : (p[c] * a + f[c] * (255 - a) + 127) / 255);
+// A frame-sized framebuffer an image is uploaded into, drawn on and read back from (rows bottom
+// up, as the renderer reads frames back), for draw(frame, pixels).
+class ImageTarget {
+ public:
+  ImageTarget(int width, int height) : width_(width), height_(height) {
+    gl::GenTextures(1, &texture_);
+    gl::BindTexture(GL_TEXTURE_2D, texture_);
+    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl::GenFramebuffers(1, &fbo_);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+    const GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release();
+      throw gl::GlError("overlay image framebuffer is incomplete (status " + std::to_string(status) + ")");
     }
+    gl::check_error("allocating the overlay image framebuffer");
   }
-}
+  ~ImageTarget() { release(); }
+  ImageTarget(const ImageTarget&) = delete;
+  ImageTarget& operator=(const ImageTarget&) = delete;
+
+  // Copies `im` in and binds the framebuffer for drawing, viewport the whole image.
+  void upload(const image::Rgba8& im) const {
+    gl::BindTexture(GL_TEXTURE_2D, texture_);
+    gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, im.pixels.data());
+    gl::BindTexture(GL_TEXTURE_2D, 0);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl::Viewport(0, 0, width_, height_);
+  }
+  void read(image::Rgba8& im) const {
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl::ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, im.pixels.data());
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::check_error("reading the overlay image back");
+  }
+
+ private:
+  void release() {
+    if (fbo_) gl::DeleteFramebuffers(1, &fbo_);
+    if (texture_) gl::DeleteTextures(1, &texture_);
+    fbo_ = texture_ = 0;
+  }
+  int width_, height_;
+  GLuint fbo_ = 0, texture_ = 0;
+};
 
 std::string fixed(double v, int digits) {
   char b[64];
@@ -140,9 +177,56 @@ struct AnimationOverlay::Impl {
   // Limits over the whole animation, per panel (fixed unless the scene sets them).
   std::vector<std::array<double, 4>> limits;
 
-  std::unique_ptr<gl::Context> context;
   FontCache fonts;
-  std::vector<std::unique_ptr<GlPlotter>> plotters;   // one per panel (its target keeps its size)
+  std::unique_ptr<GlPlotter> plotter;
+  std::unique_ptr<ImageTarget> image_target;   // draw(frame, pixels) only
+  // A panel whose series only grows (a phase trace since t = 0, the strobe points) keeps its
+  // background and the final part of the series in a layer, and draws only what is new.
+  struct Kept {
+    std::unique_ptr<PlotLayer> layer;
+    std::size_t frame = SIZE_MAX;   // the frame the layer was brought up to
+    std::size_t points = 0;         // points of the growing series in it
+  };
+  std::vector<Kept> kept;           // one per panel
+
+  static bool grows(const PanelSpec& p) {
+    return p.kind == OverlayKind::poincare || (p.kind == OverlayKind::phase && p.window <= 0);
+  }
+
+  // Brings panel k's layer up to frame i (from scratch when going back) and returns what is
+  // drawn over it: the trace's last segment and the marker, the axes and the text.
+  DrawList over_layer(std::size_t k, std::size_t i) {
+    const PanelSpec& p = specs[k];
+    Kept& c = kept[k];
+    const Points all = growing(k, i);
+    const std::size_t n = all.x.size();
+    // The trace's last point is the current state, the strobe points are all final.
+    const std::size_t final_points = p.kind == OverlayKind::phase ? (n > 0 ? n - 1 : 0) : n;
+    if (!c.layer) c.layer = std::make_unique<PlotLayer>(p.width, p.height);
+    const bool fresh = c.frame == SIZE_MAX || i < c.frame;
+    if (fresh) {
+      c.layer->clear();
+      c.points = 0;
+    }
+    if (fresh || final_points > c.points) {
+      // A trace piece starts at the last point already drawn, so it joins as the whole would.
+      const std::size_t from = p.kind == OverlayKind::phase && c.points > 0 ? c.points - 1 : c.points;
+      DrawList add = layout_figure(figure(k, i, all, from, final_points, false), fonts).draw;
+      // The series is the first command (no figure title, no grid): keep it alone.
+      if (add.commands.empty() || std::holds_alternative<TextCmd>(add.commands.front()) ||
+          std::holds_alternative<FillCmd>(add.commands.front()))
+        throw std::logic_error("overlay: the panel's series is not its first draw command");
+      add.commands.resize(1);
+      if (!fresh) add.background.a = 0;
+      plotter->draw_into(*c.layer, add);
+      c.points = final_points;
+    }
+    c.frame = i;
+    const std::size_t rest = p.kind == OverlayKind::phase ? (n >= 2 ? n - 2 : 0) : n;
+    DrawList over = layout_figure(figure(k, i, all, rest, n, true), fonts).draw;
+    over.background.a = 0;
+    return over;
+  }
 
   // Values of column `c` (or t) over samples [i0, i1).
   std::vector<double> slice(const std::string& c, std::size_t i0, std::size_t i1, bool wrap) const {
@@ -226,8 +310,41 @@ struct AnimationOverlay::Impl {
     return s;
   }
 
-  // The figure of panel k at frame i.
+  // The growing series of panel k (phase, poincare) at frame i: the thinned trace, its last point
+  // the current state and the others final (thinning keeps a point by the last kept one before
+  // it); or the strobe points gathered so far, the last the latest.
+  struct Points {
+    std::vector<double> x, y;
+  };
+  Points growing(std::size_t k, std::size_t i) const {
+    const PanelSpec& p = specs[k];
+    const auto& lim = limits[k];
+    Points pts;
+    if (p.kind == OverlayKind::phase) {
+      const std::size_t s = frame_sample[i], i0 = window_start(p, s);
+      pts.x = slice(p.x, i0, s + 1, p.wrap);
+      pts.y = slice(p.y, i0, s + 1, p.wrap);
+      thin(pts.x, pts.y, 0.5 * (lim[1] - lim[0]) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
+    } else if (p.kind == OverlayKind::poincare) {
+      const double tf = frame_times[i];
+      const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
+      pts.x = strobe_slice(p.x, n, p.wrap);
+      pts.y = strobe_slice(p.y, n, p.wrap);
+    }
+    return pts;
+  }
+
+  // The figure of panel k at frame i, whole.
   Figure figure(std::size_t k, std::size_t i) const {
+    const PanelSpec& p = specs[k];
+    if (p.kind == OverlayKind::timeseries) return figure(k, i, {}, 0, 0, true);
+    const Points pts = growing(k, i);
+    return figure(k, i, pts, 0, pts.x.size(), true);
+  }
+
+  // The figure of panel k at frame i with points [from, to) of its growing series `all` (phase,
+  // poincare: growing(k, i)), and the current point marked when `mark`.
+  Figure figure(std::size_t k, std::size_t i, const Points& all, std::size_t from, std::size_t to, bool mark) const {
     const PanelSpec& p = specs[k];
     const std::size_t s = frame_sample[i];
     Figure f = base(p);
@@ -243,29 +360,26 @@ struct AnimationOverlay::Impl {
       panel.y.label = column_label(p.y);
       panel.y.unit = column_unit(p.y);
     }
+    const auto part = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(std::min(from, v.size())),
+                                 v.begin() + static_cast<std::ptrdiff_t>(std::min(to, v.size())));
+    };
+    const bool any = !all.x.empty();
     if (p.kind == OverlayKind::phase) {
-      const std::size_t i0 = window_start(p, s);
-      auto xs = slice(p.x, i0, s + 1, p.wrap), ys = slice(p.y, i0, s + 1, p.wrap);
-      const double cx = xs.back(), cy = ys.back();
-      thin(xs, ys, 0.5 * (lim[1] - lim[0]) / p.width, 0.5 * (lim[3] - lim[2]) / p.height);
-      panel.series.push_back(line(std::move(xs), std::move(ys), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
+      panel.series.push_back(line(part(all.x), part(all.y), p.wrap && is_angle_column(p.x), p.wrap && is_angle_column(p.y)));
       panel.series.back().auto_color = false;
       panel.series.back().color = {0.0f, 0.45f, 0.70f, 1};
-      panel.series.push_back(marker(cx, cy, red, std::max(4.0, 5.0 * 72.0 / dpi)));
+      if (mark && any) panel.series.push_back(marker(all.x.back(), all.y.back(), red, std::max(4.0, 5.0 * 72.0 / dpi)));
     } else if (p.kind == OverlayKind::poincare) {
-      const double tf = frame_times[i];
-      const auto n = static_cast<std::size_t>(std::upper_bound(strobe_t.begin(), strobe_t.end(), tf + 1e-9) - strobe_t.begin());
       Series pts;
       pts.kind = SeriesKind::scatter;
-      pts.x = strobe_slice(p.x, n, p.wrap);
-      pts.y = strobe_slice(p.y, n, p.wrap);
+      pts.x = part(all.x);
+      pts.y = part(all.y);
       pts.auto_color = false;
       pts.color = {0, 0, 0, 1};
       pts.point_size = std::max(1.8, 2.5 * 72.0 / dpi);   // at least 2.5 px
-      const bool any = n > 0;
-      const double lx = any ? pts.x.back() : 0, ly = any ? pts.y.back() : 0;
       panel.series.push_back(std::move(pts));
-      if (any) panel.series.push_back(marker(lx, ly, red, std::max(3.5, 4.5 * 72.0 / dpi)));
+      if (mark && any) panel.series.push_back(marker(all.x.back(), all.y.back(), red, std::max(3.5, 4.5 * 72.0 / dpi)));
     } else {  // timeseries
       const std::size_t i0 = window_start(p, s);
       panel.x.label = "t";
@@ -421,8 +535,8 @@ AnimationOverlay::AnimationOverlay(const SceneSpec& scene, const OutputSpec& out
     m.limits.push_back(lim);
   }
 
-  m.context = std::make_unique<gl::Context>();
-  for (std::size_t k = 0; k < m.specs.size(); ++k) m.plotters.push_back(std::make_unique<GlPlotter>());
+  m.plotter = std::make_unique<GlPlotter>();
+  m.kept.resize(m.specs.size());
 }
 
 AnimationOverlay::~AnimationOverlay() = default;
@@ -434,36 +548,49 @@ std::array<int, 4> AnimationOverlay::panel_rect(std::size_t k) const {
   return {p.x0, p.y0, p.width, p.height};
 }
 
-void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
+void AnimationOverlay::draw(std::int64_t frame) {
   Impl& m = *impl_;
   const auto i = static_cast<std::size_t>(frame);
   if (i >= m.frame_sample.size()) throw std::out_of_range("AnimationOverlay::draw: no frame " + std::to_string(frame));
   using Clock = std::chrono::steady_clock;
   static const bool prof = std::getenv("CARDAN_OVERLAY_PROFILE") != nullptr;
-  auto t0 = Clock::now();
-  m.context->make_current();
-  if (prof) std::fprintf(stderr, "overlay frame %lld: make current %.2f ms", static_cast<long long>(frame),
-                         1e3 * std::chrono::duration<double>(Clock::now() - t0).count());
-  // Each panel is drawn on its own small target (a frame-sized one costs llvmpipe several times
-  // more to clear and read back) over a clear background with its own background as the first
-  // fill: with the plotter's blending the colours come back premultiplied by their alpha.
+  // Profiling waits for the GL before and after each panel, so "draw" is its rasterisation too.
+  if (prof) {
+    gl::Finish();
+    std::fprintf(stderr, "overlay frame %lld:", static_cast<long long>(frame));
+  }
   for (std::size_t k = 0; k < m.specs.size(); ++k) {
     const PanelSpec& p = m.specs[k];
-    DrawList one = p.kind == OverlayKind::text ? m.text_list(p, i) : layout_figure(m.figure(k, i), m.fonts).draw;
-    one.commands.insert(one.commands.begin(),
-                        FillCmd{{0, 0, static_cast<float>(one.width), static_cast<float>(one.height)}, one.background});
-    one.background = {0, 0, 0, 0};
+    const auto t0 = Clock::now();
+    const bool layered = Impl::grows(p);
+    // Batched: on llvmpipe a panel's 30 to 40 separate draws cost more than its pixels.
+    const DrawList one = batch_draws(p.kind == OverlayKind::text ? m.text_list(p, i)
+                                     : layered                  ? m.over_layer(k, i)
+                                                                : layout_figure(m.figure(k, i), m.fonts).draw);
     const auto t1 = Clock::now();
-    const image::Rgba8 drawn = m.plotters[k]->draw(one);
-    const auto t2 = Clock::now();
-    blend(drawn, p.x0, p.y0, pixels, true);
-    if (prof)
-      std::fprintf(stderr, ", %s: layout %.2f draw %.2f blend %.2f", std::string(name_of(p.kind, overlay_kind_names)).c_str(),
-                   1e3 * std::chrono::duration<double>(t1 - t0).count(), 1e3 * std::chrono::duration<double>(t2 - t1).count(),
-                   1e3 * std::chrono::duration<double>(Clock::now() - t2).count());
-    t0 = Clock::now();
+    if (layered) m.plotter->draw_layer_onto(*m.kept[k].layer, p.x0, p.y0, m.frame_height);
+    m.plotter->draw_onto(one, p.x0, p.y0, m.frame_height);
+    if (prof) {
+      gl::Finish();
+      std::fprintf(stderr, "%s %s: layout %.2f draw %.2f ms", k ? "," : "",
+                   std::string(name_of(p.kind, overlay_kind_names)).c_str(),
+                   1e3 * std::chrono::duration<double>(t1 - t0).count(),
+                   1e3 * std::chrono::duration<double>(Clock::now() - t1).count());
+    }
   }
   if (prof) std::fputc('\n', stderr);
+}
+
+void AnimationOverlay::draw(std::int64_t frame, image::Rgba8& pixels) {
+  Impl& m = *impl_;
+  if (pixels.width != m.frame_width || pixels.height != m.frame_height)
+    throw std::invalid_argument("AnimationOverlay::draw: the image is " + std::to_string(pixels.width) + "x" +
+                                std::to_string(pixels.height) + ", the animation " + std::to_string(m.frame_width) +
+                                "x" + std::to_string(m.frame_height));
+  if (!m.image_target) m.image_target = std::make_unique<ImageTarget>(m.frame_width, m.frame_height);
+  m.image_target->upload(pixels);
+  draw(frame);
+  m.image_target->read(pixels);
 }
 
 }  // namespace cardan::plot

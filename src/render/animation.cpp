@@ -1,5 +1,5 @@
-// Animation outputs: (at each frame time) poses -> draw list -> GL -> read-back -> overlays ->
-// the frame sink, which writes on threads of its own while the next frames render.
+// Animation outputs: (at each frame time) poses -> draw list -> GL -> overlays (on the GL) ->
+// read-back -> the frame sink, which writes on threads of its own while the next frames render.
 #include "render/animation.hpp"
 
 #include <algorithm>
@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "gl/context.hpp"
 #include "integrate/time_grid.hpp"
 #include "io/format.hpp"
 #include "io/system.hpp"
@@ -23,29 +22,49 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 std::vector<double> animation_frame_times(const AnimationSpec& a) { return frame_times(a.t_start, a.fps, a.frames()); }
 
-std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots) {
+std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots, bool floor) {
   const std::uint64_t px = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
-  // Colour and depth per sample (4 bytes each), the resolve target, the frame buffers, and
-  // room for llvmpipe's own state and the PNG rows.
-  return px * (8ull * static_cast<std::uint64_t>(samples) + 4 + 4ull * static_cast<std::uint64_t>(slots)) + (64ull << 20);
+  const auto n = static_cast<std::uint64_t>(samples);
+  // 4 bytes a pixel for: colour and depth per sample, the saved background samples (floor), the
+  // resolve target, the read-back, the sinks' buffers; and room for llvmpipe's own state.
+  return 4 * px * (2 * n + (floor ? n : 0) + 2 + static_cast<std::uint64_t>(slots)) + (64ull << 20);
 }
 
-void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples) {
+int animation_sink_buffers(const AnimationSpec& a, int png_threads) {
+  // A PNG sequence keeps a frame per encoding thread and two queued; a video three.
+  return (a.png_frames ? std::max(1, png_threads) + 2 : 0) + 3 * static_cast<int>(a.videos.size());
+}
+
+void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples, int png_threads) {
   const AnimationSpec& a = output.animation;
   const std::string at = output.where + ": " + output.key;
+  const std::string size = std::to_string(a.width) + " x " + std::to_string(a.height);
   if (max_renderbuffer > 0 && std::max(a.width, a.height) > max_renderbuffer)
-    throw std::runtime_error(at + "." + (a.width >= a.height ? "width" : "height") + ": " + std::to_string(a.width) +
-                             "x" + std::to_string(a.height) + " is beyond this GL's largest render target (" +
-                             std::to_string(max_renderbuffer) + " px per side, GL_MAX_RENDERBUFFER_SIZE)");
+    throw std::runtime_error(at + "." + (a.width >= a.height ? "width" : "height") + ": " + size +
+                             " is beyond this GL's largest render target (" + std::to_string(max_renderbuffer) +
+                             " px per side, GL_MAX_RENDERBUFFER_SIZE)");
   if (max_samples > 0 && a.samples > max_samples)
     throw std::runtime_error(at + ".samples: " + std::to_string(a.samples) + " is more multisampling than this GL offers (" +
                              std::to_string(max_samples) + ", GL_MAX_SAMPLES)");
-  const std::uint64_t need = animation_memory_bytes(a.width, a.height, a.samples, 4);
-  const std::uint64_t have = io::available_memory();
-  if (have > 0 && need > have / 10 * 8)
-    throw std::runtime_error(at + ": " + std::to_string(a.width) + "x" + std::to_string(a.height) + " with " +
-                             std::to_string(a.samples) + "x multisampling needs about " + io::mib_text(need) +
-                             ", more than this machine can spare (" + io::mib_text(have) + " available)");
+  const int slots = animation_sink_buffers(a, png_threads);
+  const std::uint64_t need = animation_memory_bytes(a.width, a.height, a.samples, slots, a.floor);
+  const io::MemoryBudget budget = io::memory_budget();
+  if (budget.bytes == 0 || need <= budget.bytes) return;
+  // Fewer samples, or a smaller frame of the same shape at one sample, that would fit.
+  const std::uint64_t one = animation_memory_bytes(a.width, a.height, 1, slots, a.floor);
+  const std::uint64_t fixed = animation_memory_bytes(0, 0, 1, slots, a.floor);
+  const double shrink = std::sqrt(static_cast<double>(budget.bytes > fixed ? budget.bytes - fixed : 0) /
+                                  static_cast<double>(one - fixed));
+  const std::string fits =
+      a.samples > 1 && one <= budget.bytes
+          ? "lower samples (samples = 1 needs about " + io::mib_text(one) + ")"
+          : "lower width and height (about " + std::to_string(static_cast<int>(a.width * shrink)) + " x " +
+                std::to_string(static_cast<int>(a.height * shrink)) + " fits" + (a.samples > 1 ? " with samples = 1" : "") + ")";
+  throw std::runtime_error(at + "." + (a.samples > 1 && one <= budget.bytes ? "samples" : "width, height") + ": " +
+                           size + " px with samples = " + std::to_string(a.samples) + " needs about " +
+                           io::mib_text(need) + " of frame buffers (4 bytes a pixel for each colour and depth sample" +
+                           (a.floor ? ", the saved background" : "") + ", the resolve target, the read-back and " +
+                           std::to_string(slots) + " frames the sinks hold), more than " + budget.why + ": " + fits);
 }
 
 AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, const Model& model,
@@ -117,20 +136,25 @@ AnimationStats render_animation(const AnimationPlan& plan, const FrameStates& st
     }
     build_draw_list(model, poses, t, plan.style, plan.floor, a.trail > 0 ? &trails : nullptr, list);
     renderer.draw(list, plan.camera);
+    // The panels go onto the resolved frame in the same GL pass: llvmpipe rasterises the 3D
+    // frame while they are laid out, and they are read back with it.
+    double overlay = 0;
+    if (options.overlay) {
+      const auto to = Clock::now();
+      renderer.bind_resolved();
+      options.overlay(frame, t);
+      overlay = seconds_since(to);
+    }
     renderer.finish();
     const auto t1 = Clock::now();
     image::Rgba8* buffer = sink.acquire();
     const auto t2 = Clock::now();
     renderer.read(buffer->pixels);
     const auto t3 = Clock::now();
-    if (options.overlay) {
-      options.overlay(frame, t, *buffer);
-      if (options.context) options.context->make_current();
-      stats.overlay += seconds_since(t3);
-    }
     sink.submit(frame, buffer);
     ++stats.frames;
-    stats.draw += std::chrono::duration<double>(t1 - t0).count();
+    stats.overlay += overlay;
+    stats.draw += std::chrono::duration<double>(t1 - t0).count() - overlay;
     stats.wait += std::chrono::duration<double>(t2 - t1).count();
     stats.readback += std::chrono::duration<double>(t3 - t2).count();
     if (options.progress && (std::chrono::duration<double>(t3 - last_print).count() > 0.25 || frame + 1 == count)) {

@@ -19,10 +19,6 @@
 #include "render/frame_sink.hpp"
 #include "scene/spec.hpp"
 
-namespace cardan::gl {
-class Context;
-}
-
 namespace cardan::render {
 
 // The state of frame i (x = (q, q')).
@@ -43,26 +39,31 @@ struct AnimationPlan {
 // The frame times of an animation output.
 std::vector<double> animation_frame_times(const AnimationSpec& spec);
 
-// Bytes a render of this size holds at once with `slots` frames in flight (an estimate that
-// errs high: multisampled colour and depth, the resolve target, the frame buffers, GL slack).
-std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots);
+// Bytes a render of this size holds at once with `slots` frames in the sinks (an estimate that
+// errs high: multisampled colour and depth, the saved background samples when the floor is
+// drawn, the resolve target, the read-back, the sinks' frames, GL slack).
+std::uint64_t animation_memory_bytes(int width, int height, int samples, int slots, bool floor = true);
 
-// Refuses (std::runtime_error naming the output's position and key) a size the machine cannot
-// hold, before any buffer exists; `max_renderbuffer` and `max_samples` are the GL's limits (0: not known).
-void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples);
+// The frames an animation's sinks hold at once (PNG writing on `png_threads`, its videos).
+int animation_sink_buffers(const AnimationSpec& animation, int png_threads);
+
+// Refuses (std::runtime_error naming the output's position and key, with a size that would fit)
+// what the GL or the memory budget (io::memory_budget) cannot hold, before any buffer or folder
+// exists; `max_renderbuffer` and `max_samples` are the GL's limits (0: not known).
+void check_animation_size(const OutputSpec& output, int max_renderbuffer, int max_samples, int png_threads = 2);
 
 // Styles and frames the camera from the frame states (framing "run" fits what the chain sweeps).
 AnimationPlan plan_animation(const SceneSpec& scene, const OutputSpec& output, const Model& model,
                              const FrameStates& states);
 
-// Drawn onto frame i (time t; pixels bottom row first, as read back) before it goes to the sink:
-// the plot layer's inset panels (plot/overlay.hpp).
-using FrameOverlay = std::function<void(std::int64_t frame, double t, image::Rgba8& pixels)>;
+// Draws onto frame i (time t) on the GL, after the 3D frame is resolved and before it is read
+// back: the bound framebuffer is the resolved frame (plan width x height px, GL's rows bottom up),
+// the viewport the whole frame. The plot layer's inset panels (plot/overlay.hpp).
+using FrameOverlay = std::function<void(std::int64_t frame, double t)>;
 
 struct RenderOptions {
   bool progress = false;            // a progress line on stderr
   FrameOverlay overlay;             // empty: none
-  const gl::Context* context = nullptr;  // made current again after the overlay (which may use its own)
 };
 
 struct AnimationStats {
@@ -72,9 +73,10 @@ struct AnimationStats {
   double draw = 0;                  // s building draw lists and issuing GL commands, to GL finish
   double readback = 0;              // s in glReadPixels
   double wait = 0;                  // s the renderer waited for a free frame buffer
-  double overlay = 0;               // s drawing and blending the overlay panels
+  double overlay = 0;               // s laying out the overlay panels and issuing their GL commands
+                                    // (llvmpipe rasterises them with the frame: that is in draw)
   double cpu = 0;                   // s of CPU time of the whole process (every thread, llvmpipe's too)
-  std::string renderer;             // GL_RENDERER
+  std::string renderer;             // GL_RENDERER and the backend: "llvmpipe (...) on egl-surfaceless"
 };
 
 // Renders every frame the sink does not have yet into the sink (on the current GL context).

@@ -1,6 +1,7 @@
 #include "runs/runs.hpp"
 
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -98,22 +99,26 @@ void SceneRuns::complete_point(PointRun& p, const RunStats& stats, std::exceptio
   Record& r = p.r;
   const std::optional<PoincareSpec>& map = scene_.poincare;
   try {
-    if (error) {
-      r.stops.resize(p.reached);  // what was recorded before the trouble stays
-      std::rethrow_exception(error);
-    }
     if (!r.stops.empty()) {
-      r.stats = stats;
+      // The strobe times' rows, located while every stop is there.
+      const std::vector<std::size_t> at = p.strobe ? r.rows(p.strobe_grid) : std::vector<std::size_t>{};
+      if (error) {
+        r.stops.resize(p.reached);  // what was recorded before the trouble stays
+      } else {
+        r.stats = stats;
+      }
       if (p.strobe) {
+        // The map's points up to the trouble, if any: a sweep that stopped early keeps them.
         r.map.width = 2 + r.width;
-        const std::vector<std::size_t> at = r.rows(p.strobe_grid);
         r.map.rows.reserve(static_cast<std::size_t>((map->periods - map->transient) * r.map.width));
         for (std::int64_t n = map->transient; n < map->periods; ++n) {
           const std::size_t i = at[static_cast<std::size_t>(n)];
+          if (i >= p.reached) break;
           r.map.add(n, p.strobe_grid[static_cast<std::size_t>(n)], r.state(i));
         }
         r.map.stats = r.stats;
       }
+      if (error) std::rethrow_exception(error);
     }
     if (p.section) {
       ++r.integrations;
