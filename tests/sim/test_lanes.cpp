@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "helpers.hpp"
@@ -92,7 +93,7 @@ TEST_CASE("the closed form of one axisymmetric gimbal link runs in lanes too", "
   for (int width : widths_here()) CHECK(compare_lanes(width, rng, 1, Kinematics::gimbal, true, true) > 0);
 }
 
-TEST_CASE("a singular lane reports the scalar code's pivot and leaves the other lanes exact", "[lanes]") {
+TEST_CASE("a singular lane reports the scalar code's pivot and message, and leaves the other lanes exact", "[lanes]") {
   // Link 2 without inertia at phi_2 = 90 deg: theta_2 no longer moves the chain.
   ModelSpec spec;
   spec.omega = 0.5;
@@ -121,6 +122,12 @@ TEST_CASE("a singular lane reports the scalar code's pivot and leaves the other 
       CHECK(pivots[1].dof == e.dof);
       CHECK(same_bits(pivots[1].pivot, e.pivot));
       CHECK(same_bits(pivots[1].scale, e.scale));
+      // The ensemble driver's error for the lane: the scalar run's text, time and link.
+      const detail::LostPivot lost(pivots[1].dof, pivots[1].pivot, pivots[1].diagonal, pivots[1].scale);
+      const SingularMassMatrix from_lane(model, lost, xs[1].data(), 0.3);
+      CHECK(std::string(from_lane.what()) == e.what());
+      CHECK(from_lane.link == e.link);
+      CHECK(same_bits(from_lane.t, e.t));
     }
     for (int l = 0; l < width; ++l) {
       if (l == 1) continue;
