@@ -11,6 +11,7 @@ add_executable(cardan
   bench_rhs.cpp
   bench_workprecision.cpp
   bench_maps.cpp
+  bench_ensemble.cpp
   bench_lyapunov.cpp
   cmd_slurm.cpp
 )

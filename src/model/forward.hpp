@@ -1,6 +1,7 @@
 // The definition of Chain<S>::forward (chain.hpp): the forward kinematics, walking the joints'
 // axis stacks of the registry (joint_kinematics.hpp). Internal to src/model: kinematics.cpp
-// instantiates it for double, tangent.cpp for dual numbers.
+// instantiates it for double, tangent.cpp for dual numbers, the lane evaluators for lanes
+// (lane_model.hpp).
 #pragma once
 
 #include <cstddef>
@@ -34,14 +35,18 @@ inline void for_each_axis(F&& f) {
   }(std::make_index_sequence<stack_of<KI, First>().size()>{});
 }
 
+// sin and cos of the drive angle psi: sin_cos for a Model; lanes' models have them ready for the
+// lanes' times (lane_model.hpp).
+inline void drive_sin_cos(const Model&, double psi, double& s, double& c) { sin_cos(psi, s, c); }
+
 // Chain::forward for registry entry KI.
-template <class S, int NL, bool Rates, std::size_t KI>
-void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, double t) {
+template <class S, int NL, bool Rates, std::size_t KI, class ModelT, class Time>
+void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, Time t) {
   const int n = NL > 0 ? NL : model.links();
   Mat3<S> R = Mat3<S>::Identity();
   Vec3<S> w = Vec3<S>::Zero(), alpha = Vec3<S>::Zero();
   Vec3<S> P = Vec3<S>::Zero(), vP = Vec3<S>::Zero(), aP = Vec3<S>::Zero();
-  const double psi = model.drive_angle(t);
+  const auto psi = model.drive_angle(t);
 
   // Link i: its joint's axes, then its points and rates.
   auto link_step = [&](int i, auto first) {
@@ -59,7 +64,11 @@ void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, do
           w += ax.a * rate;
         }
         std::remove_cvref_t<decltype(angle)> sn, cs;
-        sin_cos(angle, sn, cs);
+        if constexpr (c == JointCoord::psi) {
+          drive_sin_cos(model, angle, sn, cs);
+        } else {
+          sin_cos(angle, sn, cs);
+        }
         rotate_local(R, col, cs, sn);
       };
       if constexpr (c == JointCoord::psi) {
@@ -73,14 +82,14 @@ void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, do
         }
       }
     });
-    const Link& L = model.link[i];
+    const auto& L = model.link[i];
     const Vec3<S> z = R.col(2);
     k.p_joint = P;
     k.p_com = P - L.com * z;
     k.p_end = P - L.length * z;
     if constexpr (!Rates) k.world_R_link = R;
     if constexpr (Rates) {
-      k.inertia_world = rotated_inertia(R, L.inertia);
+      k.inertia_world = rotated_inertia(R, L);
       const Vec3<S> u = w.cross(z), tz = alpha.cross(z) + w.cross(u);
       k.w = w;
       k.alpha_bias = alpha;
@@ -96,8 +105,8 @@ void forward_as(Chain<S>& chain, const Model& model, const S* q, const S* qd, do
 }
 
 template <class S>
-template <int NL, bool Rates>
-void Chain<S>::forward(const Model& model, const S* q, const S* qd, double t) {
+template <int NL, bool Rates, class ModelT, class Time>
+void Chain<S>::forward(const ModelT& model, const S* q, const S* qd, Time t) {
   const auto key = static_cast<std::size_t>(model.joint->key);
   [&]<std::size_t... KI>(std::index_sequence<KI...>) {
     ((key == KI ? forward_as<S, NL, Rates, KI>(*this, model, q, qd, t) : void()), ...);
