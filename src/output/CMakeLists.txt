@@ -1,5 +1,5 @@
 # cardan_output: where runs and renders leave the program. CSV files of trajectories, maps,
-# sweeps and scans (and merging their shards), reading a PDF's record back; with GL, the frame sinks (the PNG
+# sweeps and scans (and merging their shards; scans also as NumPy .npz), reading a PDF's record back; with GL, the frame sinks (the PNG
 # sequence, with resume and provenance; videos; a fan-out to several), figure sinks (PNG, PDF, SVG)
 # and the whole scene end to end (scene_outputs.hpp).
 find_package(ZLIB REQUIRED)
@@ -7,6 +7,8 @@ add_library(cardan_output
   trajectory_csv.cpp
   sweep_csv.cpp
   scan_csv.cpp
+  npz.cpp
+  scan_npz.cpp
   merge.cpp
   pdf_info.cpp
 )

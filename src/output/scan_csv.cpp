@@ -19,37 +19,6 @@ std::string join_values(const std::vector<double>& v) {
   return s;
 }
 
-double to_double(std::string_view s) {
-  double v = 0;
-  std::from_chars(s.data(), s.data() + s.size(), v);
-  return v;
-}
-
-// The fields of one row (checked by the part reader).
-std::vector<std::string_view> fields(std::string_view line) {
-  std::vector<std::string_view> f;
-  for (std::size_t i = 0, start = 0; i <= line.size(); ++i)
-    if (i == line.size() || line[i] == ',') {
-      f.push_back(line.substr(start, i - start));
-      start = i + 1;
-    }
-  return f;
-}
-
-// A whole file as merge reads a part: its refusals without merge's prefix.
-Part read_whole(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read the scan file");
-  try {
-    Part part = read_part(in, path, false);
-    check_complete(part);
-    return part;
-  } catch (const std::runtime_error& e) {
-    const std::string m = e.what();
-    throw std::runtime_error(m.rfind("merge: ", 0) == 0 ? m.substr(7) : m);
-  }
-}
-
 }  // namespace
 
 io::Provenance scan_provenance(const SceneSpec& scene, double threshold, const runs::Shard& shard) {
@@ -68,47 +37,49 @@ io::Provenance scan_provenance(const SceneSpec& scene, double threshold, const r
   return p;
 }
 
+void append_scan_row(std::string& line, const runs::ScanCell& c) {
+  line += std::to_string(c.ix);
+  (line += ',') += std::to_string(c.iy);
+  (line += ',') += format_double(c.x);
+  (line += ',') += format_double(c.y);
+  (line += ',') += format_double(c.value);
+  (line += ',') += c.chaotic ? "chaotic" : "regular";
+  (line += ',') += format_double(c.time);
+  (line += ',') += std::to_string(c.evaluations);
+  line += '\n';
+}
+
 void write_scan_csv(std::ostream& out, const io::Provenance& provenance, const std::vector<runs::ScanCell>& cells) {
   out << "ix,iy,x,y,indicator,verdict,time,evaluations\n" << io::csv_comment_lines(provenance);
-  std::string line;
+  std::string lines;
   for (const runs::ScanCell& c : cells) {
-    line = std::to_string(c.ix);
-    (line += ',') += std::to_string(c.iy);
-    (line += ',') += format_double(c.x);
-    (line += ',') += format_double(c.y);
-    (line += ',') += format_double(c.value);
-    (line += ',') += c.chaotic ? "chaotic" : "regular";
-    (line += ',') += format_double(c.time);
-    (line += ',') += std::to_string(c.evaluations);
-    line += '\n';
-    out << line;
+    append_scan_row(lines, c);
+    if (lines.size() >= 1 << 16) out << lines, lines.clear();
   }
+  out << lines;
 }
 
 ScanFile read_scan_csv(const std::filesystem::path& path) {
-  const Part part = read_whole(path);
-  if (part.header != "ix,iy,x,y,indicator,verdict,time,evaluations")
-    throw std::runtime_error(path.string() + ": not a scan file (it is a sweep's; `cardan scan` writes scan files)");
   ScanFile file;
-  file.provenance = part.provenance;
-  const auto threshold = part.provenance.get("scan.threshold");
-  const auto parsed = threshold ? std::optional<double>(to_double(*threshold)) : std::nullopt;
-  if (!parsed || format_double(*parsed) != *threshold)
-    throw std::runtime_error(path.string() + ": records no scan.threshold, or one that is not a number");
-  file.threshold = *parsed;
-  for (const auto& [c, text] : part.rows) {
-    const std::vector<std::string_view> f = fields(std::string_view(text).substr(0, text.size() - 1));
-    runs::ScanCell cell;
-    cell.ix = static_cast<std::size_t>(to_double(f[0]));
-    cell.iy = static_cast<std::size_t>(to_double(f[1]));
-    cell.x = to_double(f[2]);
-    cell.y = to_double(f[3]);
-    cell.value = to_double(f[4]);
-    cell.chaotic = f[5] == "chaotic";
-    cell.time = to_double(f[6]);
-    cell.evaluations = static_cast<std::int64_t>(to_double(f[7]));
-    file.cells.push_back(cell);
+  try {
+    // As merge reads a whole file, its refusals without merge's prefix; the cells as they come.
+    const std::unique_ptr<PartReader> part = PartReader::open(path, false);
+    while (part->next())
+      if (part->is_scan()) file.cells.push_back(part->cell());
+    check_complete(*part);
+    if (!part->is_scan())
+      throw std::runtime_error(path.string() + ": not a scan file (it is a sweep's; `cardan scan` writes scan files)");
+    file.provenance = part->provenance();
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    throw std::runtime_error(m.rfind("merge: ", 0) == 0 ? m.substr(7) : m);
   }
+  const auto threshold = file.provenance.get("scan.threshold");
+  double parsed = 0;
+  const bool number = threshold && std::from_chars(threshold->data(), threshold->data() + threshold->size(), parsed).ec == std::errc();
+  if (!number || format_double(parsed) != *threshold)
+    throw std::runtime_error(path.string() + ": records no scan.threshold, or one that is not a number");
+  file.threshold = parsed;
   return file;
 }
 

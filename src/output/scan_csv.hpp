@@ -18,6 +18,7 @@
 //
 // x and y are the cell's values in the scene's units (rad for angles); indicator, time and the
 // values are %.17g, so they read back exactly. `cardan merge` joins shards (output/merge.hpp).
+// The same cells as a NumPy archive: output/scan_npz.hpp.
 #pragma once
 
 #include <filesystem>
@@ -36,6 +37,9 @@ namespace cardan::output {
 // line when shard.count > 1).
 io::Provenance scan_provenance(const SceneSpec& scene, double threshold, const runs::Shard& shard);
 
+// One row of a cell, with its line end, appended to `line`.
+void append_scan_row(std::string& line, const runs::ScanCell& cell);
+
 // Writes the header, the provenance and one row per cell (in the order given).
 void write_scan_csv(std::ostream& out, const io::Provenance& provenance, const std::vector<runs::ScanCell>& cells);
 
@@ -46,8 +50,9 @@ struct ScanFile {
   double threshold = 0;
 };
 
-// Reads a whole scan file (not a shard) with merge's checks, and every cell present; throws
-// std::runtime_error naming the file, the line and the reason.
+// Reads a whole scan file (not a shard), CSV or .npz (output/scan_npz.hpp), with merge's
+// checks, and every cell present; throws std::runtime_error naming the file, the line and the
+// reason.
 ScanFile read_scan_csv(const std::filesystem::path& path);
 
 // The scan file of `scene`'s [scan]: read_scan_csv, and refused unless its scan.fingerprint is
