@@ -151,21 +151,20 @@ Shape scan_shape(const io::Provenance& p) {
   return s;
 }
 
-// The cell (ix, iy) at x, y (as the row writes them): its number, or a refusal.
-std::size_t scan_cell_unit(std::size_t ix, std::size_t iy, double x, double y, const std::string& x_text,
-                           const std::string& y_text, const Shape& s) {
+// The cell (ix, iy) at x, y: its number, or a refusal (`xy` gives the row's x, y as text).
+template <class Text>
+std::size_t scan_cell_unit(std::size_t ix, std::size_t iy, double x, double y, const Text& xy, const Shape& s) {
   if (ix >= s.xs.size()) throw Refusal{"ix " + std::to_string(ix) + " is beyond the scan's " + std::to_string(s.xs.size()) + " x values"};
   if (iy >= s.ys.size()) throw Refusal{"iy " + std::to_string(iy) + " is beyond the scan's " + std::to_string(s.ys.size()) + " y values"};
   if (x != s.xs[ix] || y != s.ys[iy])
-    throw Refusal{"the cell's x, y (" + x_text + ", " + y_text + ") are not the scan's values of ix " + std::to_string(ix) +
-                  ", iy " + std::to_string(iy)};
+    throw Refusal{"the cell's x, y (" + xy() + ") are not the scan's values of ix " + std::to_string(ix) + ", iy " + std::to_string(iy)};
   return iy * s.xs.size() + ix;
 }
 
 std::size_t scan_unit(const std::vector<std::string_view>& f, const std::vector<double>& numbers, const Shape& s) {
   const auto ix = parse_index(f[0]), iy = parse_index(f[1]);
   if (!ix || !iy) throw Refusal{"the cell `" + std::string(f[0]) + "," + std::string(f[1]) + "` is not a pair of indices"};
-  return scan_cell_unit(*ix, *iy, numbers[2], numbers[3], std::string(f[2]), std::string(f[3]), s);
+  return scan_cell_unit(*ix, *iy, numbers[2], numbers[3], [&] { return std::string(f[2]) + ", " + std::string(f[3]); }, s);
 }
 
 std::string scan_unit_name(std::size_t unit, const Shape& s) {
@@ -371,7 +370,7 @@ bool PartReader::next_csv() {
 
 std::size_t PartReader::unit_of_cell(const runs::ScanCell& c) const {
   try {
-    return scan_cell_unit(c.ix, c.iy, c.x, c.y, format_double(c.x), format_double(c.y), *shape_);
+    return scan_cell_unit(c.ix, c.iy, c.x, c.y, [&] { return format_double(c.x) + ", " + format_double(c.y); }, *shape_);
   } catch (const Refusal& r) {
     fail_row(r.why);
   }
@@ -391,7 +390,9 @@ bool PartReader::next_npz() {
     record_bytes_left_ -= n;
     chunk_at_ = 0;
   }
-  const std::string_view rec = std::string_view(chunk_).substr(chunk_at_, kScanRecordBytes);
+  record_at_ = chunk_at_;
+  chunk_at_ += kScanRecordBytes;
+  const std::string_view rec = std::string_view(chunk_).substr(record_at_, kScanRecordBytes);
   ++record_;
   if (static_cast<std::uint8_t>(rec[32]) > 1)
     fail_row("its chaotic byte is " + std::to_string(static_cast<std::uint8_t>(rec[32])) + ", not 0 or 1 (a damaged file)");
@@ -455,7 +456,7 @@ void PartReader::append_csv(std::string& out) const {
 }
 
 runs::ScanCell PartReader::cell() const {
-  if (npz_) return decode_scan_record(std::string_view(chunk_).substr(chunk_at_, kScanRecordBytes));
+  if (npz_) return decode_scan_record(std::string_view(chunk_).substr(record_at_, kScanRecordBytes));
   runs::ScanCell c;
   c.ix = static_cast<std::size_t>(numbers_[0]);
   c.iy = static_cast<std::size_t>(numbers_[1]);
@@ -469,7 +470,7 @@ runs::ScanCell PartReader::cell() const {
 }
 
 void PartReader::append_record(std::string& out) const {
-  if (npz_) out.append(chunk_, chunk_at_, kScanRecordBytes);
+  if (npz_) out.append(chunk_, record_at_, kScanRecordBytes);
   else append_scan_record(out, cell());
 }
 
