@@ -8,6 +8,7 @@
 #include "hash/library.hpp"
 #include "image/png.hpp"
 #include "io/provenance.hpp"
+#include "output/scan_npz.hpp"
 #if CARDAN_WITH_GL
 #include "output/figure_file.hpp"
 #include "output/video_sink.hpp"
@@ -34,6 +35,7 @@ std::string head(const std::string& path, std::size_t n) {
 std::optional<io::Provenance> provenance_of(const std::string& path) {
   const std::string magic = head(path, 8);
   if (magic == "\x89PNG\r\n\x1a\n") return io::from_png_text_chunks(image::read_png_text(path));
+  if (output::looks_like_npz(magic)) return output::scan_npz_provenance(path);
 #if CARDAN_WITH_GL
   if (output::looks_like_video(magic)) return output::video_provenance(path);
   if (output::looks_like_pdf(magic) || output::looks_like_svg(magic)) return output::figure_provenance(path, magic);
@@ -85,7 +87,7 @@ void add_info_command(CLI::App& app) {
       "Every file cardan writes records it: CSV files in # lines after the header, PNGs in text\n"
       "chunks, JSON in a \"provenance\" field, hash libraries in a [provenance] table, videos (mp4,\n"
       "webm, gif) in their \"comment\" tag, PDFs in the Info dictionary's /Keywords, SVGs in a\n"
-      "<metadata> element. The kind of file is told from its first bytes, not its name.\n"
+      "<metadata> element, a scan's .npz in its provenance.npy. The kind of file is told from its first bytes, not its name.\n"
       "Example:\n  cardan info out/kseries/sweep.csv out/double_overlay/overlay/frame_000000.png --resolved\n"
       "  cardan info out/swing/swing.mp4 out/paper_fig2/fig2.pdf");
   cmd->add_option("FILE", a->files, "Files written by cardan")->required()->check(CLI::ExistingFile);

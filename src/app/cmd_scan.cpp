@@ -1,6 +1,7 @@
 // `cardan scan`: the chaos indicator of every cell of a scene's [scan], in parallel, shardable,
 // into a scan file (output/scan_csv.hpp) whose bytes do not depend on the thread count: the
-// cells are collected, then written in cell order. `cardan merge` joins the shards.
+// cells are collected, then written in cell order, as CSV or as a NumPy archive (--npz, or an
+// --out name ending in .npz: output/scan_npz.hpp). `cardan merge` joins the shards.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
 #include "output/scan_csv.hpp"
+#include "output/scan_npz.hpp"
 #include "runs/scan.hpp"
 
 namespace cardan::app {
@@ -19,6 +21,7 @@ namespace {
 struct ScanCommandOptions {
   SceneArgs scene;
   std::string out, shard;
+  bool npz = false;
 };
 
 // "42 s", "7 min 56 s", "2 h 03 min": a duration for the progress line.
@@ -45,10 +48,14 @@ void run_scan_command(const ScanCommandOptions& o) {
     throw UsageError("--shard " + shard.text() + ": the scan has only " + std::to_string(spec.scan->cells()) +
                      " cells, so this shard would hold none");
   std::filesystem::path path = o.out;
+  if (o.npz && !path.empty() && path.extension() != ".npz")
+    throw UsageError("--npz writes a NumPy archive: name it --out " + path.replace_extension(".npz").string() + ", or leave --npz out for CSV");
+  const std::string ext = o.npz ? ".npz" : ".csv";
   if (path.empty())
     path = std::filesystem::path("out") / spec.name /
-           (shard.count == 1 ? std::string("scan.csv")
-                             : "scan.shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".csv");
+           (shard.count == 1 ? "scan" + ext
+                             : "scan.shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ext);
+  const bool npz = path.extension() == ".npz";
   // The file is opened first: a folder that cannot be written stops the scan before it runs.
   io::AtomicFile file(path);
   const double threshold = runs::verdict_threshold(spec.scan->settings());
@@ -72,8 +79,15 @@ void run_scan_command(const ScanCommandOptions& o) {
     throw;
   }
   if (show) std::fprintf(stderr, "\n");
-  output::write_scan_csv(file.stream(), output::scan_provenance(spec, threshold, shard), result);
+  const auto written = std::chrono::steady_clock::now();
+  const io::Provenance provenance = output::scan_provenance(spec, threshold, shard);
+  if (npz) output::write_scan_npz(file.stream(), provenance, result);
+  else output::write_scan_csv(file.stream(), provenance, result);
   file.commit();
+  if (o.scene.verbose)
+    std::fprintf(stderr, "cardan: debug: %s: %zu cells written in %.3f s (%s)\n", path.string().c_str(), result.size(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - written).count(),
+                 npz ? "npz" : "csv");
   if (!o.scene.quiet) {
     std::size_t chaotic = 0;
     long long evals = 0;
@@ -94,11 +108,15 @@ void add_scan_command(CLI::App& app) {
       "  cardan scan scenes/kseries_scan.toml --threads 2\n"
       "  cardan scan scenes/kseries_scan.toml --shard 1/2 && cardan scan scenes/kseries_scan.toml --shard 2/2\n"
       "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-2.csv\n"
+      "  cardan scan scenes/kseries_scan.toml --npz      # out/kseries_scan/scan.npz, for numpy.load\n"
       "One row per cell (ix,iy,x,y,indicator,verdict,time,evaluations), y major: cell c = iy * nx + ix.\n"
       "Shard I/N holds the cells with c % N == I - 1. The bytes are the same for any --threads and\n"
-      "sharding. A cell in numerical trouble stops the scan, naming the cell, and writes nothing.");
+      "sharding. A cell in numerical trouble stops the scan, naming the cell, and writes nothing.\n"
+      "--npz (or an --out name ending in .npz) writes the cells as a NumPy archive instead:\n"
+      "numpy.load(f)[\"cells\"], a structured array in cell order, the record in [\"provenance\"].");
   add_scene_args(cmd, o->scene);
-  cmd->add_option("--out", o->out, "Output CSV (default out/<scene>/scan.csv, or scan.shard-I-of-N.csv)");
+  cmd->add_option("--out", o->out, "Output file (default out/<scene>/scan.csv, or scan.shard-I-of-N.csv); a name ending in .npz writes NumPy");
+  cmd->add_flag("--npz", o->npz, "Write a NumPy archive (.npz) instead of CSV: out/<scene>/scan.npz, or scan.shard-I-of-N.npz");
   add_threads(cmd, o->scene.threads, "Worker threads, one cell each (default: all cores, more workers when that evens out the rounds)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (the cells c with c % N == I - 1), for job arrays");
   cmd->callback([o] { run_scan_command(*o); });

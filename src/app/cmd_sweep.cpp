@@ -109,10 +109,13 @@ void add_sweep_command(CLI::App& app) {
       "The parts' header says which kind they are (a sweep's or a scan's). Every part must come from\n"
       "the same scene (fingerprint), cardan build and value list (a scan: the same axes), every\n"
       "value (cell) must be in exactly one part with all of its rows, and every row whole; else merge\n"
-      "names the file, the line and the reason, exits 1 and writes nothing.\n"
+      "names the file, the line and the reason, exits 1 and writes nothing. Scan parts may be CSV or\n"
+      ".npz (cardan scan --npz); an output name ending in .npz writes a NumPy archive, else CSV.\n"
+      "The parts are read side by side, row by row: memory does not grow with the cells.\n"
       "Examples:\n  cardan merge out/kseries/sweep.csv out/kseries/sweep.shard-1-of-2.csv out/kseries/sweep.shard-2-of-2.csv\n"
-      "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-4.csv");
-  merge->add_option("out", m->out, "Merged CSV to write")->required();
+      "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-4.csv\n"
+      "  cardan merge out/kseries_scan/scan.npz out/kseries_scan/scan.shard-*-of-4.npz");
+  merge->add_option("out", m->out, "Merged file to write (CSV; a scan's .npz when the name ends in .npz)")->required();
   merge->add_option("parts", m->parts, "Shard files")->required()->check(CLI::ExistingFile);
   merge->callback([m] {
     std::vector<std::filesystem::path> parts(m->parts.begin(), m->parts.end());
