@@ -1,5 +1,6 @@
 #include "output/scan_csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,9 @@ ScanFile read_scan_csv(const std::filesystem::path& path) {
   try {
     // As merge reads a whole file, its refusals without merge's prefix; the cells as they come.
     const std::unique_ptr<PartReader> part = PartReader::open(path, false);
+    // Room for the cells the record claims, as far as the file can hold them (a row is 16
+    // bytes or more): a million cells would otherwise be copied some 20 times as they grow.
+    if (part->is_scan()) file.cells.reserve(std::min<std::uintmax_t>(part->total(), std::filesystem::file_size(path) / 16));
     while (part->next())
       if (part->is_scan()) file.cells.push_back(part->cell());
     check_complete(*part);

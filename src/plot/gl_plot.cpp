@@ -198,7 +198,7 @@ struct GlPlotter::Impl {
     image.use();
     gl::Uniform2f(image.uniform("u_viewport"), viewport[0], viewport[1]);
     gl::Uniform4f(image.uniform("u_rect"), static_cast<float>(m.x), static_cast<float>(m.y),
-                  static_cast<float>(m.x + m.width), static_cast<float>(m.y + m.height));
+                  static_cast<float>(m.x + m.shown_width()), static_cast<float>(m.y + m.shown_height()));
     gl::Uniform1i(image.uniform("u_image"), 0);
     gl::BindVertexArray(empty_vao);
     gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);

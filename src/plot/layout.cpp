@@ -12,8 +12,13 @@
 // A heat map is one image of the plot area's pixels: pixel (i, j) takes the colour of the cell
 // holding the data point under its centre (edges compared in axis units, so a log axis works
 // too), none outside every cell. Cell borders thus fall on pixel borders, without seams, in the
-// PNG and in the PDF/SVG alike. A colour bar is an image too, one colour per row: the bin of the
-// value at the row's centre.
+// PNG and in the PDF/SVG alike. When the cells are of one size on each linear axis (a scan of
+// from/to/count) and span the plot area, the image is the cells themselves instead, one texel a
+// cell, stretched over the plot area and sampled nearest: texel floor((k + 0.5) / W * nx) is the
+// cell under pixel k's centre, the same rule (pixels whose centre lies on an edge, to within
+// rounding, may take either side), and a PDF holds every cell of a million-cell scan, sharp at
+// any zoom, in an image of the scan's size rather than the figure's. A colour bar is an image
+// too, one colour per row: the bin of the value at the row's centre.
 #include "plot/layout.hpp"
 
 #include <algorithm>
@@ -27,6 +32,10 @@
 namespace cardan::plot {
 
 namespace {
+
+// Cells per axis drawn as texels at most (GL's texture limit is at least this much everywhere
+// Mesa runs; cairo's image surfaces go to 32767): a finer scan is drawn pixel by pixel.
+constexpr std::size_t kMaxCellTexels = 8192;
 
 double unit(double v, Scale s) { return s == Scale::log ? std::log10(v) : v; }
 
@@ -372,13 +381,42 @@ class Layouter {
     }
   }
 
-  // The heat map: the plot area's pixels, each the colour of the cell under its centre.
+  // Whether a heat map's edges on one axis are evenly spaced (to a millionth of a cell) and
+  // span the axis from lo to hi, so that one texel a cell, stretched, draws it.
+  static bool even_cells(const std::vector<double>& e, Scale scale, const Limits& lim) {
+    const std::size_t n = e.size() - 1;
+    if (scale != Scale::linear || e.front() != lim.lo || e.back() != lim.hi || n > kMaxCellTexels) return false;
+    const double w = (e.back() - e.front()) / static_cast<double>(n);
+    for (std::size_t k = 1; k < n; ++k)
+      if (std::fabs(e[k] - (e.front() + static_cast<double>(k) * w)) > 1e-6 * w) return false;
+    return true;
+  }
+
+  // The heat map: the cells as an image of one texel each, stretched over the plot area, when
+  // they are even; else the plot area's pixels, each the colour of the cell under its centre.
   void draw_heat(std::size_t i) {
     const Panel& p = fig_.panels[i];
     if (!p.heat) return;
     const PanelGeometry& g = out_.panels[i];
     const HeatMap& h = *p.heat;
     ImageCmd img;
+    if (even_cells(h.x_edges, g.x_scale, g.x) && even_cells(h.y_edges, g.y_scale, g.y)) {
+      const std::size_t nx = h.x_edges.size() - 1, ny = h.y_edges.size() - 1;
+      img.x = static_cast<int>(g.plot.x0);
+      img.y = static_cast<int>(g.plot.y0);
+      img.width = static_cast<int>(nx);
+      img.height = static_cast<int>(ny);
+      img.draw_width = static_cast<int>(g.plot.x1 - g.plot.x0);
+      img.draw_height = static_cast<int>(g.plot.y1 - g.plot.y0);
+      img.rgba.resize(nx * ny * 4);
+      for (std::size_t row = 0; row < ny; ++row)   // the top row is the last cell row
+        for (std::size_t col = 0; col < nx; ++col) {
+          const auto c = rgba8(h.colors[(ny - 1 - row) * nx + col]);
+          std::copy(c.begin(), c.end(), img.rgba.begin() + static_cast<std::ptrdiff_t>((row * nx + col) * 4));
+        }
+      d().commands.emplace_back(std::move(img));
+      return;
+    }
     img.x = static_cast<int>(g.plot.x0);
     img.y = static_cast<int>(g.plot.y0);
     img.width = static_cast<int>(g.plot.x1 - g.plot.x0);

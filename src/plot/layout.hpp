@@ -49,11 +49,16 @@ struct TextCmd {
 };
 
 // Pixels placed one for one at (x, y), the top-left corner: width * height RGBA8, top row first,
-// sRGB with straight alpha (blended over what is below), e.g. a heat map at the figure's pixels.
+// sRGB with straight alpha (blended over what is below), e.g. a heat map at the figure's pixels;
+// or, with a draw size, stretched over draw_width x draw_height px, each pixel the texel under
+// its centre (nearest, no smoothing), e.g. a heat map of one texel per cell.
 struct ImageCmd {
   int x = 0, y = 0;
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
+  int draw_width = 0, draw_height = 0;   // px covered; 0: width, height (one for one)
+  int shown_width() const { return draw_width > 0 ? draw_width : width; }
+  int shown_height() const { return draw_height > 0 ? draw_height : height; }
 };
 
 using DrawCmd = std::variant<FillCmd, StrokeCmd, MarkersCmd, TextCmd, ImageCmd>;

@@ -190,7 +190,7 @@ void draw_markers(cairo_t* cr, const MarkersCmd& m, int width, int height, const
 }
 
 // The pixels as an image surface (premultiplied ARGB32) painted at their place, one image pixel
-// to one figure pixel, unfiltered.
+// to one figure pixel (or stretched over the draw size), unfiltered.
 void draw_image(cairo_t* cr, const ImageCmd& m) {
   if (m.width <= 0 || m.height <= 0) return;
   SurfaceHandle image{cairo_image_surface_create(CAIRO_FORMAT_ARGB32, m.width, m.height)};
@@ -211,9 +211,12 @@ void draw_image(cairo_t* cr, const ImageCmd& m) {
   }
   cairo_surface_mark_dirty(image.s);
   cairo_save(cr);
-  cairo_set_source_surface(cr, image.s, m.x, m.y);
+  cairo_rectangle(cr, m.x, m.y, m.shown_width(), m.shown_height());
+  // A stretched image is scaled by the page, not resampled: the file holds its texels.
+  cairo_translate(cr, m.x, m.y);
+  cairo_scale(cr, static_cast<double>(m.shown_width()) / m.width, static_cast<double>(m.shown_height()) / m.height);
+  cairo_set_source_surface(cr, image.s, 0, 0);
   cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-  cairo_rectangle(cr, m.x, m.y, m.width, m.height);
   cairo_fill(cr);
   cairo_restore(cr);
 }

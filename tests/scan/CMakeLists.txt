@@ -6,6 +6,7 @@ add_executable(cardan_tests_scan
   test_scan_files.cpp
   test_scan_npz.cpp
   test_scanmap.cpp
+  test_scanmap_cells.cpp
 )
 target_link_libraries(cardan_tests_scan PRIVATE cardan_test_main cardan_output cardan_plot cardan_image cardan_scene
                       cardan_runs cardan_gl Catch2::Catch2 cardan_options ZLIB::ZLIB)
