@@ -113,7 +113,7 @@ class PartReader {
   bool pending_ = false, ended_ = true;       // a first row read by open(); the line had its '\n'
   std::size_t lineno_ = 0;
   std::string chunk_;                        // .npz records read ahead
-  std::size_t chunk_at_ = 0;
+  std::size_t chunk_at_ = 0, record_at_ = 0;   // the next record's offset in it, the row's
   std::uint64_t records_ = 0, record_ = 0, record_bytes_left_ = 0;
   std::uint32_t crc_ = 0, want_crc_ = 0;
   std::size_t unit_ = 0;
