@@ -189,10 +189,35 @@ void draw_markers(cairo_t* cr, const MarkersCmd& m, int width, int height, const
   cairo_restore(cr);
 }
 
+// A stretched image at its draw size, one pixel per figure pixel: each the texel under the
+// pixel's centre, floor((k + 0.5) / shown * texels), as GL samples it.
+ImageCmd one_for_one(const ImageCmd& m) {
+  ImageCmd out;
+  out.x = m.x;
+  out.y = m.y;
+  out.width = m.shown_width();
+  out.height = m.shown_height();
+  out.rgba.resize(static_cast<std::size_t>(out.width) * out.height * 4);
+  for (int j = 0; j < out.height; ++j) {
+    const int tj = std::min(m.height - 1, static_cast<int>((j + 0.5) / out.height * m.height));
+    for (int k = 0; k < out.width; ++k) {
+      const int tk = std::min(m.width - 1, static_cast<int>((k + 0.5) / out.width * m.width));
+      std::copy_n(&m.rgba[(static_cast<std::size_t>(tj) * m.width + tk) * 4], 4,
+                  &out.rgba[(static_cast<std::size_t>(j) * out.width + k) * 4]);
+    }
+  }
+  return out;
+}
+
 // The pixels as an image surface (premultiplied ARGB32) painted at their place, one image pixel
-// to one figure pixel (or stretched over the draw size), unfiltered.
+// to one figure pixel (or stretched over the draw size), unfiltered. SVG says nothing of the
+// filter (cairo writes no image-rendering), so viewers would smooth a stretched image: it gets
+// the image at the figure's pixels instead.
 void draw_image(cairo_t* cr, const ImageCmd& m) {
   if (m.width <= 0 || m.height <= 0) return;
+  if ((m.shown_width() != m.width || m.shown_height() != m.height) &&
+      cairo_surface_get_type(cairo_get_target(cr)) == CAIRO_SURFACE_TYPE_SVG)
+    return draw_image(cr, one_for_one(m));
   SurfaceHandle image{cairo_image_surface_create(CAIRO_FORMAT_ARGB32, m.width, m.height)};
   if (cairo_status_t s = cairo_surface_status(image.s))
     throw VectorError(std::string("cannot make an image of ") + std::to_string(m.width) + "x" + std::to_string(m.height) +

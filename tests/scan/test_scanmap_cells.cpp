@@ -210,3 +210,18 @@ TEST_CASE("an even scanmap's PDF holds one image of the cells' size", "[scan][sc
       CHECK((chaotic_cell(ix, iy) ? reddish(p) : bluish(p)));
     }
 }
+
+TEST_CASE("an even scanmap's SVG holds the cells at the figure's pixels (SVG names no filter)", "[scan][scanmap][vector]") {
+  const Drawn d;
+  const fs::path dir = testing::work_dir("cardan_scanmap_cells_test", "svg");
+  const fs::path svg = dir / "map.svg";
+  write_vector_figure(d.layout.draw, d.figure.dpi, VectorFormat::svg, svg);
+  std::ifstream in(svg);
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  const PanelGeometry& g = d.layout.panels[0];
+  const std::string plot_size = "width=\"" + std::to_string(static_cast<int>(g.plot.x1 - g.plot.x0)) + "\" height=\"" +
+                                std::to_string(static_cast<int>(g.plot.y1 - g.plot.y0)) + "\"";
+  CHECK(text.find("<image id=\"image") != std::string::npos);
+  CHECK(text.find(plot_size) != std::string::npos);
+  CHECK(text.find("width=\"7\" height=\"5\"") == std::string::npos);
+}
