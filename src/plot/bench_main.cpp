@@ -1,8 +1,12 @@
 // cardan_plot_bench: times the draw of a nine-panel sheet (3000 x 2000 px, 35000 points per
 // panel, synthetic standard-map points so no simulation is involved) and writes it as a PNG;
-// with --vector, times writing it as PDF and SVG (layout included) and reports the file sizes.
+// with --vector, times writing it as PDF and SVG (layout included) and reports the file sizes;
+// with --scanmap, times a heat map of N x N cells (a scanmap's, 2400 x 1800 px at 300 dpi; made-up
+// cells, rings of regular and chaotic values) by GL with its PNG, and as PDF, for evenly spaced
+// cells (one texel a cell) and for uneven ones (one pixel at a time), with the files' sizes.
 //   cardan_plot_bench [out.png] [repeats]
 //   cardan_plot_bench --vector [out/plot_bench_sheet] [repeats]     -> .pdf, .svg; median of repeats
+//   cardan_plot_bench --scanmap [N] [out/plot_bench_scanmap] [repeats]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -99,9 +103,77 @@ int bench_vector(const plot::Figure& f, const std::string& stem, int repeats) {
   return 0;
 }
 
+// A scanmap-like figure of n x n cells: rings of regular (blue) and chaotic (red) cells; `even`
+// false moves one inner edge by a tenth of a cell, so the cells are drawn pixel by pixel.
+plot::Figure heat_figure(int n, bool even) {
+  plot::Figure f;
+  f.width = 2400;
+  f.height = 1800;
+  f.dpi = 300;
+  f.title = "MEGNO over k and \\phi_2(0) (benchmark data: rings)";
+  plot::Panel p;
+  p.x.label = "k";
+  p.y.label = "\\phi_2(0)";
+  plot::HeatMap h;
+  for (int k = 0; k <= n; ++k) {
+    h.x_edges.push_back(33.0 + 4.5 * k / n);
+    h.y_edges.push_back(0.31 * k / n);
+  }
+  if (!even) h.x_edges[1] += 0.1 * (h.x_edges[2] - h.x_edges[1]);
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) {
+      const double r = std::hypot(ix - 0.4 * n, iy - 0.6 * n) / n;
+      const double v = 0.5 + 0.5 * std::sin(40 * r + 7 * std::sin(0.05 * ix));
+      h.colors.push_back(v > 0.6 ? Color{0.8f, 0.2f + 0.3f * static_cast<float>(v), 0.1f, 1} : Color{0.1f, 0.3f, 0.5f + 0.5f * static_cast<float>(v), 1});
+    }
+  p.x.min = h.x_edges.front();
+  p.x.max = h.x_edges.back();
+  p.y.min = h.y_edges.front();
+  p.y.max = h.y_edges.back();
+  p.heat = std::move(h);
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
+// The heat maps by GL (with the PNG written) and as PDF, even and uneven; medians of repeats.
+int bench_scanmap(int n, const std::string& stem, int repeats) {
+  gl::Context ctx;
+  plot::GlPlotter plotter;
+  std::printf("GL: %s; %d x %d cells, 2400 x 1800 px\n", ctx.info().renderer.c_str(), n, n);
+  for (bool even : {true, false}) {
+    const plot::Figure f = heat_figure(n, even);
+    const std::string name = stem + (even ? "_cells" : "_pixels");
+    std::vector<double> layout_s, gl_s, png_s, pdf_s;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      plot::FontCache fonts;
+      plot::FigureLayout layout = plot::layout_figure(f, fonts);
+      auto t1 = std::chrono::steady_clock::now();
+      const image::Rgba8 im = plotter.draw(layout.draw);
+      auto t2 = std::chrono::steady_clock::now();
+      image::write_png(name + ".png", im, {.dpi = f.dpi});
+      auto t3 = std::chrono::steady_clock::now();
+      plot::write_vector_figure(layout.draw, f.dpi, plot::VectorFormat::pdf, name + ".pdf");
+      auto t4 = std::chrono::steady_clock::now();
+      layout_s.push_back(std::chrono::duration<double>(t1 - t0).count());
+      gl_s.push_back(std::chrono::duration<double>(t2 - t1).count());
+      png_s.push_back(std::chrono::duration<double>(t3 - t2).count());
+      pdf_s.push_back(std::chrono::duration<double>(t4 - t3).count());
+    }
+    std::printf("%s: median of %d: layout %.3f s, GL + read-back %.3f s, PNG %.3f s (%.2f MB), PDF %.3f s (%.2f MB)\n",
+                even ? "even cells, one texel each" : "uneven cells, pixel by pixel", repeats, median(layout_s), median(gl_s),
+                median(png_s), static_cast<double>(std::filesystem::file_size(name + ".png")) / 1e6, median(pdf_s),
+                static_cast<double>(std::filesystem::file_size(name + ".pdf")) / 1e6);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scanmap")
+    return bench_scanmap(argc > 2 ? std::atoi(argv[2]) : 1024, argc > 3 ? argv[3] : "out/plot_bench_scanmap",
+                         argc > 4 ? std::atoi(argv[4]) : 3);
   plot::Figure f = sheet();
   if (argc > 1 && std::string(argv[1]) == "--vector")
     return bench_vector(f, argc > 2 ? argv[2] : "out/plot_bench_sheet", argc > 3 ? std::atoi(argv[3]) : 5);
