@@ -513,7 +513,9 @@ struct PartChecks {
   }
 
   // Every unit of the run in exactly one part; with `counts` (the parts read to their end),
-  // with the rows the run writes. `where` names the parts in the message of missing units.
+  // with the rows the run writes. `where` names the parts in the message of missing units,
+  // which lists them only with `counts`: before the rows are read, a part's record may claim
+  // any number of units (a refusal of its rows comes first, from reading the parts whole).
   static void coverage(const std::vector<const PartReader*>& parts, const std::string& where, bool counts) {
     const PartReader& first = *parts.front();
     const PartKind& kind = first.kind();
@@ -560,6 +562,7 @@ struct PartChecks {
       covered += (p.total() - first_unit + static_cast<std::size_t>(p.shard().count) - 1) / static_cast<std::size_t>(p.shard().count);
     }
     if (covered == first.total()) return;
+    if (!counts) throw Refused("merge: " + std::string(kind.units) + " missing from " + where);
     std::vector<std::size_t> missing;
     std::size_t count = 0;
     for (std::size_t u = 0; u < first.total(); ++u)
