@@ -147,8 +147,9 @@ TEST_CASE("shards of either format merge into the bytes of a whole run of either
   const fs::path whole_csv = write("whole.csv", s), whole_npz = write("whole.npz", s);
   std::vector<fs::path> csv, npz;
   for (int i = 1; i <= 3; ++i) {
-    csv.push_back(write("s" + std::to_string(i) + ".csv", s, {i, 3}));
-    npz.push_back(write("s" + std::to_string(i) + ".npz", s, {i, 3}));
+    const std::string stem = std::string(1, 's') + std::to_string(i);
+    csv.push_back(write(stem + ".csv", s, {i, 3}));
+    npz.push_back(write(stem + ".npz", s, {i, 3}));
   }
   const fs::path a = dir() / "a.npz", b = dir() / "b.npz", c = dir() / "c.csv", d = dir() / "d.csv";
   output::merge_parts(a, {npz[2], npz[0], npz[1]});
