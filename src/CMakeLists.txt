@@ -1,7 +1,7 @@
 # One folder per stage, one library per folder (scene -> model -> integrate -> render/plot ->
 # image, video), and the thin `cardan` executable in app/. Each folder's CMakeLists lists its sources.
 set(CARDAN_DRAWING_STAGES gl render plot)
-foreach(stage io text scene model integrate chaos runs image video hash gl render plot output app)
+foreach(stage io text scene model integrate chaos basins runs image video hash gl render plot output app)
   if(NOT CARDAN_WITH_GL AND stage IN_LIST CARDAN_DRAWING_STAGES)
     continue()
   endif()

@@ -4,6 +4,7 @@ add_executable(cardan
   cmd_simulate.cpp
   cmd_sweep.cpp
   cmd_lyapunov.cpp
+  cmd_attractors.cpp
   cmd_scan.cpp
   cmd_hash.cpp
   cmd_info.cpp
@@ -14,7 +15,7 @@ add_executable(cardan
   bench_lyapunov.cpp
   cmd_slurm.cpp
 )
-target_link_libraries(cardan PRIVATE cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
+target_link_libraries(cardan PRIVATE cardan_basins cardan_chaos cardan_output cardan_hash cardan_image cardan_video cardan_io cardan_runs cardan_integrate
                       cardan_scene cardan_model CLI11::CLI11 Threads::Threads cardan_options)
 # The commands that draw (and --gl), only with GL.
 if(CARDAN_WITH_GL)

@@ -18,6 +18,7 @@ void add_bench_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_slurm_command(CLI::App& app);
 void add_lyapunov_command(CLI::App& app);
+void add_attractors_command(CLI::App& app);
 
 // --gl (on the app and on every subcommand added before) and --version.
 void add_global_options(CLI::App& app);

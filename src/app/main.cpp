@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   cardan::app::add_simulate_command(app);
   cardan::app::add_sweep_command(app);
   cardan::app::add_lyapunov_command(app);
+  cardan::app::add_attractors_command(app);
   cardan::app::add_scan_command(app);
 #if CARDAN_WITH_GL
   cardan::app::add_render_command(app);
