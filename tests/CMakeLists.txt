@@ -6,7 +6,7 @@ target_link_libraries(cardan_test_main PUBLIC Catch2::Catch2)
 target_include_directories(cardan_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # work_dir.hpp
 # Without GL (CARDAN_WITH_GL=OFF) the drawing areas are left out.
 set(CARDAN_DRAWING_TESTS gfx golden plot scan)
-foreach(area sim chaos gfx hash golden plot scan scene rk video cluster fuzz)
+foreach(area sim chaos basins gfx hash golden plot scan scene rk video cluster fuzz)
   if(NOT CARDAN_WITH_GL AND area IN_LIST CARDAN_DRAWING_TESTS)
     continue()
   endif()

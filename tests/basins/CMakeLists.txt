@@ -1,0 +1,13 @@
+add_executable(cardan_tests_basins
+  test_metric.cpp
+  test_rest.cpp
+  test_governor.cpp
+  test_swing.cpp
+  test_attractors_cli.cpp
+)
+target_link_libraries(cardan_tests_basins PRIVATE cardan_test_main cardan_basins cardan_integrate cardan_scene cardan_io
+                      Catch2::Catch2 cardan_options)
+# The command-line test runs the cardan binary.
+add_dependencies(cardan_tests_basins cardan)
+target_compile_definitions(cardan_tests_basins PRIVATE CARDAN_BINARY="$<TARGET_FILE:cardan>")
+catch_discover_tests(cardan_tests_basins)

@@ -1,0 +1,128 @@
+// `cardan attractors` end to end: the JSON it writes (read back with nlohmann), the same bytes for
+// any --threads, fractions and errors recomputed from the grid's labels, the provenance, and the
+// exit status and message of bad input (nothing written then).
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "scenes.hpp"
+#include "work_dir.hpp"
+
+using namespace cardan;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The governor (test_governor.cpp) on a 4 x 4 grid, in a folder of its own.
+const fs::path& folder() {
+  static const fs::path dir = [] {
+    const fs::path d = testing::work_dir("cardan_attractors_cli", "run");
+    test::LinkCase c;
+    c.kinematics = "hooke";
+    c.omega = 2.0;
+    std::ofstream(d / "gov.toml") << "[scene]\nname = \"gov\"\n" << test::link_scene(c);
+    std::string moved = test::link_scene(c);
+    moved.replace(moved.find("initial.theta[0]"), 16, "model.link[0].stiffness");
+    moved.replace(moved.find("from = -1, to = 1, count = 4}", moved.find("stiffness\"")), 29, "from = 30, to = 40, count = 4}");
+    std::ofstream(d / "model_axis.toml") << moved;
+    return d;
+  }();
+  return dir;
+}
+
+Result run_cardan(const std::string& args) {
+  const fs::path err = folder() / "stderr.txt";
+  const std::string cmd = "cd '" + folder().string() + "' && '" CARDAN_BINARY "' " + args + " > /dev/null 2> '" + err.string() + "'";
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read(err)};
+}
+
+}  // namespace
+
+TEST_CASE("cardan attractors writes the attractors, their fractions and the grid as JSON, the same for any --threads",
+          "[basins][cli]") {
+  const std::string budget = " --transient 30 --periods 1500 -q";
+  const Result one = run_cardan("attractors gov.toml --threads 1 --json out/one.json" + budget);
+  INFO(one.err);
+  REQUIRE(one.status == 0);
+  const Result two = run_cardan("attractors gov.toml --threads 2 --json out/two.json" + budget);
+  INFO(two.err);
+  REQUIRE(two.status == 0);
+  const std::string text = read(folder() / "out/one.json");
+  CHECK(text == read(folder() / "out/two.json"));
+
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  for (const char* key : {"attractors", "cells", "grid", "settings", "provenance"}) CHECK(j.contains(key));
+  const std::size_t N = j["cells"];
+  CHECK(N == 16);
+  const auto& labels = j["grid"]["labels"];
+  REQUIRE(labels.size() == N);
+  CHECK(j["grid"]["x"]["key"] == "initial.phi[0]");
+  CHECK(j["grid"]["y"]["values"].size() == 4);
+  std::map<int, std::size_t> counts;
+  for (const auto& l : labels) ++counts[l.get<int>()];
+  double sum = 0;
+  REQUIRE(j["attractors"].size() == 4);
+  for (const auto& a : j["attractors"]) {
+    const int id = a["id"];
+    CHECK(a["kind"] == "fixed_point");
+    CHECK(a["period"] == 1);
+    std::vector<std::string> names;
+    for (const auto& [k, v] : a["point"].items()) names.push_back(k);
+    CHECK(names == std::vector<std::string>{"phi1", "theta1", "dphi1", "dtheta1"});
+    const double S = static_cast<double>(counts[id]) / static_cast<double>(N);
+    CHECK(a["cells"] == counts[id]);
+    CHECK(a["fraction"].get<double>() == Approx(S).epsilon(1e-15));
+    CHECK(a["fraction_error"].get<double>() == Approx(std::sqrt(S * (1 - S) / static_cast<double>(N))).epsilon(1e-15));
+    CHECK(a["stable"] == true);
+    sum += a["fraction"].get<double>();
+  }
+  CHECK(sum == Approx(1.0));
+  const auto& p = j["provenance"];
+  CHECK(p["scene"] == "gov.toml");
+  CHECK(p["fingerprint"].get<std::string>().size() == 64);
+  CHECK(p["command"] == "attractors");
+  CHECK(p["attractors.settings"].get<std::string>().find("periods 1500") != std::string::npos);
+  // Written under a temporary name and renamed: only the two files are in the folder.
+  CHECK(std::distance(fs::directory_iterator(folder() / "out"), fs::directory_iterator{}) == 2);
+}
+
+TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "[basins][cli]") {
+  struct Case {
+    std::string args;
+    int status;
+    std::vector<std::string> says;
+  };
+  for (const Case& c : {Case{"model_axis.toml", 2, {"scan.y.key = model.link[0].stiffness", "plane of starts"}},
+                        Case{"gov.toml --max-period 0", 2, {"--max-period 0"}},
+                        Case{"gov.toml --periods 50", 2, {"--periods 50", "transient"}},
+                        Case{"gov.toml --tol -1", 2, {"--tol"}},
+                        Case{"gov.toml --set model.omega=0.0", 1, {"omega"}}}) {
+    const Result r = run_cardan("attractors " + c.args + " --json out/bad.json");
+    INFO(c.args << ": " << r.err);
+    CHECK(r.status == c.status);
+    for (const auto& s : c.says) CHECK(r.err.find(s) != std::string::npos);
+    CHECK_FALSE(fs::exists(folder() / "out/bad.json"));
+  }
+}
