@@ -119,12 +119,12 @@ Settled settle(const StrobeMap& map, const StateMetric& metric, const std::vecto
     const auto p = ring.back(k);
     out.points.insert(out.points.end(), p.begin(), p.end());
   }
-  // Still converging: some d_m's median over the last block below half its median over the block
-  // halfway between the transient and the end.
+  // Still converging: some d_m's median over the last block below half its median over the first
+  // block after the transient.
   bool shrinking = false;
   for (int m = 1; m <= M && !shrinking; ++m) {
     const auto& b = blocks[static_cast<std::size_t>(m)];
-    if (b.size() >= 2) shrinking = b.back() < 0.5 * b[(b.size() - 1) / 2];
+    if (b.size() >= 2) shrinking = b.back() < 0.5 * b.front();
   }
   const chaos::Megno g = chaos::megno(map.model(), map.integrator(), x, s.indicator_periods, 0);
   out.megno = g.mean;

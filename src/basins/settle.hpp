@@ -15,7 +15,7 @@
 //   chaotic         MEGNO <Y> over `indicator_periods` periods above `megno_threshold`;
 //   unsettled       else, when some d_m (m <= max_period) is still shrinking: with its medians taken
 //                   over consecutive blocks of window / 4 points after the transient, the last
-//                   block's below half the middle block's (an orbit converging more slowly than the
+//                   block's below half the first block's (an orbit converging more slowly than the
 //                   budget allows, or coming out of a long transient);
 //   quasi_periodic  else: a regular orbit that returns to no point within max_period periods.
 // The largest finite-time Lyapunov exponent of the same MEGNO run (1/s) comes with it.

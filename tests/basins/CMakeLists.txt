@@ -3,6 +3,7 @@ add_executable(cardan_tests_basins
   test_rest.cpp
   test_governor.cpp
   test_swing.cpp
+  test_verdicts.cpp
   test_attractors_cli.cpp
 )
 target_link_libraries(cardan_tests_basins PRIVATE cardan_test_main cardan_basins cardan_integrate cardan_scene cardan_io
