@@ -1,6 +1,7 @@
 // `cardan attractors`: the attractors of a damped, driven scene on its stroboscopic map, over the
 // plane of starts of its [scan] (basins/basins.hpp), with the fraction of the plane each attracts.
 // A JSON file (the same bytes for any --threads: no timings in it) and a table on stdout.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,12 @@
 
 #include "app/commands.hpp"
 #include "basins/basins.hpp"
+#if CARDAN_WITH_GL
+#include "gl/context.hpp"
+#include "output/figure_file.hpp"
+#include "plot/figure.hpp"
+#include "scene/scene.hpp"
+#endif
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
 #include "io/json.hpp"
@@ -21,8 +28,144 @@ namespace {
 struct AttractorsOptions {
   SceneArgs scene;
   basins::BasinSettings settings;
-  std::string json;
+  std::string json, plot;
 };
+
+std::string kind_text(basins::AttractorKind k) {
+  switch (k) {
+    case basins::AttractorKind::fixed_point: return "rest";
+    case basins::AttractorKind::periodic: return "periodic";
+    case basins::AttractorKind::quasi_periodic: return "quasi-periodic";
+    case basins::AttractorKind::chaotic: return "chaotic";
+    case basins::AttractorKind::unsettled: return "unsettled";
+  }
+  return "";
+}
+
+#if CARDAN_WITH_GL
+// Cell edges midway between ascending centres, the outer ones half a step out.
+std::vector<double> edges_of(const std::vector<double>& c) {
+  std::vector<double> e;
+  if (c.size() == 1) return {c[0] - 0.5, c[0] + 0.5};
+  e.push_back(c[0] - 0.5 * (c[1] - c[0]));
+  for (std::size_t i = 0; i + 1 < c.size(); ++i) e.push_back(0.5 * (c[i] + c[i + 1]));
+  e.push_back(c.back() + 0.5 * (c.back() - c[c.size() - 2]));
+  return e;
+}
+
+// The state column a start key sets (initial.phi[i] -> phi_{i+1}, ...), or -1.
+int column_of_key(const std::string& key, std::size_t links) {
+  for (const char* name : {"phi", "theta", "dphi", "dtheta"}) {
+    const std::string prefix = std::string("initial.") + name + "[";
+    if (!key.starts_with(prefix) || key.size() <= prefix.size() + 1 || key.back() != ']') continue;
+    const std::string index = key.substr(prefix.size(), key.size() - prefix.size() - 1);
+    if (index == "*") return -1;
+    return state_column_index(name + std::to_string(std::stoi(index) + 1), links);
+  }
+  return -1;
+}
+
+// The basins: each cell of the plane coloured by the attractor its start reached (grey: unsettled),
+// a legend entry per attractor with its fraction, and the strobe points of the periodic ones
+// marked where the axes are the same state coordinates (a start at rest on the plane).
+plot::Figure basins_figure(const SceneSpec& spec, const basins::BasinResult& r) {
+  const ScanSpec& scan = *spec.scan;
+  const KeyLabel kx = key_label(scan.x.key), ky = key_label(scan.y.key);
+  std::vector<std::size_t> ox(r.nx), oy(r.ny);
+  for (std::size_t i = 0; i < r.nx; ++i) ox[i] = i;
+  for (std::size_t i = 0; i < r.ny; ++i) oy[i] = i;
+  std::sort(ox.begin(), ox.end(), [&](auto a, auto b) { return scan.x.values[a] < scan.x.values[b]; });
+  std::sort(oy.begin(), oy.end(), [&](auto a, auto b) { return scan.y.values[a] < scan.y.values[b]; });
+  std::vector<double> cx, cy;
+  for (std::size_t i : ox) cx.push_back(kx.scale * scan.x.values[i]);
+  for (std::size_t i : oy) cy.push_back(ky.scale * scan.y.values[i]);
+  auto color_of = [&](int id) {
+    const basins::Attractor& a = r.attractors[static_cast<std::size_t>(id)];
+    // The cycle without its first colour, black, which would hide the markers.
+    return a.kind == basins::AttractorKind::unsettled ? Color{0.75f, 0.75f, 0.75f, 1}
+                                                      : plot::cycle_color(1 + static_cast<std::size_t>(id) % 7);
+  };
+  plot::Panel p;
+  plot::HeatMap heat;
+  heat.x_edges = edges_of(cx);
+  heat.y_edges = edges_of(cy);
+  for (std::size_t sy = 0; sy < r.ny; ++sy)
+    for (std::size_t sx = 0; sx < r.nx; ++sx) heat.colors.push_back(color_of(r.cells[oy[sy] * r.nx + ox[sx]].label));
+  p.x.label = kx.symbol;
+  p.x.unit = kx.unit;
+  p.y.label = ky.symbol;
+  p.y.unit = ky.unit;
+  p.x.min = heat.x_edges.front();
+  p.x.max = heat.x_edges.back();
+  p.y.min = heat.y_edges.front();
+  p.y.max = heat.y_edges.back();
+  p.heat = std::move(heat);
+  const std::size_t links = spec.model.links.size();
+  const int jx = column_of_key(scan.x.key, links), jy = column_of_key(scan.y.key, links);
+  for (const basins::Attractor& a : r.attractors) {
+    const auto [S, err] = basins::fraction_of(r.cell_counts[static_cast<std::size_t>(a.id)], r.cells.size());
+    char text[160];
+    std::snprintf(text, sizeof text, "%d %s%s: %.1f%% \xC2\xB1 %.1f%%", a.id, kind_text(a.kind).c_str(),
+                  a.period > 1 ? (", m = " + std::to_string(a.period)).c_str() : "", 100 * S, 100 * err);
+    plot::Series key;
+    key.kind = plot::SeriesKind::scatter;
+    key.name = text;
+    key.auto_color = false;
+    key.color = color_of(a.id);
+    key.point_size = 5;
+    p.series.push_back(std::move(key));
+  }
+  if (jx >= 0 && jy >= 0) {
+    plot::Series ring, dot;
+    ring.kind = dot.kind = plot::SeriesKind::scatter;
+    ring.auto_color = dot.auto_color = false;
+    ring.color = {1, 1, 1, 1};
+    dot.color = {0, 0, 0, 1};
+    ring.point_size = 4;
+    dot.point_size = 2.2;
+    for (const basins::Attractor& a : r.attractors) {
+      if (a.period == 0) continue;
+      for (std::size_t k = 0; k < a.orbit_points(); ++k) {
+        ring.x.push_back(kx.scale * a.orbit_point(k)[static_cast<std::size_t>(jx)]);
+        ring.y.push_back(ky.scale * a.orbit_point(k)[static_cast<std::size_t>(jy)]);
+      }
+    }
+    dot.x = ring.x;
+    dot.y = ring.y;
+    p.series.push_back(std::move(ring));
+    p.series.push_back(std::move(dot));
+  }
+  p.legend.automatic = false;
+  p.legend.corner = Corner::upper_right;
+  plot::Figure f;
+  f.width = 2000;
+  f.height = 1800;
+  f.dpi = 300;
+  f.font_size = 7;
+  f.label_size = 8;
+  f.title_size = 8;
+  f.figure_title_size = 9;
+  f.title = "Basins of " + spec.name + ": " + std::to_string(r.cells.size()) + " starts at rest, \omega = " +
+            format_number(spec.model.omega) + " rad/s";
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
+// Writes the figure as PNG, PDF or SVG by the file's extension.
+void write_basins_plot(const std::filesystem::path& path, const plot::Figure& figure, const io::Provenance& provenance,
+                       const std::string& title) {
+  const std::string ext = path.extension().string();
+  if (ext == ".pdf" || ext == ".svg") {
+    output::VectorFigure sink(path, ext == ".pdf" ? plot::VectorFormat::pdf : plot::VectorFormat::svg, title);
+    output::FigureSink* const sinks[] = {&sink};
+    output::write_figure(figure, sinks, provenance);
+    return;
+  }
+  gl::Context context;
+  plot::GlPlotter plotter;
+  output::write_figure_png(figure, path, plotter, provenance);
+}
+#endif
 
 io::Json point_json(const std::vector<std::string>& names, std::span<const double> x) {
   io::Json p = io::Json::object();
@@ -131,6 +274,13 @@ void run_attractors(const AttractorsOptions& o) {
   }
   const std::filesystem::path json_path =
       o.json.empty() ? std::filesystem::path("out") / spec.name / "attractors.json" : std::filesystem::path(o.json);
+  if (!o.plot.empty()) {
+    const std::string ext = std::filesystem::path(o.plot).extension().string();
+    if (ext != ".png" && ext != ".pdf" && ext != ".svg") throw UsageError("--plot " + o.plot + ": the file must end in .png, .pdf or .svg");
+#if !CARDAN_WITH_GL
+    throw std::runtime_error("--plot: this cardan is built without GL (CARDAN_WITH_GL=OFF): it draws no figures");
+#endif
+  }
   io::AtomicFile json(json_path);   // first: a folder that cannot be written stops the run before it starts
 
   const bool show = show_progress(o.scene.quiet);
@@ -164,6 +314,9 @@ void run_attractors(const AttractorsOptions& o) {
   if (o.settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(o.settings.confirm_periods) + " periods");
   json.stream() << io::json_text(attractors_json(spec, o.settings, r, provenance));
   json.commit();
+#if CARDAN_WITH_GL
+  if (!o.plot.empty()) write_basins_plot(o.plot, basins_figure(spec, r), provenance, spec.name + "/basins");
+#endif
   if (o.scene.quiet) return;
 
   const std::vector<std::string> names = state_columns(spec.model.links.size());
@@ -223,6 +376,7 @@ void add_attractors_command(CLI::App& app) {
   cmd->add_option("--monte-carlo", o->settings.monte_carlo, "Also N random starts, uniform over the scan's rectangle");
   cmd->add_option("--seed", o->settings.seed, "Seed of the random starts (default 1)");
   cmd->add_option("--confirm", o->settings.confirm_periods, "Follow each attractor again for N periods from its point");
+  cmd->add_option("--plot", o->plot, "Draw the basins (each cell coloured by its attractor): PATH.png, .pdf or .svg");
   cmd->callback([o] { run_attractors(*o); });
 }
 

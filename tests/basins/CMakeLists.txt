@@ -10,5 +10,5 @@ target_link_libraries(cardan_tests_basins PRIVATE cardan_test_main cardan_basins
                       Catch2::Catch2 cardan_options)
 # The command-line test runs the cardan binary.
 add_dependencies(cardan_tests_basins cardan)
-target_compile_definitions(cardan_tests_basins PRIVATE CARDAN_BINARY="$<TARGET_FILE:cardan>")
+target_compile_definitions(cardan_tests_basins PRIVATE CARDAN_BINARY="$<TARGET_FILE:cardan>" CARDAN_WITH_GL=$<BOOL:${CARDAN_WITH_GL}>)
 catch_discover_tests(cardan_tests_basins)

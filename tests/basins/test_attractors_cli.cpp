@@ -108,6 +108,20 @@ TEST_CASE("cardan attractors writes the attractors, their fractions and the grid
   CHECK(std::distance(fs::directory_iterator(folder() / "out"), fs::directory_iterator{}) == 2);
 }
 
+#if CARDAN_WITH_GL
+TEST_CASE("cardan attractors --plot draws the basins with the run's record", "[basins][cli]") {
+  const Result r = run_cardan("attractors gov.toml --transient 30 --periods 1500 --json out/plot.json --plot out/plot.svg -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string svg = read(folder() / "out/plot.svg");
+  CHECK(svg.find("<svg") != std::string::npos);
+  CHECK(svg.find("command: attractors") != std::string::npos);
+  CHECK(svg.find("gov/basins") != std::string::npos);
+  fs::remove(folder() / "out/plot.svg");
+  fs::remove(folder() / "out/plot.json");
+}
+#endif
+
 TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "[basins][cli]") {
   struct Case {
     std::string args;
@@ -118,6 +132,7 @@ TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "
                         Case{"gov.toml --max-period 0", 2, {"--max-period 0"}},
                         Case{"gov.toml --periods 50", 2, {"--periods 50", "transient"}},
                         Case{"gov.toml --tol -1", 2, {"--tol"}},
+                        Case{"gov.toml --plot out/x.txt", 2, {"--plot", ".png"}},
                         Case{"gov.toml --set model.omega=0.0", 1, {"omega"}}}) {
     const Result r = run_cardan("attractors " + c.args + " --json out/bad.json");
     INFO(c.args << ": " << r.err);
