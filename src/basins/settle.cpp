@@ -54,6 +54,10 @@ void check_settings(const SettleSettings& s) {
   need(s.cycles >= 1, "--cycles " + std::to_string(s.cycles) + ": must be >= 1");
   need(s.tol > 0 && std::isfinite(s.tol), "--tol: must be > 0");
   need(s.window >= 8, "--window " + std::to_string(s.window) + ": must be >= 8 points");
+  // The residual of a settled orbit looks back cycles * m points past the newest m.
+  need(s.window >= static_cast<std::int64_t>(s.cycles) * s.max_period,
+       "--window " + std::to_string(s.window) + ": must be >= cycles * max-period (" +
+           std::to_string(s.cycles * s.max_period) + ")");
   need(s.periods > s.transient + static_cast<std::int64_t>(s.cycles + 1) * s.max_period,
        "--periods " + std::to_string(s.periods) + ": must exceed the transient (" + std::to_string(s.transient) +
            ") by more than (cycles + 1) * max-period (" + std::to_string((s.cycles + 1) * s.max_period) + ")");

@@ -132,6 +132,7 @@ TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "
                         Case{"gov.toml --max-period 0", 2, {"--max-period 0"}},
                         Case{"gov.toml --periods 50", 2, {"--periods 50", "transient"}},
                         Case{"gov.toml --tol -1", 2, {"--tol"}},
+                        Case{"gov.toml --cycles 40 --window 100", 2, {"--window 100", "cycles * max-period (320)"}},
                         Case{"gov.toml --plot out/x.txt", 2, {"--plot", ".png"}},
                         Case{"gov.toml --set model.omega=0.0", 1, {"omega"}}}) {
     const Result r = run_cardan("attractors " + c.args + " --json out/bad.json");
