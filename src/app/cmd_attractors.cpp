@@ -31,6 +31,8 @@ struct AttractorsOptions {
   std::string json, plot;
 };
 
+#if CARDAN_WITH_GL
+// How the legend names a kind.
 std::string kind_text(basins::AttractorKind k) {
   switch (k) {
     case basins::AttractorKind::fixed_point: return "rest";
@@ -42,7 +44,6 @@ std::string kind_text(basins::AttractorKind k) {
   return "";
 }
 
-#if CARDAN_WITH_GL
 // Cell edges midway between ascending centres, the outer ones half a step out.
 std::vector<double> edges_of(const std::vector<double>& c) {
   std::vector<double> e;
@@ -145,7 +146,7 @@ plot::Figure basins_figure(const SceneSpec& spec, const basins::BasinResult& r) 
   f.label_size = 8;
   f.title_size = 8;
   f.figure_title_size = 9;
-  f.title = "Basins of " + spec.name + ": " + std::to_string(r.cells.size()) + " starts at rest, \omega = " +
+  f.title = "Basins of " + spec.name + ": " + std::to_string(r.cells.size()) + " starts at rest, \\omega = " +
             format_number(spec.model.omega) + " rad/s";
   f.panels.push_back(std::move(p));
   return f;
