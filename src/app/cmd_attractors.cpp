@@ -146,7 +146,11 @@ plot::Figure basins_figure(const SceneSpec& spec, const basins::BasinResult& r) 
   f.label_size = 8;
   f.title_size = 8;
   f.figure_title_size = 9;
-  f.title = "Basins of " + spec.name + ": " + std::to_string(r.cells.size()) + " starts at rest, \\omega = " +
+  // "at rest" only when no rate is set, by the scene or by a scan axis.
+  const auto zero = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 0; }); };
+  const auto rate = [](const std::string& key) { return key.rfind("initial.d", 0) == 0; };
+  const bool at_rest = zero(spec.initial.dphi) && zero(spec.initial.dtheta) && !rate(spec.scan->x.key) && !rate(spec.scan->y.key);
+  f.title = "Basins: " + std::to_string(r.cells.size()) + " starts" + (at_rest ? " at rest" : "") + ", \\omega = " +
             format_number(spec.model.omega) + " rad/s";
   f.panels.push_back(std::move(p));
   return f;
