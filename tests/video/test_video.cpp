@@ -59,6 +59,16 @@ std::string bytes(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
+// "" when the two files have the same bytes, else where they part (a binary dump tells nothing).
+std::string difference(const fs::path& a, const fs::path& b) {
+  const std::string x = bytes(a), y = bytes(b);
+  if (x == y) return "";
+  std::size_t k = 0;
+  while (k < x.size() && k < y.size() && x[k] == y[k]) ++k;
+  return a.filename().string() + " (" + std::to_string(x.size()) + " bytes) and " + b.filename().string() + " (" +
+         std::to_string(y.size()) + " bytes) first differ at byte " + std::to_string(k);
+}
+
 // Files under `dir` whose name holds ".tmp-" (left-over temporaries).
 int temporaries(const fs::path& dir) {
   int n = 0;
@@ -264,7 +274,7 @@ bool check_reruns(VideoFormat format, const fs::path& dir) {
     write_video(name("a", threads), o);
     write_video(name("b", threads), o);
     INFO(ext << " threads " << threads);
-    CHECK(bytes(name("a", threads)) == bytes(name("b", threads)));
+    CHECK(difference(name("a", threads), name("b", threads)) == "");
   }
   VideoOptions o = options(format, 641, 361);
   o.bottom_up = true;
@@ -279,7 +289,7 @@ bool check_reruns(VideoFormat format, const fs::path& dir) {
     }
     writer.finish();
   }
-  CHECK(bytes(name("a", 1)) == bytes(name("c", 1)));
+  CHECK(difference(name("a", 1), name("c", 1)) == "");
   const bool same = bytes(name("a", 1)) == bytes(name("a", 2));
   std::printf("video: %s, 1 and 2 threads: %s\n", ext.c_str(), same ? "same bytes" : "different bytes");
   return same;
