@@ -1,6 +1,8 @@
 #include "app/cli.hpp"
 
 #include <charconv>
+#include <filesystem>
+#include <stdexcept>
 #include <cstdio>
 #include <thread>
 
@@ -44,5 +46,15 @@ int cores() {
 }
 
 bool show_progress(bool quiet) { return !quiet && ::isatty(2) != 0; }
+
+void check_plot_path(const std::string& path) {
+  if (path.empty()) return;
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".pdf" && ext != ".svg")
+    throw UsageError("--plot " + path + ": the file must end in .png, .pdf or .svg");
+#if !CARDAN_WITH_GL
+  throw std::runtime_error("--plot: this cardan is built without GL (CARDAN_WITH_GL=OFF): it draws no figures");
+#endif
+}
 
 }  // namespace cardan::app

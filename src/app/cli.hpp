@@ -45,4 +45,8 @@ int cores();
 // Whether progress goes to stderr: it is a terminal and not quiet.
 bool show_progress(bool quiet);
 
+// A --plot PATH (empty: none) names a .png, .pdf or .svg (else UsageError) and needs GL (else
+// std::runtime_error); checked before anything runs.
+void check_plot_path(const std::string& path);
+
 }  // namespace cardan::app

@@ -11,7 +11,6 @@
 #include "app/commands.hpp"
 #include "basins/basins.hpp"
 #if CARDAN_WITH_GL
-#include "gl/context.hpp"
 #include "output/figure_file.hpp"
 #include "plot/figure.hpp"
 #include "scene/scene.hpp"
@@ -156,20 +155,6 @@ plot::Figure basins_figure(const SceneSpec& spec, const basins::BasinResult& r) 
   return f;
 }
 
-// Writes the figure as PNG, PDF or SVG by the file's extension.
-void write_basins_plot(const std::filesystem::path& path, const plot::Figure& figure, const io::Provenance& provenance,
-                       const std::string& title) {
-  const std::string ext = path.extension().string();
-  if (ext == ".pdf" || ext == ".svg") {
-    output::VectorFigure sink(path, ext == ".pdf" ? plot::VectorFormat::pdf : plot::VectorFormat::svg, title);
-    output::FigureSink* const sinks[] = {&sink};
-    output::write_figure(figure, sinks, provenance);
-    return;
-  }
-  gl::Context context;
-  plot::GlPlotter plotter;
-  output::write_figure_png(figure, path, plotter, provenance);
-}
 #endif
 
 io::Json point_json(const std::vector<std::string>& names, std::span<const double> x) {
@@ -279,13 +264,7 @@ void run_attractors(const AttractorsOptions& o) {
   }
   const std::filesystem::path json_path =
       o.json.empty() ? std::filesystem::path("out") / spec.name / "attractors.json" : std::filesystem::path(o.json);
-  if (!o.plot.empty()) {
-    const std::string ext = std::filesystem::path(o.plot).extension().string();
-    if (ext != ".png" && ext != ".pdf" && ext != ".svg") throw UsageError("--plot " + o.plot + ": the file must end in .png, .pdf or .svg");
-#if !CARDAN_WITH_GL
-    throw std::runtime_error("--plot: this cardan is built without GL (CARDAN_WITH_GL=OFF): it draws no figures");
-#endif
-  }
+  check_plot_path(o.plot);
   io::AtomicFile json(json_path);   // first: a folder that cannot be written stops the run before it starts
 
   const bool show = show_progress(o.scene.quiet);
@@ -320,7 +299,7 @@ void run_attractors(const AttractorsOptions& o) {
   json.stream() << io::json_text(attractors_json(spec, o.settings, r, provenance));
   json.commit();
 #if CARDAN_WITH_GL
-  if (!o.plot.empty()) write_basins_plot(o.plot, basins_figure(spec, r), provenance, spec.name + "/basins");
+  if (!o.plot.empty()) output::write_figure_file(o.plot, basins_figure(spec, r), provenance, spec.name + "/basins");
 #endif
   if (o.scene.quiet) return;
 

@@ -11,7 +11,6 @@
 #include "app/commands.hpp"
 #include "chaos/lyapunov.hpp"
 #if CARDAN_WITH_GL
-#include "gl/context.hpp"
 #include "output/figure_file.hpp"
 #include "plot/figure.hpp"
 #endif
@@ -94,32 +93,8 @@ plot::Figure running_figure(const SceneSpec& spec, const chaos::Spectrum& s, con
   return f;
 }
 
-// Writes the figure as PNG, PDF or SVG by the file's extension.
-void write_running_plot(const std::filesystem::path& path, const plot::Figure& figure, const io::Provenance& provenance,
-                        const std::string& title) {
-  const std::string ext = path.extension().string();
-  if (ext == ".pdf" || ext == ".svg") {
-    output::VectorFigure sink(path, ext == ".pdf" ? plot::VectorFormat::pdf : plot::VectorFormat::svg, title);
-    output::FigureSink* const sinks[] = {&sink};
-    output::write_figure(figure, sinks, provenance);
-    return;
-  }
-  gl::Context context;
-  plot::GlPlotter plotter;
-  output::write_figure_png(figure, path, plotter, provenance);
-}
 #endif
 
-// The plot's format from its extension, checked before anything runs.
-void check_plot_path(const std::string& path) {
-  if (path.empty()) return;
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".png" && ext != ".pdf" && ext != ".svg")
-    throw UsageError("--plot " + path + ": the file must end in .png, .pdf or .svg");
-#if !CARDAN_WITH_GL
-  throw std::runtime_error("--plot: this cardan is built without GL (CARDAN_WITH_GL=OFF): it draws no figures");
-#endif
-}
 
 void run_lyapunov(const LyapunovOptions& o) {
   if (o.periods < 1) throw UsageError("--periods " + std::to_string(o.periods) + ": count at least 1 drive period");
@@ -182,7 +157,7 @@ void run_lyapunov(const LyapunovOptions& o) {
   json.commit();
 
 #if CARDAN_WITH_GL
-  if (!o.plot.empty()) write_running_plot(o.plot, running_figure(spec, s, two, o.transient), provenance, spec.name + "/lyapunov");
+  if (!o.plot.empty()) output::write_figure_file(o.plot, running_figure(spec, s, two, o.transient), provenance, spec.name + "/lyapunov");
 #endif
 
   if (o.scene.quiet) return;

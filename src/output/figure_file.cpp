@@ -5,6 +5,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "gl/context.hpp"
 #include "image/png.hpp"
 #include "output/pdf_info.hpp"
 
@@ -106,6 +107,20 @@ bool looks_like_svg(const std::string& head) {
   const std::size_t first = head.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return false;
   return head.compare(first, 5, "<?xml") == 0 || head.compare(first, 4, "<svg") == 0;
+}
+
+void write_figure_file(const std::filesystem::path& path, const plot::Figure& figure, const io::Provenance& provenance,
+                       const std::string& title) {
+  const std::string ext = path.extension().string();
+  if (ext == ".pdf" || ext == ".svg") {
+    VectorFigure sink(path, ext == ".pdf" ? plot::VectorFormat::pdf : plot::VectorFormat::svg, title);
+    FigureSink* const sinks[] = {&sink};
+    write_figure(figure, sinks, provenance);
+    return;
+  }
+  gl::Context context;
+  plot::GlPlotter plotter;
+  write_figure_png(figure, path, plotter, provenance);
 }
 
 }  // namespace cardan::output

@@ -71,6 +71,11 @@ void write_figure(const plot::Figure& figure, std::span<FigureSink* const> sinks
 void write_figure_png(const plot::Figure& figure, const std::filesystem::path& png, plot::GlPlotter& plotter,
                       const io::Provenance& provenance);
 
+// Writes `figure` to `path` as PNG (in a GL context of its own), PDF or SVG, by the extension;
+// `title` names it in a vector file's metadata.
+void write_figure_file(const std::filesystem::path& path, const plot::Figure& figure, const io::Provenance& provenance,
+                       const std::string& title);
+
 // The metadata a vector figure is written with (see above).
 plot::VectorMetadata vector_metadata(const io::Provenance& provenance, const std::string& title);
 
