@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run_cardan.hpp"
 #include "scenes.hpp"
 #include "work_dir.hpp"
 
@@ -22,17 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string err;
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Result = testing::RunResult;
+using testing::read_file;
 
 // The governor (test_governor.cpp) on a 4 x 4 grid, in a folder of its own.
 const fs::path& folder() {
@@ -51,12 +43,7 @@ const fs::path& folder() {
   return dir;
 }
 
-Result run_cardan(const std::string& args) {
-  const fs::path err = folder() / "stderr.txt";
-  const std::string cmd = "cd '" + folder().string() + "' && '" CARDAN_BINARY "' " + args + " > /dev/null 2> '" + err.string() + "'";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read(err)};
-}
+Result run_cardan(const std::string& args) { return testing::run_in(folder(), CARDAN_BINARY, args); }
 
 }  // namespace
 
@@ -69,8 +56,8 @@ TEST_CASE("cardan attractors writes the attractors, their fractions and the grid
   const Result two = run_cardan("attractors gov.toml --threads 2 --json out/two.json" + budget);
   INFO(two.err);
   REQUIRE(two.status == 0);
-  const std::string text = read(folder() / "out/one.json");
-  CHECK(text == read(folder() / "out/two.json"));
+  const std::string text = read_file(folder() / "out/one.json");
+  CHECK(text == read_file(folder() / "out/two.json"));
 
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
   for (const char* key : {"attractors", "cells", "grid", "settings", "provenance"}) CHECK(j.contains(key));
@@ -113,7 +100,7 @@ TEST_CASE("cardan attractors --plot draws the basins with the run's record", "[b
   const Result r = run_cardan("attractors gov.toml --transient 30 --periods 1500 --json out/plot.json --plot out/plot.svg -q");
   INFO(r.err);
   REQUIRE(r.status == 0);
-  const std::string svg = read(folder() / "out/plot.svg");
+  const std::string svg = read_file(folder() / "out/plot.svg");
   CHECK(svg.find("<svg") != std::string::npos);
   CHECK(svg.find("command: attractors") != std::string::npos);
   CHECK(svg.find("gov/basins") != std::string::npos);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "chaos/lyapunov.hpp"
+#include "run_cardan.hpp"
 #include "scenes.hpp"
 
 using namespace cardan;
@@ -21,17 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string err;
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Result = testing::RunResult;
+using testing::read_file;
 
 // A folder of its own for this process, with the one-link scene in it; removed at exit.
 struct Folder {
@@ -50,12 +42,7 @@ const fs::path& folder() {
 }
 
 // Runs cardan with `args` (shell words) in the folder; its status and standard error.
-Result run_cardan(const std::string& args) {
-  const fs::path err = folder() / "stderr.txt";
-  const std::string cmd = "cd '" + folder().string() + "' && '" CARDAN_BINARY "' " + args + " > /dev/null 2> '" + err.string() + "'";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read(err)};
-}
+Result run_cardan(const std::string& args) { return testing::run_in(folder(), CARDAN_BINARY, args); }
 
 }  // namespace
 
@@ -64,7 +51,7 @@ TEST_CASE("cardan lyapunov writes the exponents, the running values and the prov
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.empty());
-  const nlohmann::json j = nlohmann::json::parse(read(folder() / "out/l.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(folder() / "out/l.json"));
   for (const char* key : {"exponents", "largest", "largest_two_trajectory", "time", "periods", "unit", "running", "megno", "provenance"})
     CHECK(j.contains(key));
   CHECK(j.size() == 9);
@@ -99,7 +86,7 @@ TEST_CASE("cardan lyapunov --plot draws the running exponents with the run's rec
   const Result r = run_cardan("lyapunov single.toml --periods 10 --json out/p.json --plot out/p.svg -q");
   INFO(r.err);
   REQUIRE(r.status == 0);
-  const std::string svg = read(folder() / "out/p.svg");
+  const std::string svg = read_file(folder() / "out/p.svg");
   CHECK(svg.find("<svg") != std::string::npos);
   CHECK(svg.find("command: lyapunov") != std::string::npos);
   CHECK(svg.find("single/lyapunov") != std::string::npos);
