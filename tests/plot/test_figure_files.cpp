@@ -17,6 +17,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "run_cardan.hpp"
 #include "hash/hash_file.hpp"
 #include "hash/imagehash.hpp"
 #include "image/png.hpp"
@@ -52,11 +53,6 @@ std::string run(const std::string& command) {
 }
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 // The trimmed, non-empty lines of a text.
 std::vector<std::string> lines(const std::string& text) {
@@ -148,7 +144,7 @@ void check_files(const SceneSpec& spec, const Written& w, const std::vector<std:
   const io::Provenance png = io::from_png_text_chunks(image::read_png_text(w.png));
   for (const fs::path& f : {w.pdf, w.svg}) {
     INFO(f);
-    const std::string head = read_all(f).substr(0, 8);
+    const std::string head = testing::read_file(f).substr(0, 8);
     const std::optional<io::Provenance> p = output::figure_provenance(f, head);
     REQUIRE(p);
     CHECK(p->fingerprint == png.fingerprint);

@@ -15,6 +15,7 @@
 #include "output/scan_csv.hpp"
 #include "runs/scan.hpp"
 #include "scene/scene.hpp"
+#include "run_cardan.hpp"
 #include "scan_scene.hpp"
 
 using namespace cardan;
@@ -62,11 +63,6 @@ fs::path write(const std::string& name, const SceneSpec& s, const runs::Shard& s
   return p;
 }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // The message of merging `parts` into a file that must not appear.
@@ -88,7 +84,7 @@ std::string refusal(const std::vector<fs::path>& parts) {
 TEST_CASE("a scan file reads back every cell exactly, in cell order", "[scan][files]") {
   const SceneSpec s = scene();
   const fs::path p = write("whole.csv", s);
-  const std::string text = read_all(p);
+  const std::string text = testing::read_file(p);
   CHECK(text.rfind("ix,iy,x,y,indicator,verdict,time,evaluations\n# cardan: ", 0) == 0);
   CHECK_THAT(text, Contains("\n# scan.x.key: model.link[*].stiffness\n# scan.x.values: 33,34.5,36,37.5\n"));
   CHECK_THAT(text, Contains("\n# scan.threshold: 2.5\n"));
@@ -115,7 +111,7 @@ TEST_CASE("scan shards merge into the bytes of the whole file, in any order", "[
   const SceneSpec s = scene();
   const fs::path whole = write("whole.csv", s);
   const fs::path a = write("s1.csv", s, {1, 3}), b = write("s2.csv", s, {2, 3}), c = write("s3.csv", s, {3, 3});
-  CHECK_THAT(read_all(b), Contains("\n# shard: 2/3\n"));
+  CHECK_THAT(testing::read_file(b), Contains("\n# shard: 2/3\n"));
   // Shard 2/3 holds the cells 1, 4, 7, 10.
   const output::Part part = [&] {
     std::ifstream in(b);
@@ -124,13 +120,13 @@ TEST_CASE("scan shards merge into the bytes of the whole file, in any order", "[
   CHECK(part.units == std::vector<std::size_t>{1, 4, 7, 10});
   const fs::path merged = work_dir() / "merged.csv";
   output::merge_parts(merged, {c, a, b});
-  CHECK(read_all(merged) == read_all(whole));
+  CHECK(testing::read_file(merged) == testing::read_file(whole));
 }
 
 TEST_CASE("merge refuses scan parts that do not belong, naming file, line and reason", "[scan][files]") {
   const SceneSpec s = scene();
   const fs::path a = write("s1.csv", s, {1, 2}), b = write("s2.csv", s, {2, 2});
-  const std::string text_b = read_all(b);
+  const std::string text_b = testing::read_file(b);
 
   SECTION("a missing shard") {
     CHECK_THAT(refusal({a}), Contains("cells missing from the parts: 1 3 5 7 9 11 (run shard 2/2)"));
@@ -177,7 +173,7 @@ TEST_CASE("merge refuses scan parts that do not belong, naming file, line and re
     CHECK_THAT(refusal({a, sweep}), Contains("sweep.csv:1: is a sweep file, " + a.string() + " a scan file"));
   }
   SECTION("a shard claiming far more cells than it has rows for") {
-    std::string t = read_all(a);
+    std::string t = testing::read_file(a);
     const std::string key = "# scan.y.values: 0.001,0.10000000000000001,0.29999999999999999";
     std::string more = key;
     for (int i = 3; i < 100000; ++i) more += "," + std::to_string(i);
@@ -211,7 +207,7 @@ TEST_CASE("a scanmap's scan file must be of the scene's scan, whatever its figur
   }
   // A shard, or a cut file, is not a whole scan.
   CHECK_THROWS_WITH(output::read_scan_csv(write("s1.csv", s, {1, 2})), Contains("is shard 1/2 of a run, not the whole file"));
-  const std::string text = read_all(p);
+  const std::string text = testing::read_file(p);
   const fs::path cut = work_dir() / "short.csv";
   put(cut, text.substr(0, text.rfind('\n', text.size() - 2) + 1));
   CHECK_THROWS_WITH(output::read_scan_csv(cut), Contains(cut.string() + ": cell 11 (ix 3, iy 2) has 0 rows, the scene asks for 1 (a run that stopped early, or a cut file)"));

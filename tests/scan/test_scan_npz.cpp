@@ -19,6 +19,7 @@
 #include "output/scan_csv.hpp"
 #include "output/scan_npz.hpp"
 #include "runs/scan.hpp"
+#include "run_cardan.hpp"
 #include "scan_scene.hpp"
 #include "scene/scene.hpp"
 #include "work_dir.hpp"
@@ -61,11 +62,6 @@ fs::path write(const std::string& name, const SceneSpec& s, const runs::Shard& s
   return p;
 }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 std::uint64_t le(const std::string& s, std::size_t at, int bytes) {
@@ -93,7 +89,7 @@ std::string refusal(const fs::path& out, const std::vector<fs::path>& parts) {
 TEST_CASE("a scan archive is a stored zip whose cells.npy holds every cell bit for bit", "[scan][npz]") {
   const SceneSpec s = scene();
   const fs::path p = write("whole.npz", s);
-  const std::string z = read_all(p);
+  const std::string z = testing::read_file(p);
   const auto want = cells(s);
   // The first member, by its local header (APPNOTE 4.3.7): provenance.npy, stored.
   REQUIRE(le(z, 0, 4) == 0x04034b50);
@@ -156,10 +152,10 @@ TEST_CASE("shards of either format merge into the bytes of a whole run of either
   output::merge_parts(b, csv);
   output::merge_parts(c, npz);
   output::merge_parts(d, {csv[0], npz[1], csv[2]});
-  CHECK(read_all(a) == read_all(whole_npz));
-  CHECK(read_all(b) == read_all(whole_npz));
-  CHECK(read_all(c) == read_all(whole_csv));
-  CHECK(read_all(d) == read_all(whole_csv));
+  CHECK(testing::read_file(a) == testing::read_file(whole_npz));
+  CHECK(testing::read_file(b) == testing::read_file(whole_npz));
+  CHECK(testing::read_file(c) == testing::read_file(whole_csv));
+  CHECK(testing::read_file(d) == testing::read_file(whole_csv));
   // A shard archive records its shard, as the CSV does.
   std::ifstream in(npz[1], std::ios::binary);
   CHECK(output::read_part(in, npz[1]).units == std::vector<std::size_t>{1, 4, 7, 10});
@@ -168,7 +164,7 @@ TEST_CASE("shards of either format merge into the bytes of a whole run of either
 TEST_CASE("merge refuses archives that are cut, damaged or of another run", "[scan][npz]") {
   const SceneSpec s = scene();
   const fs::path a = write("r1.npz", s, {1, 2}), b = write("r2.npz", s, {2, 2});
-  const std::string text_b = read_all(b);
+  const std::string text_b = testing::read_file(b);
   const fs::path out = dir() / "refused.npz";
 
   SECTION("cut short") {
@@ -211,7 +207,7 @@ TEST_CASE("merge refuses archives that are cut, damaged or of another run", "[sc
 TEST_CASE("the streaming merge refuses rows out of order and reports problems as whole parts show them", "[scan][files]") {
   const SceneSpec s = scene();
   const fs::path a = write("o1.csv", s, {1, 2}), b = write("o2.csv", s, {2, 2});
-  const std::string text_a = read_all(a), text_b = read_all(b);
+  const std::string text_a = testing::read_file(a), text_b = testing::read_file(b);
   const fs::path out = dir() / "refused.csv";
 
   SECTION("two rows swapped") {
