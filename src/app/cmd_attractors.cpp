@@ -11,9 +11,9 @@
 #include "app/commands.hpp"
 #include "basins/basins.hpp"
 #if CARDAN_WITH_GL
+#include "output/basin_data.hpp"
 #include "output/figure_file.hpp"
-#include "plot/figure.hpp"
-#include "scene/scene.hpp"
+#include "plot/figure_output.hpp"
 #endif
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
@@ -31,130 +31,21 @@ struct AttractorsOptions {
 };
 
 #if CARDAN_WITH_GL
-// How the legend names a kind.
-std::string kind_text(basins::AttractorKind k) {
-  switch (k) {
-    case basins::AttractorKind::fixed_point: return "rest";
-    case basins::AttractorKind::periodic: return "periodic";
-    case basins::AttractorKind::quasi_periodic: return "quasi-periodic";
-    case basins::AttractorKind::chaotic: return "chaotic";
-    case basins::AttractorKind::unsettled: return "unsettled";
-  }
-  return "";
-}
-
-// Cell edges midway between ascending centres, the outer ones half a step out.
-std::vector<double> edges_of(const std::vector<double>& c) {
-  std::vector<double> e;
-  if (c.size() == 1) return {c[0] - 0.5, c[0] + 0.5};
-  e.push_back(c[0] - 0.5 * (c[1] - c[0]));
-  for (std::size_t i = 0; i + 1 < c.size(); ++i) e.push_back(0.5 * (c[i] + c[i + 1]));
-  e.push_back(c.back() + 0.5 * (c.back() - c[c.size() - 2]));
-  return e;
-}
-
-// The state column a start key sets (initial.phi[i] -> phi_{i+1}, ...), or -1.
-int column_of_key(const std::string& key, std::size_t links) {
-  for (const char* name : {"phi", "theta", "dphi", "dtheta"}) {
-    const std::string prefix = std::string("initial.") + name + "[";
-    if (!key.starts_with(prefix) || key.size() <= prefix.size() + 1 || key.back() != ']') continue;
-    const std::string index = key.substr(prefix.size(), key.size() - prefix.size() - 1);
-    if (index == "*") return -1;
-    return state_column_index(name + std::to_string(std::stoi(index) + 1), links);
-  }
-  return -1;
-}
-
-// The basins: each cell of the plane coloured by the attractor its start reached (grey: unsettled),
-// a legend entry per attractor with its fraction, and the strobe points of the periodic ones
-// marked where the axes are the same state coordinates (a start at rest on the plane).
+// The basins figure as `--plot` draws it: the figure kind of scenes, at this command's size.
 plot::Figure basins_figure(const SceneSpec& spec, const basins::BasinResult& r) {
-  const ScanSpec& scan = *spec.scan;
-  const KeyLabel kx = key_label(scan.x.key), ky = key_label(scan.y.key);
-  std::vector<std::size_t> ox(r.nx), oy(r.ny);
-  for (std::size_t i = 0; i < r.nx; ++i) ox[i] = i;
-  for (std::size_t i = 0; i < r.ny; ++i) oy[i] = i;
-  std::sort(ox.begin(), ox.end(), [&](auto a, auto b) { return scan.x.values[a] < scan.x.values[b]; });
-  std::sort(oy.begin(), oy.end(), [&](auto a, auto b) { return scan.y.values[a] < scan.y.values[b]; });
-  std::vector<double> cx, cy;
-  for (std::size_t i : ox) cx.push_back(kx.scale * scan.x.values[i]);
-  for (std::size_t i : oy) cy.push_back(ky.scale * scan.y.values[i]);
-  auto color_of = [&](int id) {
-    const basins::Attractor& a = r.attractors[static_cast<std::size_t>(id)];
-    // The cycle without its first colour, black, which would hide the markers.
-    return a.kind == basins::AttractorKind::unsettled ? Color{0.75f, 0.75f, 0.75f, 1}
-                                                      : plot::cycle_color(1 + static_cast<std::size_t>(id) % 7);
-  };
-  plot::Panel p;
-  plot::HeatMap heat;
-  heat.x_edges = edges_of(cx);
-  heat.y_edges = edges_of(cy);
-  for (std::size_t sy = 0; sy < r.ny; ++sy)
-    for (std::size_t sx = 0; sx < r.nx; ++sx) heat.colors.push_back(color_of(r.cells[oy[sy] * r.nx + ox[sx]].label));
-  p.x.label = kx.symbol;
-  p.x.unit = kx.unit;
-  p.y.label = ky.symbol;
-  p.y.unit = ky.unit;
-  p.x.min = heat.x_edges.front();
-  p.x.max = heat.x_edges.back();
-  p.y.min = heat.y_edges.front();
-  p.y.max = heat.y_edges.back();
-  p.heat = std::move(heat);
-  const std::size_t links = spec.model.links.size();
-  const int jx = column_of_key(scan.x.key, links), jy = column_of_key(scan.y.key, links);
-  for (const basins::Attractor& a : r.attractors) {
-    const auto [S, err] = basins::fraction_of(r.cell_counts[static_cast<std::size_t>(a.id)], r.cells.size());
-    char text[160];
-    std::snprintf(text, sizeof text, "%d %s%s: %.1f%% \xC2\xB1 %.1f%%", a.id, kind_text(a.kind).c_str(),
-                  a.period > 1 ? (", m = " + std::to_string(a.period)).c_str() : "", 100 * S, 100 * err);
-    plot::Series key;
-    key.kind = plot::SeriesKind::scatter;
-    key.name = text;
-    key.auto_color = false;
-    key.color = color_of(a.id);
-    key.point_size = 5;
-    p.series.push_back(std::move(key));
-  }
-  if (jx >= 0 && jy >= 0) {
-    plot::Series ring, dot;
-    ring.kind = dot.kind = plot::SeriesKind::scatter;
-    ring.auto_color = dot.auto_color = false;
-    ring.color = {1, 1, 1, 1};
-    dot.color = {0, 0, 0, 1};
-    ring.point_size = 4;
-    dot.point_size = 2.2;
-    for (const basins::Attractor& a : r.attractors) {
-      if (a.period == 0) continue;
-      for (std::size_t k = 0; k < a.orbit_points(); ++k) {
-        ring.x.push_back(kx.scale * a.orbit_point(k)[static_cast<std::size_t>(jx)]);
-        ring.y.push_back(ky.scale * a.orbit_point(k)[static_cast<std::size_t>(jy)]);
-      }
-    }
-    dot.x = ring.x;
-    dot.y = ring.y;
-    p.series.push_back(std::move(ring));
-    p.series.push_back(std::move(dot));
-  }
-  p.legend.automatic = false;
-  p.legend.corner = Corner::upper_right;
-  plot::Figure f;
-  f.width = 2000;
-  f.height = 1800;
-  f.dpi = 300;
-  f.font_size = 7;
-  f.label_size = 8;
-  f.title_size = 8;
-  f.figure_title_size = 9;
-  // "at rest" only when no rate is set, by the scene or by a scan axis.
-  const auto zero = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 0; }); };
-  const auto rate = [](const std::string& key) { return key.rfind("initial.d", 0) == 0; };
-  const bool at_rest = zero(spec.initial.dphi) && zero(spec.initial.dtheta) && !rate(spec.scan->x.key) && !rate(spec.scan->y.key);
-  f.title = "Basins: " + std::to_string(r.cells.size()) + " starts" + (at_rest ? " at rest" : "") + ", \\omega = " +
-            format_number(spec.model.omega) + " rad/s";
-  f.panels.push_back(std::move(p));
-  return f;
+  OutputSpec o;
+  o.name = "basins";
+  o.kind = OutputKind::figure;
+  o.figure.kind = FigureKind::basins;
+  o.figure.style.width = 2000;
+  o.figure.style.height = 1800;
+  o.figure.style.font_size = 7;
+  o.figure.style.label_size = 8;
+  o.figure.style.title_size = 8;
+  plot::FigureData data;
+  data.basins = output::basin_data(spec, r);
+  return plot::build_figure(spec, o, data);
 }
-
 #endif
 
 io::Json point_json(const std::vector<std::string>& names, std::span<const double> x) {

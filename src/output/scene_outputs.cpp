@@ -7,6 +7,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "io/format.hpp"
+#include "output/basin_data.hpp"
 #include "output/figure_file.hpp"
 #include "output/frame_fan_out.hpp"
 #include "output/png_sequence.hpp"
@@ -18,6 +20,8 @@
 #include "runs/runs.hpp"
 #include "runs/scan.hpp"
 #include "scene/canonical.hpp"
+#include "scene/parameters.hpp"
+#include "scene/scene.hpp"
 
 namespace cardan::output {
 
@@ -65,6 +69,110 @@ plot::ScanData scan_data(const SceneSpec& scene, const std::vector<runs::ScanCel
   d.threshold = threshold;
   d.periods = scan.periods;
   return d;
+}
+
+// The attractors of a scene's plane of starts as its basins output `o` asks for them; errors name the output.
+basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, const SceneRenderOptions& options) {
+  const basins::BasinSettings settings = basin_settings(o.figure.basins);
+  try {
+    basins::check_basin_scene(spec);
+    basins::check_settings(settings.settle);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(o.where + ": " + o.key + ": " + e.what());
+  }
+  basins::BasinOptions bo;
+  bo.threads = options.sweep_threads;
+  return basins::find_attractors(spec, settings, bo);
+}
+
+// A basins movie: the output's basins figure for each value of its movie key, frame by frame
+// into its videos and PNG frames (`resume` does not apply: a frame's colours follow the frames
+// before it, so every frame is computed again).
+void render_basin_movie(const SceneSpec& spec, const OutputSpec& o, const std::filesystem::path& base,
+                        const io::Provenance& p, plot::GlPlotter& plotter, const SceneRenderOptions& options,
+                        SceneRender& result) {
+  const BasinFigureSpec& b = o.figure.basins;
+  const ScanAxis& movie = *b.movie;
+  const std::vector<Parameter> key{Parameter::resolve(spec, movie.key)};
+  const int width = o.figure.style.width, height = o.figure.style.height;
+  const std::size_t count = movie.values.size();
+  std::vector<std::unique_ptr<VideoSink>> videos;
+  if (!options.png_only)
+    for (VideoType type : b.videos) {
+      VideoSinkOptions vo;
+      vo.format = video_format(type);
+      vo.quality = b.quality.value_or(-1);
+      videos.push_back(std::make_unique<VideoSink>(base / (o.name + "." + std::string(name_of(type, video_type_names))),
+                                                   width, height, b.fps, p, spec.name + "/" + o.name, vo));
+    }
+  std::optional<PngSequence> frames;
+  const std::filesystem::path dir = base / o.name;
+  if (b.png_frames) {
+    std::vector<double> times;
+    for (std::size_t i = 0; i < count; ++i) times.push_back(static_cast<double>(i) / b.fps);
+    PngSequenceOptions so;
+    so.threads = options.threads;
+    frames.emplace(dir, width, height, static_cast<std::int64_t>(count), p, times, so);
+  }
+  std::vector<render::FrameSink*> sinks;
+  for (const auto& v : videos) sinks.push_back(v.get());
+  if (frames) sinks.push_back(&*frames);
+  if (sinks.empty()) {
+    result.skipped.push_back(o.name + ": a basins movie with frames = false (video only)");
+    return;
+  }
+  std::optional<FrameFanOut> fan;
+  if (sinks.size() > 1) fan.emplace(sinks);
+  render::FrameSink& sink = fan ? static_cast<render::FrameSink&>(*fan) : *sinks.front();
+  const KeyLabel label = key_label(movie.key);
+  SlotTracker slots(0.5);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < count; ++i) {
+    const double value = movie.values[i];
+    if (options.progress)
+      std::fprintf(stderr, "\rcardan: %s/%s: frame %zu/%zu (%s = %s)   ", spec.name.c_str(), o.name.c_str(), i + 1, count,
+                   movie.key.c_str(), format_number(value).c_str());
+    const SceneSpec at = with_parameters(spec, key, {value});
+    basins::BasinResult r;
+    try {
+      r = scene_basins(at, o, options);
+    } catch (const std::exception& e) {
+      if (options.progress) std::fprintf(stderr, "\n");
+      throw std::runtime_error(o.name + ": frame " + std::to_string(i) + " (" + movie.key + " = " + format_number(value) +
+                               "): " + e.what());
+    }
+    plot::FigureData data;
+    data.basins = basin_data(at, r, slots.next(r, basins::StateMetric(Model::compile(at.model))));
+    if (movie.key != "model.omega")
+      data.basins.title += ", " + label.symbol + " = " + format_number(label.scale * value) + (label.unit.empty() ? "" : " " + label.unit);
+    const plot::Figure figure = plot::build_figure(at, o, data);
+    plot::FontCache fonts;
+    const plot::FigureLayout layout = plot::layout_figure(figure, fonts);
+    const image::Rgba8 im = plotter.draw(layout.draw);
+    image::Rgba8* buffer = sink.acquire();
+    // The sinks take frames bottom row first, as the renderer reads them back.
+    const std::size_t row = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height; ++y)
+      std::copy_n(im.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height - 1 - y)), row,
+                  buffer->pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
+    sink.submit(static_cast<std::int64_t>(i), buffer);
+  }
+  if (options.progress) std::fprintf(stderr, "\n");
+  sink.finish();
+  std::string where;
+  if (frames) {
+    const auto files = frames->files();
+    result.files.insert(result.files.end(), files.begin(), files.end());
+    where = dir.string();
+  }
+  for (const auto& v : videos) {
+    result.others.push_back(v->path());
+    where += (where.empty() ? "" : ", ") + v->summary();
+  }
+  if (!options.quiet)
+    std::fprintf(stderr, "cardan: %s/%s: %zu basin frames %dx%d over %s -> %s (%.1f s)\n", spec.name.c_str(), o.name.c_str(),
+                 count, width, height, movie.key.c_str(), where.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 // What the chosen figures need of the chaos indicator, computed (or read) once: the scene's
@@ -186,6 +294,12 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
     io::Provenance p = provenance;
     p.set("output", o->name);
     const std::filesystem::path base = out_root / spec.name;
+    if (o->kind == OutputKind::figure && o->figure.kind == FigureKind::basins && o->figure.basins.movie) {
+      context.make_current();
+      if (!plotter) plotter.emplace();
+      render_basin_movie(spec, *o, base, p, *plotter, options, result);
+      continue;
+    }
     if (o->kind == OutputKind::figure) {
       std::vector<FigureFormat> formats = o->figure.style.formats;
       if (options.png_only) std::erase_if(formats, [](FigureFormat f) { return f != FigureFormat::png; });
@@ -209,6 +323,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
       for (const auto& sink : sinks) raw.push_back(sink.get());
       plot::FigureData data = plot::figure_data(spec, *o, results);
       if (o->figure.kind == FigureKind::scanmap) data.scan = indicators.scan(*o);
+      if (o->figure.kind == FigureKind::basins) data.basins = basin_data(spec, scene_basins(spec, *o, options));
       if (o->figure.kind == FigureKind::sheet && o->figure.panel_indicator) indicators.label_sheet(*o, data);
       const plot::Figure f = plot::build_figure(spec, *o, data);
       write_figure(f, raw, p, [&](const FigureSink& sink, double seconds) {

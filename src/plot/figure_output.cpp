@@ -434,6 +434,79 @@ Figure build_scanmap(const OutputSpec& o, const FigureData& data) {
   return f;
 }
 
+Needs basins_needs(const FigureSpec&) { return {}; }
+
+// The basins: each cell of the plane coloured by the attractor its start reached (grey:
+// unsettled), a legend entry per attractor, and the strobe points of the periodic ones marked.
+Figure build_basins(const OutputSpec& o, const FigureData& data) {
+  const FigureStyle& st = o.figure.style;
+  const BasinData& b = data.basins;
+  const std::size_t nx = b.x_values.size(), ny = b.y_values.size();
+  if (nx == 0 || ny == 0 || b.labels.size() != nx * ny) data_error(o, "no basin cells to draw");
+  const KeyLabel kx = key_label(b.x_key), ky = key_label(b.y_key);
+  const std::vector<std::size_t> ox = ascending_order(o, b.x_values, "x values");
+  const std::vector<std::size_t> oy = ascending_order(o, b.y_values, "y values");
+  std::vector<double> cx, cy;
+  for (std::size_t i : ox) cx.push_back(kx.scale * b.x_values[i]);
+  for (std::size_t i : oy) cy.push_back(ky.scale * b.y_values[i]);
+  auto color_of = [&](const BasinData::Entry& e) {
+    // The cycle without its first colour, black, which would hide the markers.
+    return e.unsettled ? Color{0.75f, 0.75f, 0.75f, 1} : cycle_color(1 + e.slot % 7);
+  };
+  Panel p;
+  HeatMap heat;
+  heat.x_edges = cell_edges(cx);
+  heat.y_edges = cell_edges(cy);
+  heat.colors.reserve(nx * ny);
+  for (std::size_t sy = 0; sy < ny; ++sy)
+    for (std::size_t sx = 0; sx < nx; ++sx) {
+      const int label = b.labels[oy[sy] * nx + ox[sx]];
+      if (label < 0 || static_cast<std::size_t>(label) >= b.entries.size()) data_error(o, "a cell names no attractor");
+      heat.colors.push_back(color_of(b.entries[static_cast<std::size_t>(label)]));
+    }
+  p.x.label = kx.symbol;
+  p.x.unit = kx.unit;
+  p.y.label = ky.symbol;
+  p.y.unit = ky.unit;
+  p.x.min = heat.x_edges.front();
+  p.x.max = heat.x_edges.back();
+  p.y.min = heat.y_edges.front();
+  p.y.max = heat.y_edges.back();
+  p.heat = std::move(heat);
+  for (const BasinData::Entry& e : b.entries) {
+    Series key;
+    key.kind = SeriesKind::scatter;
+    key.name = e.text;
+    key.auto_color = false;
+    key.color = color_of(e);
+    key.point_size = 5;
+    p.series.push_back(std::move(key));
+  }
+  if (!b.orbit_x.empty()) {
+    Series ring, dot;
+    ring.kind = dot.kind = SeriesKind::scatter;
+    ring.auto_color = dot.auto_color = false;
+    ring.color = {1, 1, 1, 1};
+    dot.color = {0, 0, 0, 1};
+    ring.point_size = 4;
+    dot.point_size = 2.2;
+    for (std::size_t k = 0; k < b.orbit_x.size(); ++k) {
+      ring.x.push_back(kx.scale * b.orbit_x[k]);
+      ring.y.push_back(ky.scale * b.orbit_y[k]);
+    }
+    dot.x = ring.x;
+    dot.y = ring.y;
+    p.series.push_back(std::move(ring));
+    p.series.push_back(std::move(dot));
+  }
+  p.legend.automatic = false;
+  p.legend.corner = Corner::upper_right;
+  Figure f = base_figure(st);
+  if (!st.title) f.title = b.title;
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
 // The units of the figure kinds, indexed by FigureKind.
 struct KindUnit {
   FigureKind kind;
@@ -449,6 +522,7 @@ constexpr KindUnit kKinds[] = {
     {FigureKind::figure, panels_needs, build_panels},
     {FigureKind::workprecision, workprecision_needs, build_workprecision},
     {FigureKind::scanmap, scanmap_needs, build_scanmap},
+    {FigureKind::basins, basins_needs, build_basins},
 };
 static_assert(std::size(kKinds) == figure_kind_names.size(), "one unit per figure kind");
 

@@ -56,6 +56,22 @@ struct ScanData {
   std::int64_t periods = 0;
 };
 
+// The basins of a plane of starts, as a basins figure draws them (output/basin_data.hpp fills it
+// from the attractors found).
+struct BasinData {
+  struct Entry {
+    std::string text;                       // the legend's: id, kind, period, fraction
+    std::size_t slot = 0;                   // colour: cycle_color(1 + slot % 7)
+    bool unsettled = false;                 // grey instead
+  };
+  std::string x_key, y_key;                 // the [scan] axes' keys (initial.*)
+  std::vector<double> x_values, y_values;   // their values, in the scene's units
+  std::vector<int> labels;                  // the entry of cell (ix, iy) at iy * nx + ix
+  std::vector<Entry> entries;               // one per attractor, by id
+  std::vector<double> orbit_x, orbit_y;     // strobe points of periodic attractors on the plane (scene units)
+  std::string title;                        // the default title
+};
+
 // One method's work-precision points (one per tolerance or step).
 struct MethodResult {
   std::string method;
@@ -68,6 +84,7 @@ struct FigureData {
   std::vector<SweepRun> sweep;        // one per [sweep] value, in order (sheet, orbit)
   std::vector<MethodResult> methods;  // workprecision (measured by `cardan bench`)
   ScanData scan;                      // scanmap (computed, or read from a scan file, by output::render_scene)
+  BasinData basins;                   // basins (computed by output::render_scene)
 };
 
 // Adds what the figure needs (the sample grid, the map, the sweep's maps or samples) to the plan.

@@ -165,6 +165,26 @@ void figure(Lines& L, const std::string& k, const FigureSpec& f) {
   for (std::size_t i = 0; i < f.markers.size(); ++i) L.nums(k + ".markers[" + std::to_string(i) + "]", f.markers[i]);
   L.opt(k + ".color_min", f.color_min);
   L.opt(k + ".color_max", f.color_max);
+  const BasinFigureSpec& b = f.basins;
+  auto opt_int = [&](const char* key, const std::optional<std::int64_t>& v) {
+    if (v) L.integer(k + "." + key, *v);
+  };
+  opt_int("transient", b.transient);
+  opt_int("periods", b.periods);
+  opt_int("window", b.window);
+  opt_int("indicator_periods", b.indicator_periods);
+  opt_int("max_period", b.max_period);
+  opt_int("cycles", b.cycles);
+  L.opt(k + ".tol", b.tol);
+  L.opt(k + ".match_tol", b.match_tol);
+  if (b.movie) {
+    L.str(k + ".movie.key", b.movie->key);
+    L.nums(k + ".movie.values", b.movie->values);
+    L.num(k + ".fps", b.fps);
+    if (!b.videos.empty()) L.words(k + ".video", b.videos, video_type_names);
+    L.flag(k + ".frames", b.png_frames);
+    if (b.quality) L.integer(k + ".quality", *b.quality);
+  }
 }
 
 }  // namespace

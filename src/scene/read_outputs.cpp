@@ -336,6 +336,54 @@ void read_scanmap(TableReader& r, FigureSpec& f, const SceneSpec& scene) {
   f.y_label = read_markup(r, "y_label", axis_text(key_label(scan.y.key)));
 }
 
+// A basins figure: the [scan] plane of starts (both keys initial.*), the settling keys of `cardan
+// attractors`, and optionally a movie over a third key with the video keys of an animation.
+void read_basins(TableReader& r, FigureSpec& f, const SceneSpec& scene) {
+  if (!scene.scan) r.fail("kind", "a basins output needs a [scan] table: its x and y are the plane of starts");
+  for (const ScanAxis* axis : {&scene.scan->x, &scene.scan->y})
+    if (!axis->key.starts_with("initial."))
+      r.fail("kind", "a basins output needs a plane of starts: scan." + std::string(axis == &scene.scan->x ? "x" : "y") +
+                         ".key is " + axis->key + ", not initial.phi[i], theta[i], dphi[i] or dtheta[i]");
+  if (scene.model.omega == 0) r.fail("kind", "a basins output needs a driven model: its strobe map's period is 2 pi / |model.omega|");
+  BasinFigureSpec& b = f.basins;
+  b.transient = r.optional_integer("transient", Range::non_negative());
+  b.periods = r.optional_integer("periods", Range::closed(1, 1e9));
+  if (b.transient && b.periods && *b.periods <= *b.transient)
+    r.fail("periods", "must be above the transient (" + std::to_string(*b.transient) + " periods)");
+  b.window = r.optional_integer("window", Range::closed(4, 1e7));
+  b.indicator_periods = r.optional_integer("indicator_periods", Range::closed(1, 1e9));
+  b.max_period = r.optional_integer("max_period", Range::closed(1, 64));
+  b.cycles = r.optional_integer("cycles", Range::closed(1, 100));
+  b.tol = r.optional_number("tol", Range::positive());
+  b.match_tol = r.optional_number("match_tol", Range::positive());
+  auto m = r.table("movie");
+  if (!m) {
+    for (const char* key : {"fps", "video", "frames", "quality"})
+      if (r.has(key)) r.fail(key, "is a key of a basins movie: add movie = {key = \"model.omega\", from = ..., to = ..., count = ...}");
+    return;
+  }
+  ScanAxis axis;
+  axis.key = m->required_string("key");
+  try {
+    check_parameter_key(scene, axis.key);
+  } catch (const std::invalid_argument& e) {
+    m->fail("key", e.what());
+  }
+  if (axis.key == scene.scan->x.key || axis.key == scene.scan->y.key)
+    m->fail("key", "is an axis of the [scan] plane already: the movie steps a third key");
+  axis.values = read_values(*m);
+  if (axis.values.size() > 100000) m->fail("values", "more than 100000 frames");
+  m->finish();
+  b.movie = std::move(axis);
+  AnimationSpec a;
+  a.fps = r.number("fps", b.fps, Range::closed(1e-3, 1e4));
+  read_video_keys(r, a);
+  b.fps = a.fps;
+  b.videos = a.videos;
+  b.png_frames = a.png_frames;
+  b.quality = a.quality;
+}
+
 FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, const FigureStyle& defaults) {
   const std::size_t links = scene.model.links.size();
   const Columns cols(links, true);
@@ -419,6 +467,9 @@ FigureSpec read_figure(TableReader& r, FigureKind kind, const SceneSpec& scene, 
       break;
     case FigureKind::scanmap:
       read_scanmap(r, f, scene);
+      break;
+    case FigureKind::basins:
+      read_basins(r, f, scene);
       break;
   }
   return f;

@@ -17,6 +17,9 @@ bool is_portable_name(std::string_view s, bool allow_dot);
 // `count` values from `from` to `to`, both included (the last is exactly `to`).
 std::vector<double> linear_values(double from, double to, std::size_t count);
 
+// The values of a sweep or a scan axis: values = [...], or from/to/count (both ends included).
+std::vector<double> read_values(TableReader& r);
+
 // A [camera] table (every key optional).
 CameraSpec read_camera(TableReader& table);
 

@@ -322,24 +322,6 @@ std::optional<PoincareSpec> read_poincare(TableReader& root, const ModelSpec& mo
   return p;
 }
 
-// The values of a sweep or a scan axis: values = [...], or from/to/count (both ends included).
-std::vector<double> read_values(TableReader& r) {
-  const bool has_list = r.has("values");
-  const bool has_range = r.has("from") || r.has("to") || r.has("count");
-  if (has_list && has_range) r.fail("values", "give either values = [...] or from/to/count, not both");
-  if (has_list) {
-    auto v = *r.optional_numbers("values");
-    if (v.empty()) r.fail("values", "must not be empty");
-    return v;
-  }
-  if (!has_range) r.fail("values", "missing: values = [...] or from/to/count");
-  const double from = r.required_number("from");
-  const double to = r.required_number("to");
-  const auto count_value = r.optional_integer("count", Range::closed(2, 1e7));
-  if (!count_value) r.fail("count", "missing: the number of values, >= 2 (from and to are both included)");
-  return linear_values(from, to, static_cast<std::size_t>(*count_value));
-}
-
 // [sweep]: the key and its values (each value is checked by reading the scene with it, below).
 std::optional<SweepSpec> read_sweep(TableReader& root) {
   auto r = root.table("sweep");
@@ -499,6 +481,23 @@ SceneSpec build(std::string_view text, const std::filesystem::path& file, const 
 }
 
 }  // namespace
+
+std::vector<double> read_values(TableReader& r) {
+  const bool has_list = r.has("values");
+  const bool has_range = r.has("from") || r.has("to") || r.has("count");
+  if (has_list && has_range) r.fail("values", "give either values = [...] or from/to/count, not both");
+  if (has_list) {
+    auto v = *r.optional_numbers("values");
+    if (v.empty()) r.fail("values", "must not be empty");
+    return v;
+  }
+  if (!has_range) r.fail("values", "missing: values = [...] or from/to/count");
+  const double from = r.required_number("from");
+  const double to = r.required_number("to");
+  const auto count_value = r.optional_integer("count", Range::closed(2, 1e7));
+  if (!count_value) r.fail("count", "missing: the number of values, >= 2 (from and to are both included)");
+  return linear_values(from, to, static_cast<std::size_t>(*count_value));
+}
 
 bool is_portable_name(std::string_view s, bool allow_dot) {
   if (s.empty() || s.front() == '.') return false;

@@ -201,9 +201,9 @@ struct AnimationSpec {
   double frame_time(std::int64_t i) const { return t_start + static_cast<double>(i) / fps; }
 };
 
-enum class FigureKind { timeseries, phase, poincare, sheet, orbit, figure, workprecision, scanmap };
-inline constexpr std::array<std::string_view, 8> figure_kind_names{
-    "timeseries", "phase", "poincare", "sheet", "orbit", "figure", "workprecision", "scanmap"};
+enum class FigureKind { timeseries, phase, poincare, sheet, orbit, figure, workprecision, scanmap, basins };
+inline constexpr std::array<std::string_view, 9> figure_kind_names{
+    "timeseries", "phase", "poincare", "sheet", "orbit", "figure", "workprecision", "scanmap", "basins"};
 
 enum class FontName { sans, serif, mono };
 inline constexpr std::array<std::string_view, 3> font_names{"sans", "serif", "mono"};
@@ -249,6 +249,20 @@ struct PanelSpec {
   bool marker = false;                          // phase: a dot at the last point
 };
 
+// A basins figure (docs/basins.md): the attractor each start of the [scan] plane reaches. The
+// settling keys are `cardan attractors`'s options (unset: its defaults); `movie` steps a third
+// key over the frames of a movie, one basin figure per value.
+struct BasinFigureSpec {
+  std::optional<std::int64_t> transient, periods, window, indicator_periods;
+  std::optional<std::int64_t> max_period, cycles;
+  std::optional<double> tol, match_tol;
+  std::optional<ScanAxis> movie;                // key and values: one frame each
+  double fps = 2;                               // movie frames per second
+  std::vector<VideoType> videos;                // video = "mp4", ...: out/<scene>/<name>.<ext>
+  bool png_frames = true;                       // frames: out/<scene>/<name>/frame_*.png
+  std::optional<int> quality;                   // the videos' CRF
+};
+
 struct FigureSpec {
   FigureKind kind = FigureKind::timeseries;
   FigureStyle style;
@@ -264,6 +278,7 @@ struct FigureSpec {
   std::string from;                             // scanmap: a scan CSV to draw ("": the scan is computed)
   std::vector<std::array<double, 2>> markers;   // scanmap: (x, y) points to mark, in the [scan] axes' units
   std::optional<double> color_min, color_max;   // scanmap: the colour bar's range (default: the cells' and the threshold)
+  BasinFigureSpec basins;                       // basins
 };
 
 enum class OutputKind { animation, figure };
