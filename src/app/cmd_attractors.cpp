@@ -1,11 +1,13 @@
 // `cardan attractors`: the attractors of a damped, driven scene on its stroboscopic map, over the
-// plane of starts of its [scan] (basins/basins.hpp), with the fraction of the plane each attracts.
+// plane of starts of its [scan] (basins/basins.hpp), with the fraction of the plane each attracts,
+// and on request the uncertainty exponent of the basin boundaries (basins/uncertainty.hpp).
 // A JSON file (the same bytes for any --threads: no timings in it) and a table on stdout.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "app/commands.hpp"
@@ -27,6 +29,9 @@ namespace {
 struct AttractorsOptions {
   SceneArgs scene;
   basins::BasinSettings settings;
+  bool uncertainty = false;
+  std::vector<double> epsilons;          // empty: basins::default_epsilons()
+  std::int64_t uncertainty_starts = 400; // pairs per epsilon
   std::string json, plot;
 };
 
@@ -171,6 +176,35 @@ io::Json fraction_json(std::size_t count, std::size_t total) {
   return j;
 }
 
+// The uncertainty block: per epsilon the pairs and their counts, and the fitted exponent.
+io::Json uncertainty_json(const basins::UncertaintyResult& u) {
+  io::Json j;
+  auto numbers = [](const std::vector<double>& v) {
+    io::Json a = io::Json::array();
+    for (double x : v) a.push_back(io::json_number(x));
+    return a;
+  };
+  auto counts = [](const std::vector<std::size_t>& v) {
+    io::Json a = io::Json::array();
+    for (std::size_t x : v) a.push_back(x);
+    return a;
+  };
+  auto maybe = [](const std::optional<double>& x) { return x ? io::json_number(*x) : io::Json(nullptr); };
+  j["epsilons"] = numbers(u.epsilons);
+  j["pairs"] = counts(u.pairs);
+  j["uncertain"] = counts(u.uncertain);
+  j["excluded"] = counts(u.excluded);
+  j["fraction"] = numbers(u.fraction);
+  j["fraction_error"] = numbers(u.fraction_error);
+  j["fitted"] = u.fitted;
+  j["alpha"] = maybe(u.alpha);
+  j["alpha_error"] = maybe(u.alpha_error);
+  j["dimension"] = maybe(u.dimension());
+  if (!u.message.empty()) j["message"] = u.message;
+  j["direction"] = std::string(basins::uncertainty_direction);
+  return j;
+}
+
 // The document: the attractors, the grid's labels, the settings and the provenance.
 io::Json attractors_json(const SceneSpec& spec, const basins::BasinSettings& st, const basins::BasinResult& r,
                          const io::Provenance& provenance) {
@@ -239,6 +273,7 @@ io::Json attractors_json(const SceneSpec& spec, const basins::BasinSettings& st,
   grid["labels"] = std::move(labels);
   grid["periods"] = std::move(periods);
   doc["grid"] = std::move(grid);
+  if (r.uncertainty) doc["uncertainty"] = uncertainty_json(*r.uncertainty);
   io::Json settings;
   settings["transient"] = st.settle.transient;
   settings["periods"] = st.settle.periods;
@@ -254,11 +289,35 @@ io::Json attractors_json(const SceneSpec& spec, const basins::BasinSettings& st,
   return doc;
 }
 
-void run_attractors(const AttractorsOptions& o) {
+// The uncertainty measurement's table: f per epsilon, then alpha and D or why they are undefined.
+void print_uncertainty(const basins::UncertaintyResult& u) {
+  std::printf("  uncertainty: %zu pairs per epsilon (pairs with an unsettled start excluded)\n",
+              u.pairs.empty() ? std::size_t{0} : u.pairs[0]);
+  std::printf("     epsilon  uncertain  excluded  fraction\n");
+  for (std::size_t i = 0; i < u.epsilons.size(); ++i)
+    std::printf("    %8.3g  %9zu  %8zu  %.4g +- %.2g\n", u.epsilons[i], u.uncertain[i], u.excluded[i], u.fraction[i],
+                u.fraction_error[i]);
+  if (u.alpha && u.alpha_error)
+    std::printf("  alpha = %.3f +- %.3f over %zu epsilons: boundary dimension D = %.3f\n", *u.alpha, *u.alpha_error,
+                u.fitted, *u.dimension());
+  else if (u.alpha)
+    std::printf("  alpha = %.3f over %zu epsilons: boundary dimension D = %.3f\n", *u.alpha, u.fitted, *u.dimension());
+  if (!u.message.empty()) std::printf("  %s\n", u.message.c_str());
+}
+
+void run_attractors(const AttractorsOptions& given) {
+  AttractorsOptions o = given;
+  if (o.uncertainty)
+    o.settings.uncertainty = basins::UncertaintySettings{o.epsilons.empty() ? basins::default_epsilons() : o.epsilons,
+                                                         o.uncertainty_starts};
   const SceneSpec spec = load(o.scene);
   try {
     basins::check_basin_scene(spec);
     basins::check_settings(o.settings.settle);
+    if (o.settings.uncertainty) {
+      basins::check_uncertainty(*o.settings.uncertainty);
+      basins::check_uncertainty_scan(spec);
+    }
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -295,6 +354,9 @@ void run_attractors(const AttractorsOptions& o) {
                                             format_number(o.settings.match_tol));
   if (o.settings.monte_carlo > 0)
     provenance.set("attractors.monte_carlo", std::to_string(o.settings.monte_carlo) + " samples, seed " + std::to_string(o.settings.seed));
+  if (o.settings.uncertainty)
+    provenance.set("attractors.uncertainty", std::to_string(o.settings.uncertainty->pairs) + " pairs per epsilon, seed " +
+                                                 std::to_string(o.settings.seed));
   if (o.settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(o.settings.confirm_periods) + " periods");
   json.stream() << io::json_text(attractors_json(spec, o.settings, r, provenance));
   json.commit();
@@ -326,6 +388,7 @@ void run_attractors(const AttractorsOptions& o) {
     for (std::size_t j = 0; j < names.size(); ++j) std::printf(" %s %.6g", names[j].c_str(), a.point[j]);
     std::printf("\n");
   }
+  if (r.uncertainty) print_uncertainty(*r.uncertainty);
   std::fprintf(stderr, "cardan: %s: %lld rhs evaluations, %.1f s -> %s\n", spec.name.c_str(),
                static_cast<long long>(r.evaluations), elapsed(), json_path.string().c_str());
 }
@@ -343,9 +406,14 @@ void add_attractors_command(CLI::App& app) {
       "--periods is chaotic (MEGNO > 4), unsettled (still converging) or quasi_periodic. Starts on the same attractor\n"
       "are matched (docs/basins.md). JSON: attractors [{id, kind, period, point, fraction, fraction_error, ...}],\n"
       "cells, grid (labels per cell, y major), settings, provenance. The bytes are the same for any --threads.\n"
+      "--uncertainty: N random starts x per epsilon and their twins x + epsilon e (e a random unit direction, each axis\n"
+      "scaled to its range); f(epsilon), the fraction whose two reach different attractors, ~ epsilon^alpha, and the\n"
+      "boundary's dimension is D = 2 - alpha (1: smooth). JSON: uncertainty {epsilons, pairs, uncertain, excluded,\n"
+      "fraction, fraction_error, alpha, alpha_error, dimension, direction}.\n"
       "Examples:\n"
       "  cardan attractors scenes/basins.toml --threads 2\n"
-      "  cardan attractors scenes/basins.toml --monte-carlo 400 --confirm 2000 --json out/basins/check.json");
+      "  cardan attractors scenes/basins.toml --monte-carlo 400 --confirm 2000 --json out/basins/check.json\n"
+      "  cardan attractors scenes/basins.toml --uncertainty --epsilons 0.1,0.03,0.01 --uncertainty-starts 200");
   add_scene_args(cmd, o->scene);
   add_threads(cmd, o->scene.threads, "Worker threads, one start each (default: all cores)");
   cmd->add_option("--json", o->json, "JSON output (default out/<scene>/attractors.json)");
@@ -358,8 +426,15 @@ void add_attractors_command(CLI::App& app) {
   cmd->add_option("--indicator-periods", st.indicator_periods, "MEGNO's periods for a start that does not settle (default 200)");
   cmd->add_option("--match-tol", o->settings.match_tol, "Periodic orbits closer than this are one (default 1e-3)");
   cmd->add_option("--monte-carlo", o->settings.monte_carlo, "Also N random starts, uniform over the scan's rectangle");
-  cmd->add_option("--seed", o->settings.seed, "Seed of the random starts (default 1)");
+  cmd->add_option("--seed", o->settings.seed, "Seed of the random starts and of the uncertainty pairs (default 1)");
   cmd->add_option("--confirm", o->settings.confirm_periods, "Follow each attractor again for N periods from its point");
+  CLI::Option* uncertainty =
+      cmd->add_flag("--uncertainty", o->uncertainty, "Also the uncertainty exponent alpha of the basin boundaries (D = 2 - alpha)");
+  cmd->add_option("--epsilons", o->epsilons, "--uncertainty: the distances, fractions of each axis's range in (0, 1) (default 1e-1 .. 1e-4, 6 values)")
+      ->delimiter(',')
+      ->needs(uncertainty);
+  cmd->add_option("--uncertainty-starts", o->uncertainty_starts, "--uncertainty: pairs of starts per epsilon (default 400)")
+      ->needs(uncertainty);
   cmd->add_option("--plot", o->plot, "Draw the basins (each cell coloured by its attractor): PATH.png, .pdf or .svg");
   cmd->callback([o] { run_attractors(*o); });
 }

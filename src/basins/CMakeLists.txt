@@ -7,6 +7,7 @@ add_library(cardan_basins
   periodic_orbit.cpp
   catalogue.cpp
   basins.cpp
+  uncertainty.cpp
 )
 target_include_directories(cardan_basins PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cardan_basins PUBLIC cardan_chaos cardan_integrate cardan_model cardan_scene Eigen3::Eigen

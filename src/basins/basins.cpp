@@ -78,6 +78,10 @@ BasinResult find_attractors(const SceneSpec& scene, const BasinSettings& setting
   check_settings(settings.settle);
   if (!(settings.match_tol > 0)) throw std::invalid_argument("--match-tol: must be > 0");
   if (settings.monte_carlo < 0) throw std::invalid_argument("--monte-carlo: must be >= 0");
+  if (settings.uncertainty) {
+    check_uncertainty(*settings.uncertainty);
+    check_uncertainty_scan(scene);
+  }
   const ScanSpec& scan = *scene.scan;
   const StrobeMap map(scene);
   const StateMetric metric(map.model());
@@ -99,11 +103,16 @@ BasinResult find_attractors(const SceneSpec& scene, const BasinSettings& setting
       samples.push_back({rx[0] + u * (rx[1] - rx[0]), ry[0] + v * (ry[1] - ry[0])});
     }
   }
-  const std::size_t total = cells.size() + samples.size();
+  const std::vector<std::array<double, 2>> pairs =
+      settings.uncertainty ? uncertainty_starts(scan, *settings.uncertainty, settings.seed) : std::vector<std::array<double, 2>>{};
+  const std::size_t total = cells.size() + samples.size() + pairs.size();
   const std::vector<Settled> settled_cells = settle_starts(scene, map, metric, cells, settings.settle, options, 0, total);
   const std::vector<Settled> settled_samples =
       samples.empty() ? std::vector<Settled>{}
                       : settle_starts(scene, map, metric, samples, settings.settle, options, cells.size(), total);
+  const std::vector<Settled> settled_pairs =
+      pairs.empty() ? std::vector<Settled>{}
+                    : settle_starts(scene, map, metric, pairs, settings.settle, options, cells.size() + samples.size(), total);
 
   Catalogue catalogue(map, metric, settings.match_tol);
   auto identify = [&](const std::vector<std::array<double, 2>>& starts, const std::vector<Settled>& settled,
@@ -120,7 +129,16 @@ BasinResult find_attractors(const SceneSpec& scene, const BasinSettings& setting
   };
   identify(cells, settled_cells, out.cells, 0);
   identify(samples, settled_samples, out.samples, cells.size());
+  std::vector<Start> paired;
+  identify(pairs, settled_pairs, paired, cells.size() + samples.size());
   out.attractors = catalogue.attractors();
+  if (settings.uncertainty) {
+    std::vector<int> labels;
+    for (const Start& s : paired) labels.push_back(s.label);
+    std::vector<bool> unsettled;
+    for (const Attractor& a : out.attractors) unsettled.push_back(a.kind == AttractorKind::unsettled);
+    out.uncertainty = measure_uncertainty(*settings.uncertainty, labels, unsettled);
+  }
   for (const Attractor& a : out.attractors)
     if (a.orbit) out.evaluations += a.orbit->evaluations;
   out.cell_counts.assign(out.attractors.size(), 0);

@@ -2,24 +2,27 @@
 // both be initial.* keys (a start's angle or rate; the model is the same in every cell), each
 // followed on the strobe map until it settles (settle.hpp), then identified one by one in cell
 // order against the attractors found so far (catalogue.hpp). Optionally, random starts drawn
-// uniformly from the scan's rectangle (a Monte Carlo estimate of the same fractions), and each
-// attractor followed again from its representative point (a confirmation).
+// uniformly from the scan's rectangle (a Monte Carlo estimate of the same fractions), pairs of
+// nearby random starts for the uncertainty exponent of the basin boundaries (uncertainty.hpp),
+// and each attractor followed again from its representative point (a confirmation).
 //
 // Fraction of attractor a over N starts: S = (starts that reached a) / N, with the standard
 // error sqrt(S (1 - S) / N) of a binomial proportion (the grid's cells are treated as a sample).
 //
 // The starts are settled on worker threads, each independently of the others; the
-// identification is serial in start order. So the result is the same for any thread count.
+// identification is serial in start order: the grid's cells, the random starts, then the pairs. So the result is the same for any thread count.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "basins/catalogue.hpp"
 #include "basins/settle.hpp"
+#include "basins/uncertainty.hpp"
 #include "scene/spec.hpp"
 
 namespace cardan::basins {
@@ -29,7 +32,8 @@ struct BasinSettings {
   double match_tol = 1e-3;          // periodic orbits: points this close are the same orbit
   std::int64_t confirm_periods = 0; // > 0: follow each attractor again for this many periods
   std::int64_t monte_carlo = 0;     // random starts besides the grid
-  std::uint64_t seed = 1;           // of the random starts (mt19937_64)
+  std::uint64_t seed = 1;           // of the random starts and the pairs (mt19937_64)
+  std::optional<UncertaintySettings> uncertainty;   // set: measure the uncertainty exponent
 };
 
 struct BasinOptions {
@@ -51,6 +55,7 @@ struct BasinResult {
   std::vector<Start> samples;       // Monte Carlo, in draw order
   std::vector<std::size_t> cell_counts, sample_counts;  // per attractor id
   std::vector<Confirmation> confirmations;               // per attractor id, when asked
+  std::optional<UncertaintyResult> uncertainty;           // when asked
   std::int64_t evaluations = 0;     // right-hand side, with tangents, over every start and refinement
 };
 
