@@ -41,8 +41,8 @@ void check_uncertainty(const UncertaintySettings& s);
 // Throws std::invalid_argument unless both scan axes span a range (more than one distinct value).
 void check_uncertainty_scan(const SceneSpec& scene);
 
-// The starts, from mt19937_64 seeded with seed_seq{seed, "unc"} (a stream of its own, not the
-// Monte Carlo samples'): for epsilon i and pair j, start 2 (i N + j) and its twin 2 (i N + j) + 1.
+// The starts, from mt19937_64 seeded with seed_seq{seed mod 2^32, seed / 2^32, 0x756e63 ("unc")}
+// (a stream of its own, not the Monte Carlo samples'): for epsilon i and pair j, start 2 (i N + j) and its twin 2 (i N + j) + 1.
 // A start is uniform in the scan's rectangle; its twin may lie up to epsilon outside it.
 std::vector<std::array<double, 2>> uncertainty_starts(const ScanSpec& scan, const UncertaintySettings& s,
                                                       std::uint64_t seed);
