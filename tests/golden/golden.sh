@@ -10,7 +10,7 @@
 # Sizes, frame counts and periods are cut down with --set so that all of them take well under a
 # minute; scenes without [[output]] get a small animation and a figure. kseries_scan's (and
 # kseries_point_mass_scan's) scanmap is replaced by one that computes its (cut-down) scan instead
-# of reading its scan.csv. Excluded:
+# of reading its scan.csv; basins_movie's movie is two frames of 4 x 4 starts. Excluded:
 # scenes/hard/zero_inertia_link2.toml, whose runs must stop (singular mass matrix) by design.
 set -euo pipefail
 
@@ -54,6 +54,8 @@ scene_args() {
       'scan.x={key="model.link[*].stiffness", values=[33.0, 35.0, 37.0]}' \
       'scan.y={key="initial.phi[1]", values=[0.001, 0.1, 0.2, 0.3]}' \
       'output=[{name="scanmap", kind="scanmap", width=300, height=200, dpi=60, markers=[[35.0, 0.1]]}]' ;;
+    basins_movie) printf '%s\n' scenes/basins_movie.toml 'scan.x.count=4' 'scan.y.count=4' \
+      'output=[{name="omega", kind="basins", movie={key="model.omega", values=[1.16, 1.24]}, width=240, height=200, dpi=60}]' ;;
     chaotic_double) printf '%s\n' scenes/hard/chaotic_double.toml simulation.t_end=4 "$(added_outputs timeseries)" ;;
     fast_drive) printf '%s\n' scenes/hard/fast_drive.toml simulation.t_end=1 "$(added_outputs timeseries)" ;;
     long_single) printf '%s\n' scenes/hard/long_single.toml simulation.t_end=125.66370614359172 \
@@ -65,7 +67,7 @@ scene_args() {
   esac
 }
 
-names="double swing double_overlay single kseries kseries_scan kseries_point_mass kseries_point_mass_scan paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
+names="double swing double_overlay single kseries kseries_scan kseries_point_mass kseries_point_mass_scan basins_movie paper_fig2 paper_fig4 chaotic_double fast_drive long_single near_gimbal_lock past_pi stiff_joint"
 
 if [ "$mode" = list ]; then
   echo $names
