@@ -129,3 +129,61 @@ TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "
     CHECK_FALSE(fs::exists(folder() / "out/bad.json"));
   }
 }
+
+// The flat link of scenes/basins.toml has L(-q, -q', t) = L(q, q', t): q -> -q turns the chain a
+// half turn about the vertical and the drive angle by pi, and a link whose inertia is diagonal in
+// its frame looks the same turned by pi about its own axis (docs/basins.md, "Symmetries"). So the
+// strobe map commutes with x -> -x: attractors come in mirror pairs (or are their own mirror) and
+// the mirror start reaches the mirror attractor, except where rounding decides on the fractal
+// boundary between the basins.
+TEST_CASE("mirror starts of the flat link reach mirror attractors", "[basins][cli]") {
+  const fs::path dir = testing::work_dir("cardan_attractors_cli", "mirror");
+  std::ofstream(dir / "flat.toml") << R"([scene]
+name = "flat"
+[model]
+omega = 1.22
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [20.0, 45.0, 30.0]
+stiffness = 35.005
+damping = 1.0
+[initial]
+phi = [0.0]
+theta = [0.0]
+[integrator]
+rtol = 1e-10
+atol = 1e-10
+[scan]
+x = {key = "initial.phi[0]", values = [-1.5, -0.9, -0.3, 0.3, 0.9, 1.5]}
+y = {key = "initial.theta[0]", values = [-1.5, -0.9, -0.3, 0.3, 0.9, 1.5]}
+)";
+  const Result r = testing::run_in(dir, CARDAN_BINARY, "attractors flat.toml -q --threads 2 --json a.json");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto doc = nlohmann::json::parse(read_file(dir / "a.json"));
+  const auto& attractors = doc["attractors"];
+  REQUIRE(attractors.size() >= 2);
+  // The mirror of each attractor: the one whose point is its point negated.
+  std::map<int, int> mirror;
+  for (const auto& a : attractors) {
+    double best = 1e300;
+    for (const auto& b : attractors) {
+      double d = 0;
+      for (auto it = a["point"].begin(); it != a["point"].end(); ++it)
+        d = std::max(d, std::abs(it.value().get<double>() + b["point"][it.key()].get<double>()));
+      if (d < best) best = d, mirror[a["id"].get<int>()] = b["id"].get<int>();
+    }
+    INFO("attractor " << a["id"] << " (" << a["kind"] << ")");
+    CHECK(best < 1e-6);
+  }
+  const auto& labels = doc["grid"]["labels"];
+  const std::size_t n = 6;
+  std::size_t broken = 0;
+  for (std::size_t iy = 0; iy < n; ++iy)
+    for (std::size_t ix = 0; ix < n; ++ix)
+      broken += mirror.at(labels[iy * n + ix].get<int>()) != labels[(n - 1 - iy) * n + (n - 1 - ix)].get<int>();
+  // scenes/basins.toml's 32 x 32 grid: 28 of 1024 cells (3%) break the symmetry, all on the boundary.
+  CHECK(broken <= 4);
+}
