@@ -1,8 +1,8 @@
-// settle (settle.hpp): the strobe points go through a ring of the last window + max_period points;
-// each new point updates, for every m, the count of consecutive points with d_m < tol, and the
-// smallest m whose count reaches cycles * m settles the start. The map is integrated `chunk`
+// Settling (settle.hpp): the strobe points go through a ring of the last window + max_period
+// points; each new point updates, for every m, the count of consecutive points with d_m < tol, and
+// the smallest m whose count reaches cycles * m settles the start. The map is integrated `chunk`
 // periods at a time, so a settled start stops at the end of its chunk, and the chunks are the same
-// whatever thread runs the start (the bytes of a scan do not depend on the thread count).
+// whatever thread or lane runs the start (the bytes of a scan do not depend on either).
 #include "basins/settle.hpp"
 
 #include <algorithm>
@@ -16,25 +16,6 @@
 namespace cardan::basins {
 
 namespace {
-
-// The last `capacity` points of the map, oldest first.
-class Ring {
- public:
-  Ring(std::size_t capacity, int width) : cap_(capacity), w_(static_cast<std::size_t>(width)), data_(capacity * w_) {}
-  void push(std::span<const double> x) {
-    std::copy(x.begin(), x.end(), data_.begin() + static_cast<std::ptrdiff_t>((head_ % cap_) * w_));
-    ++head_;
-  }
-  std::size_t size() const { return std::min(head_, cap_); }
-  // The point `back` places before the newest (0: the newest).
-  std::span<const double> back(std::size_t back) const {
-    return {data_.data() + ((head_ - 1 - back) % cap_) * w_, w_};
-  }
-
- private:
-  std::size_t cap_, w_, head_ = 0;
-  std::vector<double> data_;
-};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -65,79 +46,115 @@ void check_settings(const SettleSettings& s) {
   need(s.chunk >= 1, "chunk: must be >= 1");
 }
 
-Settled settle(const StrobeMap& map, const StateMetric& metric, const std::vector<double>& x0, const SettleSettings& s) {
-  const int M = s.max_period, width = metric.size();
-  Ring ring(static_cast<std::size_t>(s.window + M), width);
-  std::vector<std::int64_t> run(static_cast<std::size_t>(M + 1), 0);
-  // Per m, the medians of d_m over consecutive blocks of `block` points after the transient.
-  const std::int64_t block = std::max<std::int64_t>(8, s.window / 4);
-  std::vector<std::vector<double>> blocks(static_cast<std::size_t>(M + 1)), current(static_cast<std::size_t>(M + 1));
-  Settled out;
-  out.width = width;
-  std::int64_t n = 0;
-  ring.push(x0);
-  bool done = false;
-  auto visit = [&](std::span<const double> x) {
-    if (done) return;
-    ++n;
-    ring.push(x);
-    for (int m = 1; m <= M; ++m) {
-      if (n < m) break;
-      const double d = metric.distance(ring.back(static_cast<std::size_t>(m)), x);
-      auto& r = run[static_cast<std::size_t>(m)];
-      r = n > s.transient && d < s.tol ? r + 1 : 0;
-      if (n > s.transient) {
-        auto& c = current[static_cast<std::size_t>(m)];
-        c.push_back(d);
-        if (static_cast<std::int64_t>(c.size()) == block) {
-          blocks[static_cast<std::size_t>(m)].push_back(median(c));
-          c.clear();
-        }
-      }
-    }
-    for (int m = 1; m <= M; ++m) {
-      const std::int64_t need = static_cast<std::int64_t>(s.cycles) * m;
-      if (run[static_cast<std::size_t>(m)] < need) continue;
-      out.kind = AttractorKind::periodic;
-      out.period = m;
-      out.periods = n;
-      for (int k = m - 1; k >= 0; --k) {
-        const auto p = ring.back(static_cast<std::size_t>(k));
-        out.points.insert(out.points.end(), p.begin(), p.end());
-      }
-      for (std::int64_t k = 0; k < need; ++k)
-        out.residual = std::max(out.residual, metric.distance(ring.back(static_cast<std::size_t>(k + m)),
-                                                              ring.back(static_cast<std::size_t>(k))));
-      done = true;
-      return;
-    }
-  };
-  std::vector<double> x = x0;
-  while (!done && n < s.periods) out.evaluations += map.iterate(x, std::min(s.chunk, s.periods - n), visit);
-  if (done) return out;
+void Settling::Ring::push(std::span<const double> x) {
+  std::copy(x.begin(), x.end(), data_.begin() + static_cast<std::ptrdiff_t>((head_ % cap_) * w_));
+  ++head_;
+}
 
-  // Not settled: the window's points, oldest first, and its verdict.
-  out.periods = n;
-  const std::size_t W = std::min<std::size_t>(static_cast<std::size_t>(s.window), ring.size());
+Settling::Settling(const StateMetric& metric, const std::vector<double>& x0, const SettleSettings& s)
+    : metric_(&metric),
+      s_(s),
+      ring_(static_cast<std::size_t>(s.window + s.max_period), metric.size()),
+      run_(static_cast<std::size_t>(s.max_period + 1), 0),
+      // Per m, the medians of d_m over consecutive blocks of `block` points after the transient.
+      block_(std::max<std::int64_t>(8, s.window / 4)),
+      blocks_(static_cast<std::size_t>(s.max_period + 1)),
+      current_(static_cast<std::size_t>(s.max_period + 1)) {
+  out_.width = metric.size();
+  ring_.push(x0);
+}
+
+std::int64_t Settling::next_chunk() const {
+  return settled_ || closed_ ? 0 : std::min(s_.chunk, s_.periods - n_);
+}
+
+std::vector<double> Settling::point() const {
+  const auto x = ring_.back(0);
+  return {x.begin(), x.end()};
+}
+
+void Settling::visit(std::span<const double> x) {
+  if (settled_ || closed_) return;
+  const int M = s_.max_period;
+  ++n_;
+  ring_.push(x);
+  for (int m = 1; m <= M; ++m) {
+    if (n_ < m) break;
+    const double d = metric_->distance(ring_.back(static_cast<std::size_t>(m)), x);
+    auto& r = run_[static_cast<std::size_t>(m)];
+    r = n_ > s_.transient && d < s_.tol ? r + 1 : 0;
+    if (n_ > s_.transient) {
+      auto& c = current_[static_cast<std::size_t>(m)];
+      c.push_back(d);
+      if (static_cast<std::int64_t>(c.size()) == block_) {
+        blocks_[static_cast<std::size_t>(m)].push_back(median(c));
+        c.clear();
+      }
+    }
+  }
+  for (int m = 1; m <= M; ++m) {
+    const std::int64_t need = static_cast<std::int64_t>(s_.cycles) * m;
+    if (run_[static_cast<std::size_t>(m)] < need) continue;
+    out_.kind = AttractorKind::periodic;
+    out_.period = m;
+    out_.periods = n_;
+    for (int k = m - 1; k >= 0; --k) {
+      const auto p = ring_.back(static_cast<std::size_t>(k));
+      out_.points.insert(out_.points.end(), p.begin(), p.end());
+    }
+    for (std::int64_t k = 0; k < need; ++k)
+      out_.residual = std::max(out_.residual, metric_->distance(ring_.back(static_cast<std::size_t>(k + m)),
+                                                                ring_.back(static_cast<std::size_t>(k))));
+    settled_ = true;
+    return;
+  }
+  if (n_ == s_.periods) close();
+}
+
+void Settling::close() {
+  // Not settled: the window's points, oldest first.
+  out_.periods = n_;
+  const std::size_t W = std::min<std::size_t>(static_cast<std::size_t>(s_.window), ring_.size());
   for (std::size_t k = W; k-- > 0;) {
-    const auto p = ring.back(k);
-    out.points.insert(out.points.end(), p.begin(), p.end());
+    const auto p = ring_.back(k);
+    out_.points.insert(out_.points.end(), p.begin(), p.end());
   }
   // Still converging: some d_m's median over the last block below half its median over the first
   // block after the transient.
-  bool shrinking = false;
-  for (int m = 1; m <= M && !shrinking; ++m) {
-    const auto& b = blocks[static_cast<std::size_t>(m)];
-    if (b.size() >= 2) shrinking = b.back() < 0.5 * b.front();
+  for (std::size_t m = 1; m < blocks_.size() && !shrinking_; ++m) {
+    const auto& b = blocks_[m];
+    if (b.size() >= 2) shrinking_ = b.back() < 0.5 * b.front();
   }
-  const chaos::Megno g = chaos::megno(map.model(), map.integrator(), x, s.indicator_periods, 0);
-  out.megno = g.mean;
-  out.exponent = g.largest;
-  out.evaluations += g.evaluations;
-  out.kind = g.mean > s.megno_threshold ? AttractorKind::chaotic
-             : shrinking                ? AttractorKind::unsettled
-                                        : AttractorKind::quasi_periodic;
-  return out;
+  closed_ = true;
+  // A start waiting for its verdict keeps only the window.
+  ring_ = Ring(1, out_.width);
+  run_ = {};
+  blocks_ = {};
+  current_ = {};
+}
+
+void Settling::judge(const StrobeMap& map) {
+  if (settled_) return;
+  if (!closed_) throw std::logic_error("Settling::judge: the start still has chunks to run");
+  const auto last = out_.last();
+  const chaos::Megno g = chaos::megno(map.model(), map.integrator(), std::vector<double>(last.begin(), last.end()),
+                                      s_.indicator_periods, 0);
+  out_.megno = g.mean;
+  out_.exponent = g.largest;
+  out_.evaluations += g.evaluations;
+  out_.kind = g.mean > s_.megno_threshold ? AttractorKind::chaotic
+              : shrinking_                ? AttractorKind::unsettled
+                                          : AttractorKind::quasi_periodic;
+}
+
+Settled settle(const StrobeMap& map, const StateMetric& metric, const std::vector<double>& x0, const SettleSettings& s) {
+  Settling start(metric, x0, s);
+  for (std::int64_t count; (count = start.next_chunk()) > 0;) {
+    std::vector<double> x = start.point();
+    start.add_evaluations(map.iterate(x, count, [&](std::span<const double> p) { start.visit(p); }));
+  }
+  start.judge(map);
+  return start.take();
 }
 
 }  // namespace cardan::basins

@@ -21,8 +21,10 @@
 // The largest finite-time Lyapunov exponent of the same MEGNO run (1/s) comes with it.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -67,6 +69,61 @@ struct Settled {
   std::size_t count() const { return width ? points.size() / static_cast<std::size_t>(width) : 0; }
   // The representative point: the last one.
   std::span<const double> last() const { return point(count() - 1); }
+};
+
+// One start's test, fed its strobe points one chunk at a time: the map iterated next_chunk()
+// times from point(), each new point given to visit(), until next_chunk() is 0 (settled, or the
+// budget spent); then judge() (the indicator, when it did not settle) and take(). settle() drives
+// it with StrobeMap::iterate; settle_starts (basins.hpp) with chunks in vector lanes, the same
+// points bit for bit, so the result is the same.
+class Settling {
+ public:
+  Settling(const StateMetric& metric, const std::vector<double>& x0, const SettleSettings& s);
+
+  // Periods of the next chunk, or 0 when there is none.
+  std::int64_t next_chunk() const;
+  // Where the next chunk starts: the newest point.
+  std::vector<double> point() const;
+  // The next strobe point of the chunk (ignored once the start has settled).
+  void visit(std::span<const double> x);
+  // The right-hand-side evaluations of a chunk.
+  void add_evaluations(std::int64_t n) { out_.evaluations += n; }
+  // After the last chunk: whether it settled on a periodic orbit.
+  bool settled() const { return settled_; }
+  // After the last chunk, when it did not settle: MEGNO from its last point and the verdict.
+  // Throws NumericalError.
+  void judge(const StrobeMap& map);
+  // The result (after judge when it did not settle).
+  Settled take() { return std::move(out_); }
+
+ private:
+  // The last `capacity` points of the map, oldest first.
+  class Ring {
+   public:
+    Ring(std::size_t capacity, int width) : cap_(capacity), w_(static_cast<std::size_t>(width)), data_(capacity * w_) {}
+    void push(std::span<const double> x);
+    std::size_t size() const { return std::min(head_, cap_); }
+    // The point `back` places before the newest (0: the newest).
+    std::span<const double> back(std::size_t back) const {
+      return {data_.data() + ((head_ - 1 - back) % cap_) * w_, w_};
+    }
+
+   private:
+    std::size_t cap_, w_, head_ = 0;
+    std::vector<double> data_;
+  };
+
+  void close();  // the budget is spent: the window and the shrink test, the ring released
+
+  const StateMetric* metric_;
+  SettleSettings s_;
+  Ring ring_;
+  std::vector<std::int64_t> run_;                     // per m: consecutive points with d_m < tol
+  std::int64_t block_;                                // points per block of the shrink test
+  std::vector<std::vector<double>> blocks_, current_; // per m: block medians of d_m, the block filling
+  std::int64_t n_ = 0;
+  bool settled_ = false, shrinking_ = false, closed_ = false;
+  Settled out_;
 };
 
 // Follows x0 (at t_0) under the map. Throws NumericalError on numerical trouble.

@@ -42,9 +42,8 @@ std::vector<double> StrobeMap::first_point(const std::vector<double>& x0) const 
 std::int64_t StrobeMap::iterate(std::vector<double>& x, std::int64_t count,
                                 const std::function<void(std::span<const double>)>& observe) const {
   if (count <= 0) return 0;
-  const double T = T_;
   const RunStats st = integrate_at(
-      shifted_, integrator_, x, 0.0, count, [T](std::int64_t i) { return static_cast<double>(i + 1) * T; },
+      shifted_, integrator_, x, 0.0, count, [this](std::int64_t i) { return strobe_time(i); },
       [&](double, std::span<const double> s) {
         x.assign(s.begin(), s.end());
         if (observe) observe(s);

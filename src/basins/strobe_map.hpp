@@ -34,6 +34,9 @@ class StrobeMap {
 
   // The state at t_0 of a start given at t = 0: the start itself when phase = 0.
   std::vector<double> first_point(const std::vector<double>& x0) const;
+  // The time of the strobe point i + 1 periods after an iteration's start at time 0: what
+  // iterate stops on, and what a chunk of iterations run as an ensemble member stops on.
+  double strobe_time(std::int64_t i) const { return static_cast<double>(i + 1) * T_; }
   // Iterates P `count` times from x (at a strobe time), x in place, calling observe(x) after each.
   // Returns the right-hand-side evaluations. Throws NumericalError.
   std::int64_t iterate(std::vector<double>& x, std::int64_t count,
