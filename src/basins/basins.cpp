@@ -1,16 +1,40 @@
+// find_attractors and settle_starts (basins.hpp).
+//
+// Settling in lanes: a start is a chain of chunks (Settling, settle.hpp), and each chunk is an
+// ensemble member (integrate/ensemble.hpp): from the start's newest strobe point at t = 0, `chunk`
+// stops at StrobeMap::strobe_time, on the map's shifted model, exactly what StrobeMap::iterate
+// integrates; the ensemble gives every member integrate_at's points and stats for it alone
+// whatever the lane width, so each start's points are those of settle(). The workers share one
+// queue: a chunk feeds its points to its start's Settling as they come, and when it ends its
+// start's next chunk is queued, or the start is done (settled, or the budget spent); a free lane
+// takes a queued chunk first, else the next start in start order. An ensemble takes nothing more
+// once its source has said there is nothing, so a worker whose ensemble returned waits for a
+// queued chunk (of a start in another worker's lanes) or the end, and runs another ensemble. The
+// starts that did not settle get their verdicts afterwards (MEGNO runs with tangent vectors, which
+// lanes do not hold), on `threads` workers.
+//
+// A start that fails stops new starts; those before it run on, so the error reported is that of
+// the first failing start in start order, as when the starts ran one after another.
 #include "basins/basins.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
+#include "integrate/ensemble.hpp"
 #include "integrate/integrate.hpp"
 #include "integrate/poincare.hpp"
 #include "io/format.hpp"
+#include "model/lane_dynamics.hpp"
 #include "scene/parameters.hpp"
 
 namespace cardan::basins {
@@ -38,29 +62,150 @@ std::vector<Settled> settle_starts(const SceneSpec& scene, const StrobeMap& map,
                                    const BasinOptions& options, std::size_t progress_offset, std::size_t progress_total) {
   const std::vector<Parameter> axes{Parameter::resolve(scene, scene.scan->x.key), Parameter::resolve(scene, scene.scan->y.key)};
   const Model start_model = Model::compile(scene.model);
-  std::vector<Settled> out(starts.size());
-  std::vector<std::exception_ptr> failures(starts.size());
-  std::atomic<bool> stop{false};
-  const std::size_t total = progress_total ? progress_total : starts.size();
-  run_parallel(
-      starts.size(), options.threads,
-      [&](std::size_t k) {
-        if (stop.load()) return;
-        try {
-          ModelSpec m = scene.model;
-          InitialSpec init = scene.initial;
-          axes[0].apply(m, init, starts[k][0]);
-          axes[1].apply(m, init, starts[k][1]);
-          out[k] = settle(map, metric, map.first_point(initial_state(start_model, init)), settings);
-        } catch (const std::exception&) {
-          failures[k] = std::current_exception();
-          stop = true;
+  const std::size_t N = starts.size();
+  const std::size_t total = progress_total ? progress_total : N;
+  std::vector<Settled> out(N);
+  std::vector<std::optional<Settling>> state(N);
+  std::vector<std::exception_ptr> failures(N);
+  // The chunks' model: the map's own (the map outlives the ensembles, so it is not owned).
+  const std::shared_ptr<const Model> model(std::shared_ptr<const Model>(), &map.model());
+
+  std::mutex mutex;                  // guards what follows, and the progress calls
+  std::condition_variable changed;
+  std::deque<std::size_t> ready;     // starts whose next chunk is due
+  std::size_t next_start = 0;        // the first start not taken yet
+  std::size_t active = 0;            // starts taken whose chunks have not all ended
+  std::size_t limit = N;             // the first start that failed so far (N: none)
+  std::size_t finished = 0;
+  std::vector<std::size_t> unsettled;  // starts whose chunks ended unsettled, waiting for their verdicts
+  auto fail = [&](std::size_t k, std::exception_ptr error) {  // under the lock
+    failures[k] = std::move(error);
+    limit = std::min(limit, k);
+  };
+  auto report = [&] {  // under the lock
+    ++finished;
+    if (options.progress) options.progress(progress_offset + finished, total);
+  };
+  auto can_start = [&] { return next_start < N && limit == N; };
+
+  // When start k's chunk ends: its next chunk queued, or the start settled or waiting for its verdict.
+  auto ended = [&](std::size_t k, const RunStats& stats, std::exception_ptr error) {
+    Settling& s = *state[k];
+    if (!error) s.add_evaluations(stats.rhs_evals);
+    std::lock_guard lock(mutex);
+    if (error) fail(k, std::move(error));
+    // Past the first failed start (itself included), what a start reaches is not reported.
+    if (k < limit && s.next_chunk() > 0) {
+      ready.push_back(k);
+      changed.notify_one();
+      return;
+    }
+    if (k < limit && !s.settled()) {
+      unsettled.push_back(k);
+    } else {
+      if (k < limit) {
+        out[k] = s.take();
+        report();
+      }
+      state[k].reset();
+    }
+    --active;
+    changed.notify_all();
+  };
+  // Start k's next chunk as a member: what StrobeMap::iterate integrates.
+  auto chunk = [&](std::size_t k, EnsembleMember& m) {
+    Settling& s = *state[k];
+    m.model = model;
+    m.x0 = s.point();
+    m.t0 = 0.0;
+    m.count = s.next_chunk();
+    m.time = [&map](std::int64_t i) { return map.strobe_time(i); };
+    m.observe = [&s](double, std::span<const double> x) { s.visit(x); };
+    m.finish = [&ended, k](const RunStats& stats, std::exception_ptr error) { ended(k, stats, std::move(error)); };
+  };
+  // A due chunk first, else a new start, in start order.
+  const MemberSource source = [&](EnsembleMember& m) {
+    std::unique_lock lock(mutex);
+    for (;;) {
+      if (!ready.empty()) {
+        const std::size_t k = ready.front();
+        ready.pop_front();
+        if (k > limit) {
+          state[k].reset();
+          --active;
+          changed.notify_all();
+          continue;
         }
-      },
-      [&](std::size_t done, std::size_t) {
-        if (options.progress) options.progress(progress_offset + done, total);
-      });
-  for (std::size_t k = 0; k < starts.size(); ++k) {
+        lock.unlock();
+        chunk(k, m);
+        return true;
+      }
+      if (!can_start()) return false;
+      const std::size_t k = next_start++;
+      ++active;
+      lock.unlock();
+      try {
+        ModelSpec spec = scene.model;
+        InitialSpec init = scene.initial;
+        axes[0].apply(spec, init, starts[k][0]);
+        axes[1].apply(spec, init, starts[k][1]);
+        state[k].emplace(metric, map.first_point(initial_state(start_model, init)), settings);
+        chunk(k, m);
+        return true;
+      } catch (const std::exception&) {
+        lock.lock();
+        fail(k, std::current_exception());
+        --active;
+        changed.notify_all();
+      }
+    }
+  };
+  // An ensemble takes no member after its source said there was none, so a worker whose
+  // ensemble returned waits for a due chunk (another worker's start) or the end, and runs another.
+  auto worker = [&](int width) {
+    for (;;) {
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return !ready.empty() || can_start() || active == 0; });
+        if (ready.empty() && !can_start()) return;
+      }
+      integrate_ensemble(map.integrator(), source, width);
+    }
+  };
+  const int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
+  if (lanes > 1 && !lanes_available(lanes))
+    throw std::invalid_argument("attractors: " + std::to_string(lanes) + " lanes do not run on this CPU");
+  const int width = runs_in_lanes(resolve_method(map.model(), map.integrator().method)) ? lanes : 1;
+  const std::vector<int> widths =
+      options.threads > 0 ? std::vector<int>(static_cast<std::size_t>(options.threads), width)
+                          : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), N, width);
+  run_parallel(widths.size(), static_cast<int>(widths.size()), [&](std::size_t w) { worker(widths[w]); });
+
+  // The verdicts of the starts that did not settle, before the first failed start.
+  std::sort(unsettled.begin(), unsettled.end());
+  run_parallel(unsettled.size(), options.threads, [&](std::size_t i) {
+    const std::size_t k = unsettled[i];
+    {
+      std::lock_guard lock(mutex);
+      if (k > limit) return;
+    }
+    std::exception_ptr error;
+    try {
+      state[k]->judge(map);
+    } catch (const std::exception&) {
+      error = std::current_exception();
+    }
+    std::lock_guard lock(mutex);
+    if (error) {
+      fail(k, std::move(error));
+      return;
+    }
+    out[k] = state[k]->take();
+    state[k].reset();
+    report();
+  });
+
+  for (std::size_t k = 0; k < N; ++k) {
     if (!failures[k]) continue;
     try {
       std::rethrow_exception(failures[k]);

@@ -8,8 +8,10 @@
 // Fraction of attractor a over N starts: S = (starts that reached a) / N, with the standard
 // error sqrt(S (1 - S) / N) of a binomial proportion (the grid's cells are treated as a sample).
 //
-// The starts are settled on worker threads, each independently of the others; the
-// identification is serial in start order. So the result is the same for any thread count.
+// The starts are settled on worker threads, several at once in vector lanes (integrate/ensemble.hpp:
+// each chunk of a start's strobe map is integrated bit for bit as it is alone), each independently
+// of the others; the identification is serial in start order. So the result is the same for any
+// thread count and lane width.
 #pragma once
 
 #include <array>
@@ -35,6 +37,7 @@ struct BasinSettings {
 struct BasinOptions {
   int threads = 0;                  // workers (0: balanced_workers over all cores)
   std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
+  int lanes = 0;                    // starts per worker at once (0: ensemble_lanes(), CARDAN_LANES)
 };
 
 // A start: its two axis values and where it went.
@@ -64,7 +67,10 @@ void check_basin_scene(const SceneSpec& scene);
 // (in order) that met numerical trouble.
 BasinResult find_attractors(const SceneSpec& scene, const BasinSettings& settings, const BasinOptions& options = {});
 
-// Settles each start (axis values of the scene's [scan] keys) on `threads` workers, in order.
+// Settles each start (axis values of the scene's [scan] keys) on `threads` workers of
+// `lanes` lanes (basins.cpp says how), the result in start order. Throws std::runtime_error naming
+// the first start (in order) that met numerical trouble, std::invalid_argument for a lane width
+// this CPU cannot run.
 std::vector<Settled> settle_starts(const SceneSpec& scene, const StrobeMap& map, const StateMetric& metric,
                                    const std::vector<std::array<double, 2>>& starts, const SettleSettings& settings,
                                    const BasinOptions& options = {}, std::size_t progress_offset = 0,
