@@ -5,6 +5,7 @@ add_executable(cardan_tests_basins
   test_swing.cpp
   test_verdicts.cpp
   test_attractors_cli.cpp
+  test_lanes.cpp
 )
 target_link_libraries(cardan_tests_basins PRIVATE cardan_test_main cardan_basins cardan_integrate cardan_scene cardan_io
                       Catch2::Catch2 cardan_options)
