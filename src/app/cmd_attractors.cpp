@@ -1,6 +1,6 @@
 // `cardan attractors`: the attractors of a damped, driven scene on its stroboscopic map, over the
 // plane of starts of its [scan] (basins/basins.hpp), with the fraction of the plane each attracts.
-// A JSON file (the same bytes for any --threads: no timings in it) and a table on stdout.
+// A JSON file (the same bytes for any --threads and lane width: no timings in it) and a table on stdout.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -342,12 +342,13 @@ void add_attractors_command(CLI::App& app) {
       "m <= max-period (angles of springless joints mod 2 pi, rates / |omega|); a start that does not settle within\n"
       "--periods is chaotic (MEGNO > 4), unsettled (still converging) or quasi_periodic. Starts on the same attractor\n"
       "are matched (docs/basins.md). JSON: attractors [{id, kind, period, point, fraction, fraction_error, ...}],\n"
-      "cells, grid (labels per cell, y major), settings, provenance. The bytes are the same for any --threads.\n"
+      "cells, grid (labels per cell, y major), settings, provenance. The bytes are the same for any --threads\n"
+      "and lane width (CARDAN_LANES=1, 2 or 4; default 4 with AVX2, else 2).\n"
       "Examples:\n"
       "  cardan attractors scenes/basins.toml --threads 2\n"
       "  cardan attractors scenes/basins.toml --monte-carlo 400 --confirm 2000 --json out/basins/check.json");
   add_scene_args(cmd, o->scene);
-  add_threads(cmd, o->scene.threads, "Worker threads, one start each (default: all cores)");
+  add_threads(cmd, o->scene.threads, "Worker threads, each several starts at once in vector lanes (default: all cores)");
   cmd->add_option("--json", o->json, "JSON output (default out/<scene>/attractors.json)");
   cmd->add_option("--transient", st.transient, "Periods before any recurrence is looked for (default 100)");
   cmd->add_option("--periods", st.periods, "Periods a start is followed at most (default 3000)");

@@ -1,6 +1,6 @@
 // Ensembles: many trajectories integrated together on one thread, one per lane of a vector
-// register (4 doubles with AVX2, 2 with SSE2), for sweep values now and scan cells later
-// (docs/ensembles.md).
+// register (4 doubles with AVX2, 2 with SSE2): sweep values, and the chunks of the strobe maps of
+// an attractor search's starts (docs/ensembles.md).
 //
 // The dynamics and the Runge-Kutta stages run on lane vectors (model/lane_dynamics.hpp,
 // lane_stepper.hpp), while each lane keeps what the scalar stepping loop keeps for one
