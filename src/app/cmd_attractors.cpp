@@ -7,11 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 
 #include "app/commands.hpp"
 #include "basins/basins.hpp"
+#include "basins/shard_file.hpp"
 #if CARDAN_WITH_GL
 #include "output/basin_data.hpp"
 #include "output/figure_file.hpp"
@@ -20,6 +23,8 @@
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
 #include "io/json.hpp"
+#include "io/provenance.hpp"
+#include "runs/runs.hpp"
 #include "scene/canonical.hpp"
 
 namespace cardan::app {
@@ -33,6 +38,8 @@ struct AttractorsOptions {
   std::vector<double> epsilons;          // empty: basins::default_epsilons()
   std::int64_t uncertainty_starts = 400; // pairs per epsilon
   std::string json, plot;
+  std::string shard;                 // --shard I/N: settle only those cells, write a shard
+  std::vector<std::string> merge;    // --merge PART...: identify the shards' cells together
 };
 
 #if CARDAN_WITH_GL
@@ -196,6 +203,102 @@ void print_uncertainty(const basins::UncertaintyResult& u) {
   if (!u.message.empty()) std::printf("  %s\n", u.message.c_str());
 }
 
+// The record of a run: the scene and every setting that decides its result.
+io::Provenance attractors_provenance(const SceneSpec& spec, const basins::BasinSettings& settings) {
+  const basins::SettleSettings& st = settings.settle;
+  io::Provenance provenance = scene_provenance(spec);
+  provenance.set("command", "attractors");
+  provenance.set("attractors.settings", "transient " + std::to_string(st.transient) + ", periods " + std::to_string(st.periods) +
+                                            ", max_period " + std::to_string(st.max_period) + ", cycles " +
+                                            std::to_string(st.cycles) + ", tol " + format_number(st.tol) + ", window " +
+                                            std::to_string(st.window) + ", indicator_periods " +
+                                            std::to_string(st.indicator_periods) + ", match_tol " +
+                                            format_number(settings.match_tol));
+  if (settings.monte_carlo > 0)
+    provenance.set("attractors.monte_carlo", std::to_string(settings.monte_carlo) + " samples, seed " + std::to_string(settings.seed));
+  if (settings.uncertainty)
+    provenance.set("attractors.uncertainty", std::to_string(settings.uncertainty->pairs) + " pairs per epsilon, seed " +
+                                                 std::to_string(settings.seed));
+  if (settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(settings.confirm_periods) + " periods");
+  return provenance;
+}
+
+// --shard I/N: the shard's cells settled (nothing identified) into a shard file.
+void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::BasinOptions& bo, bool show) {
+  runs::Shard shard;
+  try {
+    shard = runs::parse_shard(o.shard);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const ScanSpec& scan = *spec.scan;
+  const std::size_t total = scan.cells();
+  const std::vector<std::size_t> cells = runs::shard_values(total, shard);
+  if (cells.empty())
+    throw UsageError("--shard " + shard.text() + ": the plane has only " + std::to_string(total) + " cells, so this shard would hold none");
+  const std::filesystem::path path =
+      o.json.empty() ? std::filesystem::path("out") / spec.name /
+                           ("attractors.shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json")
+                     : std::filesystem::path(o.json);
+  io::AtomicFile file(path);
+  std::vector<std::array<double, 2>> starts;
+  for (std::size_t c : cells) starts.push_back({scan.x.values[c % scan.x.values.size()], scan.y.values[c / scan.x.values.size()]});
+  const basins::StrobeMap map(spec);
+  const basins::StateMetric metric(map.model());
+  std::vector<basins::Settled> settled;
+  try {
+    settled = basins::settle_starts(spec, map, metric, starts, o.settings.settle, bo);
+  } catch (...) {
+    if (show) std::fputc('\n', stderr);
+    throw;
+  }
+  if (show) std::fputc('\n', stderr);
+  io::Json doc = basins::shard_document(shard.text(), total, cells, settled);
+  io::Provenance provenance = attractors_provenance(spec, o.settings);
+  provenance.set("shard", shard.text());
+  doc["provenance"] = io::to_json(provenance);
+  file.stream() << io::json_text(doc);
+  file.commit();
+  if (!o.scene.quiet)
+    std::fprintf(stderr, "cardan: %s: shard %s, %zu of %zu starts settled -> %s\n", spec.name.c_str(), shard.text().c_str(),
+                 cells.size(), total, path.string().c_str());
+}
+
+// --merge: the parts read back, each refused unless it is a shard of this very run.
+std::vector<basins::Settled> merged_cells(const AttractorsOptions& o, const SceneSpec& spec) {
+  const io::Provenance mine = attractors_provenance(spec, basins::BasinSettings{o.settings.settle, o.settings.match_tol});
+  std::vector<basins::ShardPart> parts;
+  for (const std::string& name : o.merge) {
+    const std::filesystem::path path(name);
+    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("--merge: " + name + ": no such file");
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) throw std::runtime_error("--merge: " + name + ": cannot be read");
+    io::Json doc;
+    try {
+      doc = io::Json::parse(text);
+    } catch (const io::Json::exception& e) {
+      throw std::runtime_error(name + ": not JSON: " + e.what());
+    }
+    if (!doc.is_object() || !doc.contains("provenance"))
+      throw std::runtime_error(name + ": has no provenance: not a shard of `cardan attractors --shard`");
+    const io::Provenance theirs = io::from_json(doc["provenance"]);
+    for (const char* key : {"cardan", "fingerprint", "command", "attractors.settings"}) {
+      const auto a = theirs.get(key), b = mine.get(key);
+      if (a != b)
+        throw std::runtime_error(name + ": comes from another run than this one: its `" + std::string(key) + "` is " +
+                                 a.value_or("(none)") + ", this run's " + b.value_or("(none)") +
+                                 " (the same scene, --set values, settling options and cardan build are needed)");
+    }
+    parts.push_back(basins::read_shard(path, doc));
+  }
+  std::vector<basins::Settled> cells = basins::merge_shards(parts);
+  if (cells.size() != spec.scan->cells())
+    throw std::runtime_error("--merge: the parts hold " + std::to_string(cells.size()) + " cells, the scene's plane " +
+                             std::to_string(spec.scan->cells()));
+  return cells;
+}
+
 void run_attractors(const AttractorsOptions& given) {
   AttractorsOptions o = given;
   if (o.uncertainty)
@@ -212,11 +315,13 @@ void run_attractors(const AttractorsOptions& given) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  const std::filesystem::path json_path =
-      o.json.empty() ? std::filesystem::path("out") / spec.name / "attractors.json" : std::filesystem::path(o.json);
-  check_plot_path(o.plot);
-  io::AtomicFile json(json_path);   // first: a folder that cannot be written stops the run before it starts
-
+  if (!o.shard.empty() && !o.merge.empty()) throw UsageError("--shard and --merge: give one (shards first, then one merge)");
+  if (!o.shard.empty())
+    for (const auto& [given_option, name] : {std::pair{o.settings.monte_carlo > 0, "--monte-carlo"},
+                                             std::pair{o.settings.uncertainty.has_value(), "--uncertainty"},
+                                             std::pair{o.settings.confirm_periods > 0, "--confirm"},
+                                             std::pair{!o.plot.empty(), "--plot"}})
+      if (given_option) throw UsageError(std::string(name) + " with --shard: a shard settles its cells only; give " + name + " to the --merge");
   const bool show = show_progress(o.scene.quiet);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -225,6 +330,16 @@ void run_attractors(const AttractorsOptions& given) {
   bo.progress = [&](std::size_t done, std::size_t total) {
     if (show) std::fprintf(stderr, "\rcardan: attractors: %zu/%zu starts, %.0f s   ", done, total, elapsed());
   };
+  if (!o.shard.empty()) return run_shard(o, spec, bo, show);
+  const std::filesystem::path json_path =
+      o.json.empty() ? std::filesystem::path("out") / spec.name / "attractors.json" : std::filesystem::path(o.json);
+  check_plot_path(o.plot);
+  std::vector<basins::Settled> merged;
+  if (!o.merge.empty()) {
+    merged = merged_cells(o, spec);
+    bo.settled_cells = &merged;
+  }
+  io::AtomicFile json(json_path);   // first: a folder that cannot be written stops the run before it starts
   basins::BasinResult r;
   try {
     r = basins::find_attractors(spec, o.settings, bo);
@@ -234,21 +349,7 @@ void run_attractors(const AttractorsOptions& given) {
   }
   if (show) std::fputc('\n', stderr);
 
-  const basins::SettleSettings& st = o.settings.settle;
-  io::Provenance provenance = scene_provenance(spec);
-  provenance.set("command", "attractors");
-  provenance.set("attractors.settings", "transient " + std::to_string(st.transient) + ", periods " + std::to_string(st.periods) +
-                                            ", max_period " + std::to_string(st.max_period) + ", cycles " +
-                                            std::to_string(st.cycles) + ", tol " + format_number(st.tol) + ", window " +
-                                            std::to_string(st.window) + ", indicator_periods " +
-                                            std::to_string(st.indicator_periods) + ", match_tol " +
-                                            format_number(o.settings.match_tol));
-  if (o.settings.monte_carlo > 0)
-    provenance.set("attractors.monte_carlo", std::to_string(o.settings.monte_carlo) + " samples, seed " + std::to_string(o.settings.seed));
-  if (o.settings.uncertainty)
-    provenance.set("attractors.uncertainty", std::to_string(o.settings.uncertainty->pairs) + " pairs per epsilon, seed " +
-                                                 std::to_string(o.settings.seed));
-  if (o.settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(o.settings.confirm_periods) + " periods");
+  const io::Provenance provenance = attractors_provenance(spec, o.settings);
   json.stream() << io::json_text(attractors_json(spec, o.settings, r, provenance));
   json.commit();
 #if CARDAN_WITH_GL
@@ -305,7 +406,11 @@ void add_attractors_command(CLI::App& app) {
       "Examples:\n"
       "  cardan attractors scenes/basins.toml --threads 2\n"
       "  cardan attractors scenes/basins.toml --monte-carlo 400 --confirm 2000 --json out/basins/check.json\n"
-      "  cardan attractors scenes/basins.toml --uncertainty --epsilons 0.1,0.03,0.01 --uncertainty-starts 200");
+      "  cardan attractors scenes/basins.toml --uncertainty --epsilons 0.1,0.03,0.01 --uncertainty-starts 200\n"
+      "  cardan attractors scenes/basins.toml --shard 1/2 && cardan attractors scenes/basins.toml --shard 2/2\n"
+      "  cardan attractors scenes/basins.toml --merge out/basins/attractors.shard-*-of-2.json\n"
+      "--shard I/N settles the cells c with c % N == I - 1 into out/<scene>/attractors.shard-I-of-N.json (or --json);\n"
+      "--merge identifies the cells of every shard in cell order, as one run does: the same JSON bytes.");
   add_scene_args(cmd, o->scene);
   add_threads(cmd, o->scene.threads, "Worker threads, each several starts at once in vector lanes (default: all cores)");
   cmd->add_option("--json", o->json, "JSON output (default out/<scene>/attractors.json)");
@@ -328,6 +433,8 @@ void add_attractors_command(CLI::App& app) {
   cmd->add_option("--uncertainty-starts", o->uncertainty_starts, "--uncertainty: pairs of starts per epsilon (default 400)")
       ->needs(uncertainty);
   cmd->add_option("--plot", o->plot, "Draw the basins (each cell coloured by its attractor): PATH.png, .pdf or .svg");
+  cmd->add_option("--shard", o->shard, "Settle only part I of N of the plane (the cells c with c % N == I - 1) into a shard file, for job arrays");
+  cmd->add_option("--merge", o->merge, "Identify the cells of these shard files together: the same result as one run")->expected(1, -1);
   cmd->callback([o] { run_attractors(*o); });
 }
 

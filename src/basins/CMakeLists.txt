@@ -8,7 +8,8 @@ add_library(cardan_basins
   catalogue.cpp
   basins.cpp
   uncertainty.cpp
+  shard_file.cpp
 )
 target_include_directories(cardan_basins PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cardan_basins PUBLIC cardan_chaos cardan_integrate cardan_model cardan_scene Eigen3::Eigen
-                      PRIVATE cardan_io cardan_options)
+target_link_libraries(cardan_basins PUBLIC cardan_chaos cardan_integrate cardan_model cardan_scene cardan_io Eigen3::Eigen
+                      PRIVATE cardan_runs cardan_options)

@@ -251,7 +251,12 @@ BasinResult find_attractors(const SceneSpec& scene, const BasinSettings& setting
   const std::vector<std::array<double, 2>> pairs =
       settings.uncertainty ? uncertainty_starts(scan, *settings.uncertainty, settings.seed) : std::vector<std::array<double, 2>>{};
   const std::size_t total = cells.size() + samples.size() + pairs.size();
-  const std::vector<Settled> settled_cells = settle_starts(scene, map, metric, cells, settings.settle, options, 0, total);
+  if (options.settled_cells && options.settled_cells->size() != cells.size())
+    throw std::invalid_argument("attractors: " + std::to_string(options.settled_cells->size()) +
+                                " settled cells given for a plane of " + std::to_string(cells.size()));
+  const std::vector<Settled> settled_cells = options.settled_cells
+                                                 ? *options.settled_cells
+                                                 : settle_starts(scene, map, metric, cells, settings.settle, options, 0, total);
   const std::vector<Settled> settled_samples =
       samples.empty() ? std::vector<Settled>{}
                       : settle_starts(scene, map, metric, samples, settings.settle, options, cells.size(), total);

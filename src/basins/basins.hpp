@@ -42,6 +42,9 @@ struct BasinOptions {
   int threads = 0;                  // workers (0: balanced_workers over all cores)
   std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
   int lanes = 0;                    // starts per worker at once (0: ensemble_lanes(), CARDAN_LANES)
+  // The grid's cells settled already, in cell order (a merge of shards, shard_file.hpp): they are
+  // identified as they are instead of being settled again.
+  const std::vector<Settled>* settled_cells = nullptr;
 };
 
 // A start: its two axis values and where it went.

@@ -187,3 +187,47 @@ y = {key = "initial.theta[0]", values = [-1.5, -0.9, -0.3, 0.3, 0.9, 1.5]}
   // scenes/basins.toml's 32 x 32 grid: 28 of 1024 cells (3%) break the symmetry, all on the boundary.
   CHECK(broken <= 4);
 }
+
+// --shard I/N settles part of the plane into a shard file; --merge identifies every shard's cells
+// in cell order, so the merged JSON is the one-machine JSON, byte for byte, whatever the threads
+// and lane widths of the shards. Parts that do not make up one run are refused, naming the file.
+TEST_CASE("cardan attractors --shard and --merge give the bytes of one run", "[basins][cli]") {
+  const std::string plane = "gov.toml -q --periods 1500 ";
+  REQUIRE(run_cardan("attractors " + plane + "--threads 2 --json one.json").status == 0);
+  REQUIRE(run_cardan("attractors " + plane + "--threads 1 --shard 1/3 --json p1.json").status == 0);
+  REQUIRE(testing::run_in(folder(), "/usr/bin/env", "CARDAN_LANES=2 '" + std::string(CARDAN_BINARY) + "' attractors " + plane +
+                                                        "--threads 2 --shard 2/3 --json p2.json").status == 0);
+  REQUIRE(run_cardan("attractors " + plane + "--shard 3/3 --json p3.json").status == 0);
+  const Result merged = run_cardan("attractors " + plane + "--merge p3.json p1.json p2.json --json merged.json");
+  INFO(merged.err);
+  REQUIRE(merged.status == 0);
+  const std::string one = read_file(folder() / "one.json");
+  CHECK(one == read_file(folder() / "merged.json"));
+  // Each shard holds its own cells only: 16 cells in 3 shards of 6, 5 and 5.
+  CHECK(nlohmann::json::parse(read_file(folder() / "p1.json"))["settled"].size() == 6);
+  CHECK(nlohmann::json::parse(read_file(folder() / "p2.json"))["settled"].size() == 5);
+
+  struct Refusal {
+    std::string args, says;
+  };
+  const Refusal refusals[] = {
+      {"--merge p1.json p3.json", "shards missing: 2/3"},
+      {"--merge p1.json p2.json p3.json p1.json", "p1.json: shard 1/3 is given twice"},
+      {"--tol 1e-7 --merge p1.json p2.json p3.json", "p1.json: comes from another run than this one: its `attractors.settings`"},
+      {"--set model.omega=2.5 --merge p1.json p2.json p3.json", "p1.json: comes from another run than this one: its `fingerprint`"},
+      {"--merge p1.json one.json", "one.json: not a shard of `cardan attractors --shard`"},
+  };
+  for (const Refusal& r : refusals) {
+    fs::remove(folder() / "refused.json");
+    const Result res = run_cardan("attractors " + plane + r.args + " --json refused.json");
+    INFO(r.args << "\n" << res.err);
+    CHECK(res.status == 1);
+    CHECK(res.err.find(r.says) != std::string::npos);
+    CHECK_FALSE(fs::exists(folder() / "refused.json"));
+  }
+  const Result plot = run_cardan("attractors " + plane + "--shard 1/3 --plot b.png --json refused.json");
+  CHECK(plot.status == 2);
+  CHECK(plot.err.find("--plot with --shard") != std::string::npos);
+  CHECK(run_cardan("attractors " + plane + "--shard 17/16 --json refused.json").status == 2);
+  CHECK_FALSE(fs::exists(folder() / "refused.json"));
+}
