@@ -1,5 +1,5 @@
-// `cardan slurm`: run a shardable subcommand (`sweep`, `scan`) on a Slurm cluster as a job array of N
-// shards plus a merge job that waits for all of them.
+// `cardan slurm`: run a shardable subcommand (`sweep`, `scan`, `attractors`) on a Slurm cluster as a
+// job array of N shards plus a merge job that waits for all of them.
 //
 // Files, in DIR (default out/<scene>/slurm/):
 //   <cmd>.array.sbatch   #SBATCH --array=1-N; task I runs `cardan <cmd> SCENE --shard I/N`
@@ -7,7 +7,10 @@
 //                        read from Slurm, so `sbatch --array=2 <cmd>.array.sbatch` reruns shard 2
 //                        alone and its part is the same.
 //   <cmd>.merge.sbatch   `cardan merge <cmd>.csv parts/...` naming every part, so a missing part
-//                        stops the merge instead of leaving a value out.
+//                        stops the merge instead of leaving a value out; for attractors
+//                        `cardan attractors SCENE --merge parts/... --json attractors.json`, which
+//                        identifies every shard's starts together (parts and result are .json;
+//                        with --npz a scan's are .npz).
 //   logs/                the jobs' stdout and stderr (%A_%a per array task, %j for the merge).
 // The scripts are written under a temporary name and renamed (io::AtomicFile), then made
 // executable.
@@ -44,11 +47,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A subcommand that takes `--shard I/N` and whose parts `cardan merge` joins.
+// A subcommand that takes `--shard I/N`, and how its parts are joined: `cardan merge` (sweep,
+// scan), or the command itself with --merge (attractors, whose merge identifies the cells).
 struct ShardedCommand {
   std::string name;
   // The number of shardable pieces of work of the scene; throws if the scene cannot run it.
   std::size_t (*pieces)(const SceneSpec& spec, const std::string& scene);
+  std::string piece_word;    // what the pieces are: "values", "cells", "starts"
+  std::string ext;           // of the parts and the merged file
+  std::string out_option;    // names a shard's file
+  bool self_merge = false;   // merged by `cardan <name> SCENE --merge PARTS --json MERGED`
 };
 
 std::size_t sweep_pieces(const SceneSpec& spec, const std::string& scene) {
@@ -62,8 +70,15 @@ std::size_t scan_pieces(const SceneSpec& spec, const std::string& scene) {
   return spec.scan->cells();
 }
 
+std::size_t attractors_pieces(const SceneSpec& spec, const std::string& scene) {
+  if (!spec.scan) throw std::runtime_error(scene + ": the scene has no [scan] table (the plane of starts)");
+  return spec.scan->cells();
+}
+
 const std::vector<ShardedCommand>& sharded_commands() {
-  static const std::vector<ShardedCommand> commands{{"sweep", sweep_pieces}, {"scan", scan_pieces}};
+  static const std::vector<ShardedCommand> commands{{"sweep", sweep_pieces, "values", ".csv", "--out"},
+                                                    {"scan", scan_pieces, "cells", ".csv", "--out"},
+                                                    {"attractors", attractors_pieces, "starts", ".json", "--json", true}};
   return commands;
 }
 
@@ -71,7 +86,7 @@ struct SlurmOptions {
   std::string scene, out, partition, time, cardan, command = "sweep";
   std::vector<std::string> overrides;
   int tasks = 0, cpus = 1;
-  bool submit = false;
+  bool submit = false, npz = false;
 };
 
 // `s` as one word for a POSIX shell: single-quoted, inner quotes as '\''.
@@ -115,8 +130,8 @@ struct Plan {
   std::string array_text, merge_text;
 };
 
-fs::path part_path(const fs::path& dir, const std::string& cmd, const std::string& index, int tasks) {
-  return dir / "parts" / (cmd + ".shard-" + index + "-of-" + std::to_string(tasks) + ".csv");
+fs::path part_path(const fs::path& dir, const std::string& cmd, const std::string& ext, const std::string& index, int tasks) {
+  return dir / "parts" / (cmd + ".shard-" + index + "-of-" + std::to_string(tasks) + ext);
 }
 
 // The #SBATCH lines both scripts share.
@@ -136,6 +151,8 @@ Plan make_plan(const SlurmOptions& o) {
   const auto it = std::find_if(commands.begin(), commands.end(), [&](const auto& c) { return c.name == o.command; });
   if (it == commands.end()) throw std::runtime_error("--command " + o.command + ": not a shardable command");
   const std::string& cmd = it->name;
+  if (o.npz && cmd != "scan") throw std::runtime_error("--npz: NumPy archives hold a scan's cells; --command " + cmd + " writes " + it->ext);
+  const std::string ext = o.npz ? ".npz" : it->ext;
 
   const SceneSpec spec = load_scene(o.scene, o.overrides);
   const std::size_t pieces = it->pieces(spec, o.scene);
@@ -145,7 +162,7 @@ Plan make_plan(const SlurmOptions& o) {
   }
   if (static_cast<std::size_t>(o.tasks) > pieces) {
     throw std::runtime_error("--tasks " + std::to_string(o.tasks) + ": the scene's " + cmd + " has only " +
-                             std::to_string(pieces) + (cmd == "scan" ? " cells" : " values") + "; more tasks would have nothing to do");
+                             std::to_string(pieces) + " " + it->piece_word + "; more tasks would have nothing to do");
   }
   if (o.cpus < 1) throw std::runtime_error("--cpus-per-task must be at least 1");
   if (!o.time.empty()) check_time(o.time);
@@ -161,15 +178,15 @@ Plan make_plan(const SlurmOptions& o) {
   check_sbatch_word("--out", p.dir.string());
   p.array_script = p.dir / (cmd + ".array.sbatch");
   p.merge_script = p.dir / (cmd + ".merge.sbatch");
-  p.merged = p.dir / (cmd + ".csv");
-  for (int i = 1; i <= o.tasks; ++i) p.parts.push_back(part_path(p.dir, cmd, std::to_string(i), o.tasks));
+  p.merged = p.dir / (cmd + ext);
+  for (int i = 1; i <= o.tasks; ++i) p.parts.push_back(part_path(p.dir, cmd, ext, std::to_string(i), o.tasks));
 
   const std::string tasks = std::to_string(o.tasks), name = job_word(spec.name);
   std::string run = shell_quote(cardan.string()) + ' ' + cmd + ' ' + shell_quote(scene.string());
   for (const auto& s : o.overrides) run += " --set " + shell_quote(s);
 
   // The part of task $task: its path with the shell variable in place of the index.
-  const std::string part = part_path(p.dir, cmd, "@", o.tasks).string();
+  const std::string part = part_path(p.dir, cmd, ext, "@", o.tasks).string();
   const std::size_t at = part.rfind('@');
   std::ostringstream a;
   a << "#!/bin/bash\n"
@@ -182,7 +199,7 @@ Plan make_plan(const SlurmOptions& o) {
     << "#SBATCH --cpus-per-task=" << o.cpus << '\n'
     << "set -euo pipefail\n"
     << "task=${SLURM_ARRAY_TASK_ID:?not a job array task: submit this script with sbatch}\n"
-    << "exec " << run << " --threads " << o.cpus << " --shard \"$task/" << tasks << "\" --out "
+    << "exec " << run << " --threads " << o.cpus << " --shard \"$task/" << tasks << "\" " << it->out_option << ' '
     << shell_quote(part.substr(0, at)) << "\"$task\"" << shell_quote(part.substr(at + 1)) << '\n';
   p.array_text = a.str();
 
@@ -192,7 +209,9 @@ Plan make_plan(const SlurmOptions& o) {
     << " into " << p.merged.filename().string() << ".\n"
     << common_directives(o, "cardan-" + name + "-merge", p.dir / "logs" / "merge-%j")
     << "set -euo pipefail\n"
-    << "exec " << shell_quote(cardan.string()) << " merge " << shell_quote(p.merged.string());
+    << "exec ";
+  if (it->self_merge) m << run << " --threads 1 --json " << shell_quote(p.merged.string()) << " --merge";
+  else m << shell_quote(cardan.string()) << " merge " << shell_quote(p.merged.string());
   for (const auto& part : p.parts) m << " \\\n  " << shell_quote(part.string());
   m << '\n';
   p.merge_text = m.str();
@@ -324,18 +343,22 @@ void run_slurm(const SlurmOptions& o) {
 
 void add_slurm_command(CLI::App& app) {
   auto o = std::make_shared<SlurmOptions>();
-  CLI::App* cmd = app.add_subcommand("slurm", "Run a sweep (or a scan) on a Slurm cluster: a job array of shards, then a merge job");
+  CLI::App* cmd = app.add_subcommand("slurm", "Run a sweep (or a scan, or attractors) on a Slurm cluster: a job array of shards, then a merge job");
   cmd->footer(
       "Examples:\n"
       "  cardan slurm scenes/kseries.toml --tasks 9 --time 2:00:00 --submit\n"
       "  cardan slurm scenes/kseries.toml --tasks 3 --set poincare.periods=4000 --out /scratch/$USER/kseries\n"
       "  cardan slurm scenes/kseries_scan.toml --command scan --tasks 16 --cpus-per-task 4 --submit\n"
+      "  cardan slurm scenes/kseries_scan.toml --command scan --tasks 16 --npz\n"
+      "  cardan slurm scenes/basins.toml --command attractors --tasks 8 --cpus-per-task 4 --submit\n"
       "Writes DIR/sweep.array.sbatch (task I runs --shard I/N into DIR/parts/), DIR/sweep.merge.sbatch\n"
       "(cardan merge of every part into DIR/sweep.csv) and DIR/logs/. --submit submits the array,\n"
       "then the merge with --dependency=afterok on it, after removing DIR's previous parts and\n"
       "sweep.csv; without it, prints the sbatch commands. `sbatch --array=I DIR/sweep.array.sbatch`\n"
       "reruns one failed shard. Paths in the scripts are absolute: DIR, the scene and cardan must be\n"
-      "on a filesystem the nodes share. With --command scan the files are scan.*, the shards scan cells.");
+      "on a filesystem the nodes share. With --command scan the files are scan.*, the shards scan cells\n"
+      "(--npz: NumPy archives); with --command attractors they are attractors.*.json, the shards starts of the\n"
+      "plane, merged by `cardan attractors SCENE --merge` (the same bytes as one run).");
   cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables (with --command scan: a [scan] table)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--tasks", o->tasks, "Number of array tasks (shards): 2 to the number of values (scan: cells)")->required();
   cmd->add_option("--partition", o->partition, "Slurm partition (default: the cluster's default)");
@@ -348,6 +371,7 @@ void add_slurm_command(CLI::App& app) {
   cmd->add_option("--command", o->command, "Subcommand to shard (default sweep)")->check(CLI::IsMember(names));
   cmd->add_option("--set", o->overrides, "Override a scene value: KEY=VALUE (passed to every job)");
   cmd->add_flag("--submit", o->submit, "Submit both jobs with sbatch and print their ids");
+  cmd->add_flag("--npz", o->npz, "--command scan: the parts and the merged scan as NumPy archives (.npz) instead of CSV");
   cmd->callback([o] { run_slurm(*o); });
 }
 

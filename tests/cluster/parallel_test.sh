@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A sweep and a scan, each as three shards run by GNU parallel and joined by `cardan merge`: the
-# bytes of a one-machine `cardan sweep` and `cardan scan`. Skips (77) without parallel. Usage: parallel_test.sh CARDAN SRC
+# bytes of a one-machine `cardan sweep` and `cardan scan`; and attractors as three shards joined
+# by `cardan attractors --merge`: the bytes of one run. Skips (77) without parallel. Usage: parallel_test.sh CARDAN SRC
 set -euo pipefail
 cardan=$(readlink -f "$1"); src=$(readlink -f "$2")
 command -v parallel > /dev/null || { echo "SKIP: GNU parallel not found (Debian: apt-get install parallel)"; exit 77; }
@@ -24,3 +25,12 @@ parallel --will-cite -q --halt now,fail=1 -j 3 \
 "$cardan" merge "$tmp/merged_scan.csv" "$tmp"/scan-{1,2,3}.csv
 cmp "$tmp/one_scan.csv" "$tmp/merged_scan.csv"
 echo "parallel: 3 scan shards merged = one-machine scan ($(grep -vc '^#' "$tmp/one_scan.csv") lines)"
+
+basin_scene=$src/scenes/basins.toml
+basin_opts=(--set scan.x.count=8 --set scan.y.count=8 -q)
+"$cardan" attractors "$basin_scene" "${basin_opts[@]}" --json "$tmp/one_attractors.json"
+parallel --will-cite -q --halt now,fail=1 -j 3 \
+  "$cardan" attractors "$basin_scene" "${basin_opts[@]}" --threads 1 --shard {}/3 --json "$tmp/attractors-{}.json" ::: 1 2 3
+"$cardan" attractors "$basin_scene" "${basin_opts[@]}" --merge "$tmp"/attractors-{1,2,3}.json --json "$tmp/merged_attractors.json"
+cmp "$tmp/one_attractors.json" "$tmp/merged_attractors.json"
+echo "parallel: 3 attractors shards merged = one-machine attractors"

@@ -4,8 +4,9 @@
 # as a job array of 3 plus a merge job, and the merged file has the bytes of a one-machine
 # `cardan sweep`. Then with shard 2 cancelled the merge job never runs (afterok) and a merge by
 # hand of the parts there are fails; rerunning only task 2 and the merge gives the bytes again.
-# Last, a scan (`--command scan`: its cells as a job array of 3 and a merge job) gives the bytes
-# of a one-machine `cardan scan`.
+# Then a scan (`--command scan`: its cells as a job array of 3 and a merge job) gives the bytes
+# of a one-machine `cardan scan`, and attractors (`--command attractors`: the starts of a plane as
+# a job array of 3, merged by `cardan attractors --merge`) those of a one-machine run.
 # Skips (77) unless root with the Slurm and munge daemons installed, or when the cluster does
 # not come up (the daemons' logs say why). Usage: slurm_cluster_test.sh CARDAN SRC
 set -euo pipefail
@@ -213,3 +214,16 @@ wait_done "$merge"; [ "$s" = COMPLETED ] || { cat "$tmp"/scan/logs/*; fail "scan
 [ "$(states "$array")" = COMPLETED ] || fail "scan array job $array: $(states "$array")"
 cmp "$tmp/one_scan.csv" "$tmp/scan/scan.csv"
 echo "cluster: scan merge job $merge COMPLETED; scan/scan.csv = one-machine scan ($(grep -vc '^#' "$tmp/one_scan.csv") lines of cells and header), $(elapsed)"
+
+# 5. The attractors of scenes/basins.toml's plane (8 x 8 starts) as 3 array tasks and a merge job
+# (`cardan attractors --merge`, which identifies every shard's starts together).
+basin_scene=$src/scenes/basins.toml
+basin_opts=(--set scan.x.count=8 --set scan.y.count=8)
+"$cardan" attractors "$basin_scene" "${basin_opts[@]}" -q --json "$tmp/one_attractors.json"
+timeout 60 "$cardan" slurm "$basin_scene" --command attractors --tasks 3 "${basin_opts[@]}" --time 5 --out "$tmp/basins" \
+  --submit | tee "$tmp/submit"
+job_ids "$tmp/submit"
+wait_done "$merge"; [ "$s" = COMPLETED ] || { cat "$tmp"/basins/logs/*; fail "attractors merge job $merge: $s"; }
+[ "$(states "$array")" = COMPLETED ] || fail "attractors array job $array: $(states "$array")"
+cmp "$tmp/one_attractors.json" "$tmp/basins/attractors.json"
+echo "cluster: attractors merge job $merge COMPLETED; basins/attractors.json = one-machine attractors ($(grep -c '"kind"' "$tmp/one_attractors.json") attractors), $(elapsed)"
