@@ -257,7 +257,7 @@ void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::
   io::Provenance provenance = attractors_provenance(spec, o.settings);
   provenance.set("shard", shard.text());
   doc["provenance"] = io::to_json(provenance);
-  file.stream() << io::json_text(doc);
+  file.stream() << doc.dump() << '\n';   // compact: a shard is read by --merge, not by people
   file.commit();
   if (!o.scene.quiet)
     std::fprintf(stderr, "cardan: %s: shard %s, %zu of %zu starts settled -> %s\n", spec.name.c_str(), shard.text().c_str(),
