@@ -203,26 +203,6 @@ void print_uncertainty(const basins::UncertaintyResult& u) {
   if (!u.message.empty()) std::printf("  %s\n", u.message.c_str());
 }
 
-// The record of a run: the scene and every setting that decides its result.
-io::Provenance attractors_provenance(const SceneSpec& spec, const basins::BasinSettings& settings) {
-  const basins::SettleSettings& st = settings.settle;
-  io::Provenance provenance = scene_provenance(spec);
-  provenance.set("command", "attractors");
-  provenance.set("attractors.settings", "transient " + std::to_string(st.transient) + ", periods " + std::to_string(st.periods) +
-                                            ", max_period " + std::to_string(st.max_period) + ", cycles " +
-                                            std::to_string(st.cycles) + ", tol " + format_number(st.tol) + ", window " +
-                                            std::to_string(st.window) + ", indicator_periods " +
-                                            std::to_string(st.indicator_periods) + ", match_tol " +
-                                            format_number(settings.match_tol));
-  if (settings.monte_carlo > 0)
-    provenance.set("attractors.monte_carlo", std::to_string(settings.monte_carlo) + " samples, seed " + std::to_string(settings.seed));
-  if (settings.uncertainty)
-    provenance.set("attractors.uncertainty", std::to_string(settings.uncertainty->pairs) + " pairs per epsilon, seed " +
-                                                 std::to_string(settings.seed));
-  if (settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(settings.confirm_periods) + " periods");
-  return provenance;
-}
-
 // --shard I/N: the shard's cells settled (nothing identified) into a shard file.
 void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::BasinOptions& bo, bool show) {
   runs::Shard shard;
@@ -254,7 +234,7 @@ void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::
   }
   if (show) std::fputc('\n', stderr);
   io::Json doc = basins::shard_document(shard.text(), total, cells, settled);
-  io::Provenance provenance = attractors_provenance(spec, o.settings);
+  io::Provenance provenance = basins::attractors_provenance(spec, o.settings);
   provenance.set("shard", shard.text());
   doc["provenance"] = io::to_json(provenance);
   file.stream() << doc.dump() << '\n';   // compact: a shard is read by --merge, not by people
@@ -266,7 +246,7 @@ void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::
 
 // --merge: the parts read back, each refused unless it is a shard of this very run.
 std::vector<basins::Settled> merged_cells(const AttractorsOptions& o, const SceneSpec& spec) {
-  const io::Provenance mine = attractors_provenance(spec, basins::BasinSettings{o.settings.settle, o.settings.match_tol});
+  const io::Provenance mine = basins::attractors_provenance(spec, basins::BasinSettings{o.settings.settle, o.settings.match_tol});
   std::vector<basins::ShardPart> parts;
   for (const std::string& name : o.merge) {
     const std::filesystem::path path(name);
@@ -349,7 +329,7 @@ void run_attractors(const AttractorsOptions& given) {
   }
   if (show) std::fputc('\n', stderr);
 
-  const io::Provenance provenance = attractors_provenance(spec, o.settings);
+  const io::Provenance provenance = basins::attractors_provenance(spec, o.settings);
   json.stream() << io::json_text(attractors_json(spec, o.settings, r, provenance));
   json.commit();
 #if CARDAN_WITH_GL

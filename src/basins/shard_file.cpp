@@ -7,7 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include <fstream>
+#include <iterator>
+
+#include "io/format.hpp"
 #include "runs/runs.hpp"
+#include "scene/canonical.hpp"
 
 namespace cardan::basins {
 
@@ -39,6 +44,100 @@ Int integer_of(const io::Json& j, const std::string& where) {
 }
 
 }  // namespace
+
+io::Provenance attractors_provenance(const SceneSpec& spec, const BasinSettings& settings) {
+  const SettleSettings& st = settings.settle;
+  io::Provenance provenance = scene_provenance(spec);
+  provenance.set("command", "attractors");
+  provenance.set("attractors.settings", "transient " + std::to_string(st.transient) + ", periods " + std::to_string(st.periods) +
+                                            ", max_period " + std::to_string(st.max_period) + ", cycles " +
+                                            std::to_string(st.cycles) + ", tol " + format_number(st.tol) + ", window " +
+                                            std::to_string(st.window) + ", indicator_periods " +
+                                            std::to_string(st.indicator_periods) + ", match_tol " +
+                                            format_number(settings.match_tol));
+  if (settings.monte_carlo > 0)
+    provenance.set("attractors.monte_carlo", std::to_string(settings.monte_carlo) + " samples, seed " + std::to_string(settings.seed));
+  if (settings.uncertainty)
+    provenance.set("attractors.uncertainty", std::to_string(settings.uncertainty->pairs) + " pairs per epsilon, seed " +
+                                                 std::to_string(settings.seed));
+  if (settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(settings.confirm_periods) + " periods");
+  return provenance;
+}
+
+BasinResult read_attractors(const std::filesystem::path& path, const SceneSpec& scene, const BasinSettings& settings) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(file + ": cannot be read (`cardan attractors SCENE --json " + file + "` writes it)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  io::Json doc;
+  try {
+    doc = io::Json::parse(text);
+  } catch (const io::Json::exception& e) {
+    throw std::runtime_error(file + ": not JSON: " + e.what());
+  }
+  if (!doc.is_object() || !doc.contains("provenance") || !doc.contains("attractors") || !doc.contains("grid"))
+    throw std::runtime_error(file + ": not the JSON of `cardan attractors` (no attractors, grid and provenance)");
+  const io::Provenance theirs = io::from_json(doc["provenance"]);
+  // The lines that decide the cells, and the settings.
+  std::vector<std::string> have;
+  for (const std::string& l : theirs.resolved)
+    if (decides_scan(l)) have.push_back(l);
+  const std::vector<std::string> want = scan_lines(scene);
+  if (have != want) {
+    std::string why = file + ": its attractors are not those of this scene's plane:";
+    io::Provenance a, b;
+    a.resolved = have;
+    b.resolved = want;
+    for (const std::string& d : io::differences(a, b)) why += "\n  " + d;
+    throw std::runtime_error(why + "\n  run `cardan attractors` on this scene again");
+  }
+  const auto mine = attractors_provenance(scene, settings).get("attractors.settings");
+  if (theirs.get("attractors.settings") != mine)
+    throw std::runtime_error(file + ": settled with " + theirs.get("attractors.settings").value_or("(no settings)") + ", this figure asks for " +
+                             mine.value_or(""));
+  const std::vector<std::string> names = state_columns(scene.model.links.size());
+  BasinResult r;
+  r.nx = scene.scan->x.values.size();
+  r.ny = scene.scan->y.values.size();
+  try {
+    for (const io::Json& j : doc["attractors"]) {
+      Attractor a;
+      a.id = j.at("id").get<int>();
+      const auto k = std::find(attractor_kind_names.begin(), attractor_kind_names.end(), j.at("kind").get<std::string>());
+      if (k == attractor_kind_names.end()) throw std::runtime_error("attractor " + std::to_string(a.id) + ": unknown kind");
+      a.kind = static_cast<AttractorKind>(k - attractor_kind_names.begin());
+      a.period = j.at("period").is_null() ? 0 : j.at("period").get<int>();
+      a.width = static_cast<int>(names.size());
+      for (const std::string& n : names) a.point.push_back(j.at("point").at(n).is_null() ? std::nan("") : j.at("point").at(n).get<double>());
+      if (a.period > 1)
+        for (const io::Json& p : j.at("orbit"))
+          for (const std::string& n : names) a.points.push_back(p.at(n).get<double>());
+      else if (a.period == 1)
+        a.points = a.point;
+      if (a.id != static_cast<int>(r.attractors.size())) throw std::runtime_error("the attractors' ids are not 0, 1, 2, ...");
+      r.attractors.push_back(std::move(a));
+    }
+    const io::Json& labels = doc["grid"].at("labels");
+    if (labels.size() != r.nx * r.ny)
+      throw std::runtime_error("grid.labels has " + std::to_string(labels.size()) + " cells, the plane " + std::to_string(r.nx * r.ny));
+    r.cell_counts.assign(r.attractors.size(), 0);
+    for (std::size_t c = 0; c < labels.size(); ++c) {
+      Start s;
+      s.x = scene.scan->x.values[c % r.nx];
+      s.y = scene.scan->y.values[c / r.nx];
+      s.label = labels[c].get<int>();
+      if (s.label < 0 || static_cast<std::size_t>(s.label) >= r.attractors.size())
+        throw std::runtime_error("grid.labels[" + std::to_string(c) + "] names no attractor");
+      ++r.cell_counts[static_cast<std::size_t>(s.label)];
+      r.cells.push_back(s);
+    }
+  } catch (const io::Json::exception& e) {
+    throw std::runtime_error(file + ": " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(file + ": " + e.what());
+  }
+  return r;
+}
 
 io::Json shard_document(const std::string& shard, std::size_t total_cells, const std::vector<std::size_t>& cells,
                         const std::vector<Settled>& settled) {

@@ -1,3 +1,7 @@
+// The files of attractors besides `cardan attractors`'s own JSON writer: the record a run's files
+// carry (attractors_provenance), that JSON read back for figures drawn from it (read_attractors),
+// and shards of a plane of starts.
+//
 // Shards of a plane of starts: `cardan attractors --shard I/N` settles the cells c with
 // c % N == I - 1 (runs::shard_values, as scans deal their cells) and writes what each reached as
 // a JSON document; `cardan attractors --merge` reads every shard back and identifies all the cells
@@ -18,10 +22,23 @@
 #include <filesystem>
 #include <vector>
 
+#include "basins/basins.hpp"
 #include "basins/settle.hpp"
 #include "io/json.hpp"
+#include "io/provenance.hpp"
+#include "scene/spec.hpp"
 
 namespace cardan::basins {
+
+// The record of a run of `scene` with `settings`: the scene's, the command, and every setting that
+// decides the result (shards add their "shard").
+io::Provenance attractors_provenance(const SceneSpec& scene, const BasinSettings& settings);
+
+// `cardan attractors`'s JSON (`path`, parsed) as far as figures need it: the attractors (id, kind,
+// period, point, orbit), every cell's label and the counts. Throws std::runtime_error naming the
+// file unless it was made from `scene`'s model, start, integrator and plane (the lines that decide
+// the cells, scene/canonical.hpp) with `settings`, naming what differs.
+BasinResult read_attractors(const std::filesystem::path& path, const SceneSpec& scene, const BasinSettings& settings);
 
 // The document of a shard: `cells` (the cell numbers, ascending) and what each settled on.
 io::Json shard_document(const std::string& shard, std::size_t total_cells, const std::vector<std::size_t>& cells,

@@ -1,5 +1,6 @@
 #include "output/scene_outputs.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 
 #include "io/format.hpp"
+#include "basins/shard_file.hpp"
 #include "output/basin_data.hpp"
 #include "output/figure_file.hpp"
 #include "output/frame_fan_out.hpp"
@@ -71,9 +73,12 @@ plot::ScanData scan_data(const SceneSpec& scene, const std::vector<runs::ScanCel
   return d;
 }
 
-// The attractors of a scene's plane of starts as its basins output `o` asks for them; errors name the output.
-basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, const SceneRenderOptions& options) {
+// The attractors of a scene's plane of starts as its basins output `o` asks for them, computed or
+// read from `file` (`cardan attractors`'s JSON, checked against the scene); errors name the output.
+basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, const SceneRenderOptions& options,
+                                 const std::filesystem::path& file = {}) {
   const basins::BasinSettings settings = basin_settings(o.figure.basins);
+  if (!file.empty()) return basins::read_attractors(file, spec, settings);
   try {
     basins::check_basin_scene(spec);
     basins::check_settings(settings.settle);
@@ -85,6 +90,13 @@ basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, con
   return basins::find_attractors(spec, settings, bo);
 }
 
+// The file a basins movie drawn `from` a folder reads for frame i.
+std::filesystem::path frame_file(const OutputSpec& o, std::size_t i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06zu.json", i);
+  return std::filesystem::path(o.figure.from) / name;
+}
+
 // A basins movie: the output's basins figure for each value of its movie key, frame by frame
 // into its videos and PNG frames (`resume` does not apply: a frame's colours follow the frames
 // before it, so every frame is computed again).
@@ -94,6 +106,16 @@ void render_basin_movie(const SceneSpec& spec, const OutputSpec& o, const std::f
   const BasinFigureSpec& b = o.figure.basins;
   const ScanAxis& movie = *b.movie;
   const std::vector<Parameter> key{Parameter::resolve(spec, movie.key)};
+  // Drawn from files: every frame's is there before any frame is written.
+  if (!o.figure.from.empty())
+    for (std::size_t i = 0; i < movie.values.size(); ++i)
+      if (const std::filesystem::path file = frame_file(o, i); !std::filesystem::exists(file)) {
+        char value[32];
+        const auto end = std::to_chars(value, value + sizeof value, movie.values[i]).ptr;  // the shortest text that reads back exactly
+        throw std::runtime_error(o.name + ": frame " + std::to_string(i) + ": " + file.string() +
+                                 " is missing: make it with `cardan attractors " + spec.file.string() + " --set " + movie.key +
+                                 "=" + std::string(value, end) + " --json " + file.string() + "` (and the scene's other --set values)");
+      }
   const int width = o.figure.style.width, height = o.figure.style.height;
   const std::size_t count = movie.values.size();
   std::vector<std::unique_ptr<VideoSink>> videos;
@@ -135,7 +157,7 @@ void render_basin_movie(const SceneSpec& spec, const OutputSpec& o, const std::f
     const SceneSpec at = with_parameters(spec, key, {value});
     basins::BasinResult r;
     try {
-      r = scene_basins(at, o, options);
+      r = scene_basins(at, o, options, o.figure.from.empty() ? std::filesystem::path() : frame_file(o, i));
     } catch (const std::exception& e) {
       if (options.progress) std::fprintf(stderr, "\n");
       throw std::runtime_error(o.name + ": frame " + std::to_string(i) + " (" + movie.key + " = " + format_number(value) +
@@ -323,7 +345,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
       for (const auto& sink : sinks) raw.push_back(sink.get());
       plot::FigureData data = plot::figure_data(spec, *o, results);
       if (o->figure.kind == FigureKind::scanmap) data.scan = indicators.scan(*o);
-      if (o->figure.kind == FigureKind::basins) data.basins = basin_data(spec, scene_basins(spec, *o, options));
+      if (o->figure.kind == FigureKind::basins) data.basins = basin_data(spec, scene_basins(spec, *o, options, o->figure.from));
       if (o->figure.kind == FigureKind::sheet && o->figure.panel_indicator) indicators.label_sheet(*o, data);
       const plot::Figure f = plot::build_figure(spec, *o, data);
       write_figure(f, raw, p, [&](const FigureSink& sink, double seconds) {

@@ -346,6 +346,10 @@ void read_basins(TableReader& r, FigureSpec& f, const SceneSpec& scene) {
                          ".key is " + axis->key + ", not initial.phi[i], theta[i], dphi[i] or dtheta[i]");
   if (scene.model.omega == 0) r.fail("kind", "a basins output needs a driven model: its strobe map's period is 2 pi / |model.omega|");
   BasinFigureSpec& b = f.basins;
+  if (r.has("from")) {
+    f.from = r.required_string("from");
+    if (f.from.empty()) r.fail("from", "names no file: give `cardan attractors`'s JSON (a movie: the folder of its frames'), or leave the key out to compute the basins");
+  }
   b.transient = r.optional_integer("transient", Range::non_negative());
   b.periods = r.optional_integer("periods", Range::closed(1, 1e9));
   if (b.transient && b.periods && *b.periods <= *b.transient)

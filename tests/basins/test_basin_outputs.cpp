@@ -156,3 +156,46 @@ TEST_CASE("a basins output that cannot be drawn stops the load, naming the key",
     CHECK_FALSE(fs::exists(dir / "out"));
   }
 }
+
+TEST_CASE("a basins figure and a movie drawn from `cardan attractors` files are the computed ones", "[gl][basins]") {
+  const fs::path dir = testing::work_dir("cardan_basin_outputs", "from");
+  const std::string size = "width = 500\nheight = 400\n";
+  const std::string computed = "[[output]]\nname = \"still\"\nkind = \"basins\"\n" + size +
+                               "[[output]]\nname = \"movie\"\nkind = \"basins\"\n" + size +
+                               "movie = {key = \"model.omega\", values = [1.22, 1.1]}\n";
+  const std::string read = "[[output]]\nname = \"still\"\nkind = \"basins\"\nfrom = \"still.json\"\n" + size +
+                           "[[output]]\nname = \"movie\"\nkind = \"basins\"\nfrom = \"frames\"\n" + size +
+                           "movie = {key = \"model.omega\", values = [1.22, 1.1]}\n";
+  REQUIRE(render(dir, flat_link(computed)).status == 0);
+  fs::rename(dir / "out", dir / "computed");
+  std::ofstream(dir / "read.toml") << flat_link(read);
+  fs::create_directories(dir / "frames");
+  // The frames' files, made as a cluster would make them: one `cardan attractors` per value (the
+  // second in shards).
+  REQUIRE(testing::run_in(dir, CARDAN_BINARY, "attractors read.toml -q --json still.json").status == 0);
+  REQUIRE(testing::run_in(dir, CARDAN_BINARY, "attractors read.toml -q --json frames/frame_000000.json").status == 0);
+  // Missing frame 1: the render says how to make it, and writes no movie.
+  const testing::RunResult missing = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q --only movie");
+  INFO(missing.err);
+  CHECK(missing.status == 1);
+  CHECK(missing.err.find("frames/frame_000001.json is missing: make it with `cardan attractors read.toml --set model.omega=1.1 "
+                         "--json frames/frame_000001.json`") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out/flat/movie/frame_000000.png"));
+  for (const char* shard : {"1/2", "2/2"})
+    REQUIRE(testing::run_in(dir, CARDAN_BINARY, std::string("attractors read.toml -q --set model.omega=1.1 --shard ") + shard +
+                                                    " --json part" + shard[0] + ".json").status == 0);
+  REQUIRE(testing::run_in(dir, CARDAN_BINARY,
+                          "attractors read.toml -q --set model.omega=1.1 --merge part1.json part2.json --json frames/frame_000001.json")
+              .status == 0);
+  const testing::RunResult r = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(same_pixels(dir / "out/flat/still.png", dir / "computed/flat/still.png"));
+  for (const char* f : {"frame_000000.png", "frame_000001.png"})
+    CHECK(same_pixels(dir / "out/flat/movie" / f, dir / "computed/flat/movie" / f));
+  // A file of another plane is refused, naming the line that differs.
+  REQUIRE(testing::run_in(dir, CARDAN_BINARY, "attractors read.toml -q --set model.omega=1.3 --json frames/frame_000001.json").status == 0);
+  const testing::RunResult stale = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q --only movie");
+  CHECK(stale.status == 1);
+  CHECK(stale.err.find("model.omega = 1.3 -> 1.1") != std::string::npos);
+}
