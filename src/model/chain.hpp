@@ -30,6 +30,13 @@ using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S>
 using Mat3 = Eigen::Matrix<S, 3, 3>;
 
+// a x b with the operations of Eigen's cross, in its order, so every scalar gets the same numbers;
+// inlined, which Eigen's is not for duals (a call per product in the tangent dynamics).
+template <class S>
+[[gnu::always_inline]] inline Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
+  return Vec3<S>(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(), a.x() * b.y() - a.y() * b.x());
+}
+
 // The type of the model's parameters next to a scalar S: double for doubles and for duals (the
 // parameters are constants, without derivatives); lanes carry one model per lane (lanes.hpp).
 template <class S>

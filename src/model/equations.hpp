@@ -48,7 +48,7 @@ void equations_n(const ModelT& model, Chain<S>& chain, Composite<S>* c, const S*
     acc.z() += model.gravity;
     const Vec3<S> force = L.mass * acc;
     const Vec3<S> spin = k.inertia_world * k.w;
-    const Vec3<S> moment = r.cross(force) + k.inertia_world * k.alpha_bias + k.w.cross(spin);
+    const Vec3<S> moment = cross<S>(r, force) + k.inertia_world * k.alpha_bias + cross<S>(k.w, spin);
     if (l + 1 < n) {
       // The subchain below, moved from P_{l+1} to P_l = P_{l+1} - delta.
       const Composite<S>& below = c[l + 1];
@@ -59,7 +59,7 @@ void equations_n(const ModelT& model, Chain<S>& chain, Composite<S>* c, const S*
       here.mass = below.mass + L.mass;
       here.first_moment = below.first_moment + below.mass * delta + L.mass * r;
       here.force = below.force + force;
-      here.moment = below.moment + delta.cross(below.force) + moment;
+      here.moment = below.moment + cross<S>(delta, below.force) + moment;
     } else {
       here.inertia = Sym3<S>{};
       here.mass = L.mass;
@@ -76,7 +76,7 @@ void equations_n(const ModelT& model, Chain<S>& chain, Composite<S>* c, const S*
   auto moment = [&](int l, const Axis<S>& ax, int axis_link) {
     const Composite<S>& C = c[l];
     Vec3<S> u = C.inertia * ax.a;
-    if (l != axis_link) u += C.first_moment.cross(ax.a.cross(chain.link[l].p_joint - chain.link[axis_link].p_joint));
+    if (l != axis_link) u += cross<S>(C.first_moment, cross<S>(ax.a, chain.link[l].p_joint - chain.link[axis_link].p_joint));
     return u;
   };
 #pragma GCC unroll 16

@@ -60,7 +60,7 @@ void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, T
         ax.a = R.col(col);
         if constexpr (c == JointCoord::psi) ax.frame_w = w;
         if constexpr (Rates) {
-          alpha += w.cross(ax.a) * rate;
+          alpha += cross<S>(w, ax.a) * rate;
           w += ax.a * rate;
         }
         std::remove_cvref_t<decltype(angle)> sn, cs;
@@ -90,7 +90,7 @@ void forward_as(Chain<S>& chain, const ModelT& model, const S* q, const S* qd, T
     if constexpr (!Rates) k.world_R_link = R;
     if constexpr (Rates) {
       k.inertia_world = rotated_inertia(R, L);
-      const Vec3<S> u = w.cross(z), tz = alpha.cross(z) + w.cross(u);
+      const Vec3<S> u = cross<S>(w, z), tz = cross<S>(alpha, z) + cross<S>(w, u);
       k.w = w;
       k.alpha_bias = alpha;
       k.v_com = vP - L.com * u;
