@@ -2,6 +2,8 @@
 // plane of starts of its [scan] (basins/basins.hpp), with the fraction of the plane each attracts,
 // and on request the uncertainty exponent of the basin boundaries (basins/uncertainty.hpp).
 // A JSON file (the same bytes for any --threads and lane width: no timings in it) and a table on stdout.
+// --shard I/N settles part of the plane into a shard file and --merge identifies the shards' cells
+// together, the same bytes as one run (basins/shard_file.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -246,7 +248,7 @@ void run_shard(const AttractorsOptions& o, const SceneSpec& spec, const basins::
 
 // --merge: the parts read back, each refused unless it is a shard of this very run.
 std::vector<basins::Settled> merged_cells(const AttractorsOptions& o, const SceneSpec& spec) {
-  const io::Provenance mine = basins::attractors_provenance(spec, basins::BasinSettings{o.settings.settle, o.settings.match_tol});
+  const basins::BasinSettings settings{o.settings.settle, o.settings.match_tol};
   std::vector<basins::ShardPart> parts;
   for (const std::string& name : o.merge) {
     const std::filesystem::path path(name);
@@ -262,15 +264,18 @@ std::vector<basins::Settled> merged_cells(const AttractorsOptions& o, const Scen
     }
     if (!doc.is_object() || !doc.contains("provenance"))
       throw std::runtime_error(name + ": has no provenance: not a shard of `cardan attractors --shard`");
-    const io::Provenance theirs = io::from_json(doc["provenance"]);
-    for (const char* key : {"cardan", "fingerprint", "command", "attractors.settings"}) {
-      const auto a = theirs.get(key), b = mine.get(key);
-      if (a != b)
-        throw std::runtime_error(name + ": comes from another run than this one: its `" + std::string(key) + "` is " +
-                                 a.value_or("(none)") + ", this run's " + b.value_or("(none)") +
-                                 " (the same scene, --set values, settling options and cardan build are needed)");
+    io::Provenance theirs;
+    try {
+      theirs = io::from_json(doc["provenance"]);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(name + ": provenance: " + e.what());
     }
-    parts.push_back(basins::read_shard(path, doc));
+    if (theirs.get("command") != "attractors" || !theirs.get("shard"))
+      throw std::runtime_error(name + ": not a shard of `cardan attractors --shard` (its record names no shard)");
+    basins::check_same_plane(name, theirs, spec, settings, true);
+    parts.push_back(basins::read_shard(path, doc, static_cast<int>(4 * spec.model.links.size())));
+    if (parts.back().shard != *theirs.get("shard"))
+      throw std::runtime_error(name + ": its \"shard\" is " + parts.back().shard + ", its record's " + *theirs.get("shard"));
   }
   std::vector<basins::Settled> cells = basins::merge_shards(parts);
   if (cells.size() != spec.scan->cells())
@@ -393,7 +398,7 @@ void add_attractors_command(CLI::App& app) {
       "--merge identifies the cells of every shard in cell order, as one run does: the same JSON bytes.");
   add_scene_args(cmd, o->scene);
   add_threads(cmd, o->scene.threads, "Worker threads, each several starts at once in vector lanes (default: all cores)");
-  cmd->add_option("--json", o->json, "JSON output (default out/<scene>/attractors.json)");
+  cmd->add_option("--json", o->json, "JSON output (default out/<scene>/attractors.json; with --shard, attractors.shard-I-of-N.json)");
   cmd->add_option("--transient", st.transient, "Periods before any recurrence is looked for (default 100)");
   cmd->add_option("--periods", st.periods, "Periods a start is followed at most (default 3000)");
   cmd->add_option("--max-period", st.max_period, "Largest period m looked for, in drive periods (default 8)");

@@ -3,7 +3,7 @@
 //
 // Files, in DIR (default out/<scene>/slurm/):
 //   <cmd>.array.sbatch   #SBATCH --array=1-N; task I runs `cardan <cmd> SCENE --shard I/N`
-//                        into parts/<cmd>.shard-I-of-N.csv. N is written into the script, not
+//                        into parts/<cmd>.shard-I-of-N.csv (.npz, .json: below). N is written into the script, not
 //                        read from Slurm, so `sbatch --array=2 <cmd>.array.sbatch` reruns shard 2
 //                        alone and its part is the same.
 //   <cmd>.merge.sbatch   `cardan merge <cmd>.csv parts/...` naming every part, so a missing part
@@ -35,6 +35,7 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "basins/basins.hpp"
 #include "scene/scene.hpp"
 #include "io/atomic_file.hpp"
 #include "scene/scene.hpp"
@@ -70,8 +71,12 @@ std::size_t scan_pieces(const SceneSpec& spec, const std::string& scene) {
   return spec.scan->cells();
 }
 
-std::size_t attractors_pieces(const SceneSpec& spec, const std::string& scene) {
-  if (!spec.scan) throw std::runtime_error(scene + ": the scene has no [scan] table (the plane of starts)");
+std::size_t attractors_pieces(const SceneSpec& spec, const std::string&) {
+  try {
+    basins::check_basin_scene(spec);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
   return spec.scan->cells();
 }
 
@@ -359,8 +364,8 @@ void add_slurm_command(CLI::App& app) {
       "on a filesystem the nodes share. With --command scan the files are scan.*, the shards scan cells\n"
       "(--npz: NumPy archives); with --command attractors they are attractors.*.json, the shards starts of the\n"
       "plane, merged by `cardan attractors SCENE --merge` (the same bytes as one run).");
-  cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables (with --command scan: a [scan] table)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--tasks", o->tasks, "Number of array tasks (shards): 2 to the number of values (scan: cells)")->required();
+  cmd->add_option("scene", o->scene, "Scene with [sweep] and [poincare] tables (with --command scan: a [scan] table; attractors: a [scan] plane of starts)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--tasks", o->tasks, "Number of array tasks (shards): 2 to the number of values (scan: cells; attractors: starts)")->required();
   cmd->add_option("--partition", o->partition, "Slurm partition (default: the cluster's default)");
   cmd->add_option("--time", o->time, "Time limit of each job, e.g. 30 (minutes) or 2:00:00 (default: the partition's)");
   cmd->add_option("--cpus-per-task", o->cpus, "CPUs of each array task, and its --threads (default 1)");

@@ -45,6 +45,16 @@ Int integer_of(const io::Json& j, const std::string& where) {
 
 }  // namespace
 
+namespace {
+
+// The strobe phase the scene's map samples at (strobe_map.hpp): [poincare] decides it, and
+// scan_lines does not hold it.
+std::string phase_text(const SceneSpec& scene) {
+  return format_number(scene.poincare && scene.poincare->kind == MapKind::strobe ? scene.poincare->phase : 0.0);
+}
+
+}  // namespace
+
 io::Provenance attractors_provenance(const SceneSpec& spec, const BasinSettings& settings) {
   const SettleSettings& st = settings.settle;
   io::Provenance provenance = scene_provenance(spec);
@@ -57,11 +67,34 @@ io::Provenance attractors_provenance(const SceneSpec& spec, const BasinSettings&
                                             format_number(settings.match_tol));
   if (settings.monte_carlo > 0)
     provenance.set("attractors.monte_carlo", std::to_string(settings.monte_carlo) + " samples, seed " + std::to_string(settings.seed));
+  provenance.set("attractors.phase", phase_text(spec));
   if (settings.uncertainty)
     provenance.set("attractors.uncertainty", std::to_string(settings.uncertainty->pairs) + " pairs per epsilon, seed " +
                                                  std::to_string(settings.seed));
   if (settings.confirm_periods > 0) provenance.set("attractors.confirm", std::to_string(settings.confirm_periods) + " periods");
   return provenance;
+}
+
+void check_same_plane(const std::string& file, const io::Provenance& theirs, const SceneSpec& scene,
+                      const BasinSettings& settings, bool same_build) {
+  const io::Provenance mine = attractors_provenance(scene, settings);
+  std::vector<std::string> why;
+  if (same_build && theirs.version != mine.version)
+    why.push_back("cardan: " + theirs.version + " -> " + mine.version + " (another build: its numbers may differ in the last bits)");
+  std::vector<std::string> have;
+  for (const std::string& l : theirs.resolved)
+    if (decides_scan(l)) have.push_back(l);
+  io::Provenance a, b;
+  a.resolved = have;
+  b.resolved = scan_lines(scene);
+  for (const std::string& d : io::differences(a, b)) why.push_back(d);
+  for (const char* key : {"attractors.phase", "attractors.settings"})
+    if (theirs.get(key) != mine.get(key))
+      why.push_back(std::string(key) + ": " + theirs.get(key).value_or("(none)") + " -> " + mine.get(key).value_or("(none)"));
+  if (why.empty()) return;
+  std::string text = file + ": comes from another plane of starts or other settings than this run (the file -> this run):";
+  for (const std::string& w : why) text += "\n  " + w;
+  throw std::runtime_error(text + "\n  run `cardan attractors` for this scene and these options again");
 }
 
 BasinResult read_attractors(const std::filesystem::path& path, const SceneSpec& scene, const BasinSettings& settings) {
@@ -77,24 +110,13 @@ BasinResult read_attractors(const std::filesystem::path& path, const SceneSpec& 
   }
   if (!doc.is_object() || !doc.contains("provenance") || !doc.contains("attractors") || !doc.contains("grid"))
     throw std::runtime_error(file + ": not the JSON of `cardan attractors` (no attractors, grid and provenance)");
-  const io::Provenance theirs = io::from_json(doc["provenance"]);
-  // The lines that decide the cells, and the settings.
-  std::vector<std::string> have;
-  for (const std::string& l : theirs.resolved)
-    if (decides_scan(l)) have.push_back(l);
-  const std::vector<std::string> want = scan_lines(scene);
-  if (have != want) {
-    std::string why = file + ": its attractors are not those of this scene's plane:";
-    io::Provenance a, b;
-    a.resolved = have;
-    b.resolved = want;
-    for (const std::string& d : io::differences(a, b)) why += "\n  " + d;
-    throw std::runtime_error(why + "\n  run `cardan attractors` on this scene again");
+  io::Provenance theirs;
+  try {
+    theirs = io::from_json(doc["provenance"]);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file + ": provenance: " + e.what());
   }
-  const auto mine = attractors_provenance(scene, settings).get("attractors.settings");
-  if (theirs.get("attractors.settings") != mine)
-    throw std::runtime_error(file + ": settled with " + theirs.get("attractors.settings").value_or("(no settings)") + ", this figure asks for " +
-                             mine.value_or(""));
+  check_same_plane(file, theirs, scene, settings, false);
   const std::vector<std::string> names = state_columns(scene.model.links.size());
   BasinResult r;
   r.nx = scene.scan->x.values.size();
@@ -166,7 +188,7 @@ io::Json shard_document(const std::string& shard, std::size_t total_cells, const
   return doc;
 }
 
-ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc) {
+ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc, int width) {
   ShardPart part;
   part.path = path;
   const std::string file = path.string();
@@ -195,6 +217,9 @@ ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc) {
     s.kind = static_cast<AttractorKind>(k - attractor_kind_names.begin());
     s.period = integer_of<int>(field("period"), where + ".period");
     s.width = integer_of<int>(field("width"), where + ".width");
+    if (s.width != width)
+      throw std::runtime_error(where + ".width: " + std::to_string(s.width) + ", the scene's state has " + std::to_string(width) + " entries");
+    if (s.period < 0 || s.period > 64) throw std::runtime_error(where + ".period: " + std::to_string(s.period) + " is not 0 .. 64");
     const io::Json& points = field("points");
     if (!points.is_array() || s.width <= 0 || points.size() % static_cast<std::size_t>(s.width) != 0 || points.empty())
       throw std::runtime_error(where + ".points: not a whole number of states of width " + std::to_string(s.width));
@@ -213,13 +238,23 @@ ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc) {
 
 std::vector<Settled> merge_shards(const std::vector<ShardPart>& parts) {
   if (parts.empty()) throw std::runtime_error("--merge: no parts");
-  const runs::Shard first = runs::parse_shard(parts[0].shard);
+  // The part's "shard" text, naming the file when it is not I/N.
+  auto shard_of = [](const ShardPart& p) {
+    try {
+      return runs::parse_shard(p.shard);
+    } catch (const std::invalid_argument&) {
+      throw std::runtime_error(p.path.string() + ": \"shard\" is \"" + p.shard + "\", not I/N");
+    }
+  };
+  const runs::Shard first = shard_of(parts[0]);
+  if (static_cast<std::size_t>(first.count) > parts[0].total_cells)
+    throw std::runtime_error(parts[0].path.string() + ": is shard " + parts[0].shard + " of a plane of " +
+                             std::to_string(parts[0].total_cells) + " cells: more shards than cells");
   const std::size_t total = parts[0].total_cells;
   std::vector<Settled> cells(total);
-  std::vector<const ShardPart*> holder(total, nullptr);
   std::set<int> shards;
   for (const ShardPart& p : parts) {
-    const runs::Shard s = runs::parse_shard(p.shard);
+    const runs::Shard s = shard_of(p);
     if (s.count != first.count)
       throw std::runtime_error(p.path.string() + ": is shard " + p.shard + ", " + parts[0].path.string() + " shard " +
                                parts[0].shard + ": the parts come from runs of different shard counts");
@@ -232,10 +267,7 @@ std::vector<Settled> merge_shards(const std::vector<ShardPart>& parts) {
       throw std::runtime_error(p.path.string() + ": holds " + std::to_string(p.cells.size()) + " cells, shard " + p.shard +
                                " of " + std::to_string(total) + " has " + std::to_string(expected.size()) +
                                " (a run that stopped early, or an edited file)");
-    for (std::size_t k = 0; k < p.cells.size(); ++k) {
-      holder[p.cells[k]] = &p;
-      cells[p.cells[k]] = p.settled[k];
-    }
+    for (std::size_t k = 0; k < p.cells.size(); ++k) cells[p.cells[k]] = p.settled[k];
   }
   std::string missing;
   for (int i = 1; i <= first.count; ++i)

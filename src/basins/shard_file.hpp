@@ -34,6 +34,12 @@ namespace cardan::basins {
 // decides the result (shards add their "shard").
 io::Provenance attractors_provenance(const SceneSpec& scene, const BasinSettings& settings);
 
+// Throws naming `file` and every difference unless `theirs` records a run of `scene` with
+// `settings`: the lines that decide the cells (scene/canonical.hpp: model, start, integrator,
+// plane), the strobe phase, the settling options, and with `same_build` the cardan build.
+void check_same_plane(const std::string& file, const io::Provenance& theirs, const SceneSpec& scene,
+                      const BasinSettings& settings, bool same_build);
+
 // `cardan attractors`'s JSON (`path`, parsed) as far as figures need it: the attractors (id, kind,
 // period, point, orbit), every cell's label and the counts. Throws std::runtime_error naming the
 // file unless it was made from `scene`'s model, start, integrator and plane (the lines that decide
@@ -53,9 +59,9 @@ struct ShardPart {
   std::vector<Settled> settled;
 };
 
-// Reads a shard's "settled" list (the caller checks its provenance); throws std::runtime_error
-// naming the file and the entry that is malformed.
-ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc);
+// Reads a shard's "settled" list (the caller checks its provenance), each state `width` entries
+// wide; throws std::runtime_error naming the file and the entry that is malformed.
+ShardPart read_shard(const std::filesystem::path& path, const io::Json& doc, int width);
 
 // Every cell of the plane from the parts, in cell order. Throws std::runtime_error naming a part
 // given twice, parts of different shard counts or planes, a cell held twice, and the shards

@@ -35,9 +35,18 @@ int column_of_key(const std::string& key, std::size_t links) {
   return -1;
 }
 
-// The points of an attractor that stand for it when frames are matched.
+// The points of an attractor that stand for it when frames are matched: a periodic one's orbit,
+// a non-periodic one's sample (its point alone when read from a file, which keeps no sample).
 std::vector<double> match_points(const basins::Attractor& a) {
-  return a.period > 0 ? a.points : a.point;
+  return a.points.empty() ? a.point : a.points;
+}
+
+// Kinds that may be one attractor seen in two frames: the same kind, or either finite-time
+// verdict of a non-periodic one (chaotic and quasi-periodic are matched alike, catalogue.hpp).
+bool same_class(basins::AttractorKind a, basins::AttractorKind b) {
+  using K = basins::AttractorKind;
+  const auto wandering = [](K k) { return k == K::chaotic || k == K::quasi_periodic; };
+  return a == b || (wandering(a) && wandering(b));
 }
 
 }  // namespace
@@ -112,7 +121,7 @@ std::vector<std::size_t> SlotTracker::next(const basins::BasinResult& frame, con
         if (kn.kind == at.kind) pairs.push_back({0.0, a, k});
         continue;
       }
-      if (kn.kind != at.kind || kn.period != at.period || kn.width != at.width || at.width == 0) continue;
+      if (!same_class(kn.kind, at.kind) || kn.period != at.period || kn.width != at.width || at.width == 0) continue;
       double best = std::numeric_limits<double>::infinity();
       const std::size_t w = static_cast<std::size_t>(at.width);
       for (std::size_t i = 0; i + w <= mine.size(); i += w)

@@ -23,9 +23,10 @@ plot::BasinData basin_data(const SceneSpec& scene, const basins::BasinResult& re
                            const std::vector<std::size_t>& slots = {});
 
 // Colour slots over the frames of a movie. An attractor continues one of the frame before when
-// it has the same kind and period and lies nearest to it (StateMetric distance of their
-// representative points, the nearest orbit point for periodic ones) within `reach`; it then keeps
-// that one's slot. The others take the smallest slot no attractor of this frame holds.
+// it has the same kind (chaotic and quasi-periodic count as one) and period and lies nearest to it
+// within `reach` (the smallest StateMetric distance between their orbits, or samples for
+// non-periodic ones); it then keeps that one's slot. The others take the smallest slot no
+// attractor of this frame holds.
 class SlotTracker {
  public:
   explicit SlotTracker(double reach) : reach_(reach) {}

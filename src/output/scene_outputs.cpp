@@ -1,6 +1,7 @@
 #include "output/scene_outputs.hpp"
 
 #include <charconv>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -90,6 +91,39 @@ basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, con
   return basins::find_attractors(spec, settings, bo);
 }
 
+// `s` as one word for a POSIX shell.
+std::string shell_word(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The `cardan attractors` options of a basins output's settling keys (those it sets).
+std::string settling_options(const BasinFigureSpec& b) {
+  std::string o;
+  auto add = [&](const char* option, const std::string& value) { o += std::string(" ") + option + " " + value; };
+  if (b.transient) add("--transient", std::to_string(*b.transient));
+  if (b.periods) add("--periods", std::to_string(*b.periods));
+  if (b.max_period) add("--max-period", std::to_string(*b.max_period));
+  if (b.cycles) add("--cycles", std::to_string(*b.cycles));
+  if (b.tol) add("--tol", format_double(*b.tol));
+  if (b.window) add("--window", std::to_string(*b.window));
+  if (b.indicator_periods) add("--indicator-periods", std::to_string(*b.indicator_periods));
+  if (b.match_tol) add("--match-tol", format_double(*b.match_tol));
+  return o;
+}
+
+// A settling check's message with the scene's key names instead of the command's options.
+std::string scene_keys(std::string m) {
+  for (const auto& [option, key] : {std::pair{"--indicator-periods", "indicator_periods"}, std::pair{"--max-period", "max_period"},
+                                    std::pair{"max-period", "max_period"}, std::pair{"--match-tol", "match_tol"},
+                                    std::pair{"--transient", "transient"}, std::pair{"--periods", "periods"},
+                                    std::pair{"--cycles", "cycles"}, std::pair{"--window", "window"}, std::pair{"--tol", "tol"}})
+    for (std::size_t at = m.find(option); at != std::string::npos; at = m.find(option, at + std::strlen(key)))
+      m.replace(at, std::strlen(option), key);
+  return m;
+}
+
 // The file a basins movie drawn `from` a folder reads for frame i.
 std::filesystem::path frame_file(const OutputSpec& o, std::size_t i) {
   char name[32];
@@ -106,16 +140,7 @@ void render_basin_movie(const SceneSpec& spec, const OutputSpec& o, const std::f
   const BasinFigureSpec& b = o.figure.basins;
   const ScanAxis& movie = *b.movie;
   const std::vector<Parameter> key{Parameter::resolve(spec, movie.key)};
-  // Drawn from files: every frame's is there before any frame is written.
-  if (!o.figure.from.empty())
-    for (std::size_t i = 0; i < movie.values.size(); ++i)
-      if (const std::filesystem::path file = frame_file(o, i); !std::filesystem::exists(file)) {
-        char value[32];
-        const auto end = std::to_chars(value, value + sizeof value, movie.values[i]).ptr;  // the shortest text that reads back exactly
-        throw std::runtime_error(o.name + ": frame " + std::to_string(i) + ": " + file.string() +
-                                 " is missing: make it with `cardan attractors " + spec.file.string() + " --set " + movie.key +
-                                 "=" + std::string(value, end) + " --json " + file.string() + "` (and the scene's other --set values)");
-      }
+
   const int width = o.figure.style.width, height = o.figure.style.height;
   const std::size_t count = movie.values.size();
   std::vector<std::unique_ptr<VideoSink>> videos;
@@ -195,6 +220,47 @@ void render_basin_movie(const SceneSpec& spec, const OutputSpec& o, const std::f
     std::fprintf(stderr, "cardan: %s/%s: %zu basin frames %dx%d over %s -> %s (%.1f s)\n", spec.name.c_str(), o.name.c_str(),
                  count, width, height, movie.key.c_str(), where.c_str(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+// Every basins output among `outputs` checked before anything is drawn: its settling keys, each
+// movie frame's scene (a drive), and the files it is drawn `from` (there, and of this plane and
+// these settings), so that a bad frame does not stop a movie half-way.
+void check_basin_outputs(const SceneSpec& spec, const std::vector<const OutputSpec*>& outputs) {
+  for (const OutputSpec* o : outputs) {
+    if (o->kind != OutputKind::figure || o->figure.kind != FigureKind::basins) continue;
+    const basins::BasinSettings settings = basin_settings(o->figure.basins);
+    try {
+      basins::check_settings(settings.settle);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(o->where + ": " + o->key + ": " + scene_keys(e.what()));
+    }
+    if (!o->figure.basins.movie) {
+      if (!o->figure.from.empty()) basins::read_attractors(o->figure.from, spec, settings);
+      continue;
+    }
+    const ScanAxis& movie = *o->figure.basins.movie;
+    const std::vector<Parameter> key{Parameter::resolve(spec, movie.key)};
+    for (std::size_t i = 0; i < movie.values.size(); ++i) {
+      const SceneSpec at = with_parameters(spec, key, {movie.values[i]});
+      const std::string frame = o->name + ": frame " + std::to_string(i) + " (" + movie.key + " = " + format_number(movie.values[i]) + ")";
+      try {
+        basins::check_basin_scene(at);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(frame + ": " + e.what());
+      }
+      if (o->figure.from.empty()) continue;
+      const std::filesystem::path file = frame_file(*o, i);
+      if (!std::filesystem::exists(file)) {
+        char value[32];
+        const auto end = std::to_chars(value, value + sizeof value, movie.values[i]).ptr;  // the shortest text that reads back exactly
+        throw std::runtime_error(frame + ": " + file.string() + " is missing: make it with `cardan attractors " +
+                                 shell_word(spec.file.string()) + " --set " + shell_word(movie.key + "=" + std::string(value, end)) +
+                                 settling_options(o->figure.basins) + " --json " + shell_word(file.string()) +
+                                 "` (with the scene's other --set values)");
+      }
+      basins::read_attractors(file, at, settings);
+    }
+  }
 }
 
 // What the chosen figures need of the chaos indicator, computed (or read) once: the scene's
@@ -288,6 +354,7 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   // A scanmap's scan file is read and checked first: a stale one stops the render before it runs.
   Indicators indicators(spec, options);
   indicators.read_files(chosen);
+  check_basin_outputs(spec, chosen);
 
   // One plan from every output of the scene (not only the chosen), so --only changes no bytes.
   runs::RunPlan plan = scene_run_plan(spec);

@@ -3,11 +3,15 @@
 // once (src/runs), then animations render into their frame sinks and figures into their files,
 // all on one GL context. A scanmap draws the scene's [scan], computed here (once for all of
 // them) or read from its `from` file; a sheet whose label names {verdict} gets each panel's
-// chaos indicator, computed here. `cardan render`, `render --write-hashes` and `check` all come here.
+// chaos indicator, computed here; a basins figure the attractors of the [scan] plane, computed or
+// read `from` `cardan attractors` files, and a basins movie one such figure per value of its movie
+// key into frame sinks. Files a figure is drawn from, and each movie frame's scene, are checked
+// before anything is drawn. `cardan render`, `render --write-hashes` and `check` all come here.
 //
 //   out/<scene>/<animation>/frame_000000.png ...     (frames = true, the default without video)
 //   out/<scene>/<animation>.mp4 / .webm / .gif        (video = ...)
 //   out/<scene>/<figure>.png / .pdf / .svg            (format = ..., default "png")
+//   out/<scene>/<basins movie>/frame_000000.png ..., <basins movie>.mp4 ...   (movie = {...})
 #pragma once
 
 #include <filesystem>

@@ -213,8 +213,9 @@ TEST_CASE("cardan attractors --shard and --merge give the bytes of one run", "[b
   const Refusal refusals[] = {
       {"--merge p1.json p3.json", "shards missing: 2/3"},
       {"--merge p1.json p2.json p3.json p1.json", "p1.json: shard 1/3 is given twice"},
-      {"--tol 1e-7 --merge p1.json p2.json p3.json", "p1.json: comes from another run than this one: its `attractors.settings`"},
-      {"--set model.omega=2.5 --merge p1.json p2.json p3.json", "p1.json: comes from another run than this one: its `fingerprint`"},
+      {"--tol 1e-7 --merge p1.json p2.json p3.json", "p1.json: comes from another plane of starts or other settings than this run"},
+      {"--tol 1e-7 --merge p1.json p2.json p3.json", "attractors.settings: transient 100, periods 1500, max_period 8, cycles 3, tol 1e-06"},
+      {"--set model.omega=2.5 --merge p1.json p2.json p3.json", "model.omega = 2 -> 2.5"},
       {"--merge p1.json one.json", "one.json: not a shard of `cardan attractors --shard`"},
   };
   for (const Refusal& r : refusals) {
@@ -225,6 +226,9 @@ TEST_CASE("cardan attractors --shard and --merge give the bytes of one run", "[b
     CHECK(res.err.find(r.says) != std::string::npos);
     CHECK_FALSE(fs::exists(folder() / "refused.json"));
   }
+  // What does not decide the cells (the scene's description, its outputs) may change between the shards and the merge.
+  CHECK(run_cardan("attractors " + plane + "--set 'scene.description=\"edited\"' --merge p1.json p2.json p3.json --json edited.json")
+            .status == 0);
   const Result plot = run_cardan("attractors " + plane + "--shard 1/3 --plot b.png --json refused.json");
   CHECK(plot.status == 2);
   CHECK(plot.err.find("--plot with --shard") != std::string::npos);

@@ -178,8 +178,8 @@ TEST_CASE("a basins figure and a movie drawn from `cardan attractors` files are 
   const testing::RunResult missing = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q --only movie");
   INFO(missing.err);
   CHECK(missing.status == 1);
-  CHECK(missing.err.find("frames/frame_000001.json is missing: make it with `cardan attractors read.toml --set model.omega=1.1 "
-                         "--json frames/frame_000001.json`") != std::string::npos);
+  CHECK(missing.err.find("frames/frame_000001.json is missing: make it with `cardan attractors 'read.toml' --set "
+                         "'model.omega=1.1' --json 'frames/frame_000001.json'`") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "out/flat/movie/frame_000000.png"));
   for (const char* shard : {"1/2", "2/2"})
     REQUIRE(testing::run_in(dir, CARDAN_BINARY, std::string("attractors read.toml -q --set model.omega=1.1 --shard ") + shard +
@@ -198,4 +198,13 @@ TEST_CASE("a basins figure and a movie drawn from `cardan attractors` files are 
   const testing::RunResult stale = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q --only movie");
   CHECK(stale.status == 1);
   CHECK(stale.err.find("model.omega = 1.3 -> 1.1") != std::string::npos);
+  // Another strobe phase is another map: refused too, before anything is drawn.
+  REQUIRE(testing::run_in(dir, CARDAN_BINARY,
+                          "attractors read.toml -q --set 'poincare={kind=\"strobe\", periods=10, phase=0.25}' --json still.json")
+              .status == 0);
+  fs::remove_all(dir / "out");
+  const testing::RunResult phase = testing::run_in(dir, CARDAN_BINARY, "render read.toml -q");
+  CHECK(phase.status == 1);
+  CHECK(phase.err.find("attractors.phase: 0.25 -> 0") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
 }
