@@ -130,7 +130,7 @@ TEST_CASE("cardan attractors refuses bad input, naming the key or the option", "
   }
 }
 
-// The flat link of scenes/basins.toml has L(-q, -q', t) = L(q, q', t): q -> -q turns the chain a
+// The flat link of scenes/basins.toml has L(-q, -q', t) = L(q, q', t): q -> -q turns the link a
 // half turn about the vertical and the drive angle by pi, and a link whose inertia is diagonal in
 // its frame looks the same turned by pi about its own axis (docs/basins.md, "Symmetries"). So the
 // strobe map commutes with x -> -x: attractors come in mirror pairs (or are their own mirror) and
