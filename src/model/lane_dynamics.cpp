@@ -5,11 +5,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "model/lane_model.hpp"
+#include "model/lane_tangent_model.hpp"
 
 namespace cardan {
 
 LaneDynamics::~LaneDynamics() = default;
+
+void LaneDynamics::set_quadratures(int, bool, double) {
+  throw std::logic_error("lanes: the plain dynamics have no quadratures");
+}
 
 LaneShape LaneShape::of(const Model& model) {
   LaneShape s;
@@ -34,6 +38,14 @@ std::unique_ptr<LaneDynamics> make_lane_dynamics(int width, const LaneShape& sha
   if (width == 4) return std::unique_ptr<LaneDynamics>(detail::new_lane_dynamics_avx2(shape));
 #endif
   return std::unique_ptr<LaneDynamics>(detail::new_lane_dynamics_sse2(shape));
+}
+
+std::unique_ptr<LaneDynamics> make_lane_tangent_dynamics(int width, const LaneShape& shape) {
+  if (!lanes_available(width)) throw std::invalid_argument("lanes: width " + std::to_string(width) + " does not run here");
+#if defined(CARDAN_HAVE_AVX2_LANES)
+  if (width == 4) return std::unique_ptr<LaneDynamics>(detail::new_lane_tangent_avx2(shape));
+#endif
+  return std::unique_ptr<LaneDynamics>(detail::new_lane_tangent_sse2(shape));
 }
 
 }  // namespace cardan

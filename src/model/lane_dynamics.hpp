@@ -55,6 +55,9 @@ class LaneDynamics {
   // singular, with its first failed pivot in pivots[l] (where Dynamics would have thrown); every
   // other lane is exact.
   virtual unsigned evaluate(const double* x, const double* t, double* dxdt, LanePivot* pivots) = 0;
+  // The variational system's evaluators (make_lane_tangent_dynamics): lane l's quadratures run
+  // from time t0 on, or not at all. The plain evaluator has none (std::logic_error).
+  virtual void set_quadratures(int lane, bool counting, double t0);
 };
 
 // Whether this machine runs `width` lanes: 2 always, 4 on a CPU with AVX2 (in an x86-64 build).
@@ -62,5 +65,10 @@ bool lanes_available(int width);
 
 // An evaluator of `width` (2 or 4, available) lanes for models of `shape`.
 std::unique_ptr<LaneDynamics> make_lane_dynamics(int width, const LaneShape& shape);
+
+// The same for the variational system with one tangent vector and MEGNO's quadratures
+// (integrate/tangent_system.hpp): a lane's state is s = (x, v, w, u, p), 8N + 3 entries, laid out
+// as evaluate's x, and evaluate gives ds/dt, lane l bit for bit TangentSystem::rhs of lane l alone.
+std::unique_ptr<LaneDynamics> make_lane_tangent_dynamics(int width, const LaneShape& shape);
 
 }  // namespace cardan

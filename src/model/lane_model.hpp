@@ -183,6 +183,9 @@ class LaneDynamicsFor final : public LaneDynamics {
 // the result.
 LaneDynamics* new_lane_dynamics_sse2(const LaneShape& shape);
 LaneDynamics* new_lane_dynamics_avx2(const LaneShape& shape);
+// The variational system's (lane_tangent_model.hpp), in the same units.
+LaneDynamics* new_lane_tangent_sse2(const LaneShape& shape);
+LaneDynamics* new_lane_tangent_avx2(const LaneShape& shape);
 
 }  // namespace cardan::detail
 

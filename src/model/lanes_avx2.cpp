@@ -3,7 +3,7 @@
 // (lane_dynamics.cpp). Everything instantiated here is on a type of this file's anonymous
 // namespace, so no function compiled with AVX instructions has external linkage but the factory
 // (tests/sim/lanes_symbols_test.sh checks the object file).
-#include "model/lane_model.hpp"
+#include "model/lane_tangent_model.hpp"
 
 namespace cardan::detail {
 
@@ -12,5 +12,7 @@ struct Avx2 {};
 }  // namespace
 
 LaneDynamics* new_lane_dynamics_avx2(const LaneShape& shape) { return new LaneDynamicsFor<4, Avx2>(shape); }
+
+LaneDynamics* new_lane_tangent_avx2(const LaneShape& shape) { return new LaneTangentFor<4, Avx2>(shape); }
 
 }  // namespace cardan::detail

@@ -1,5 +1,6 @@
-// The lane evaluator of width 2 in the build's baseline instruction set (SSE2 on x86-64).
-#include "model/lane_model.hpp"
+// The lane evaluators of width 2 (plain and variational) in the build's baseline instruction set
+// (SSE2 on x86-64).
+#include "model/lane_tangent_model.hpp"
 
 namespace cardan::detail {
 
@@ -8,5 +9,7 @@ struct Baseline {};
 }  // namespace
 
 LaneDynamics* new_lane_dynamics_sse2(const LaneShape& shape) { return new LaneDynamicsFor<2, Baseline>(shape); }
+
+LaneDynamics* new_lane_tangent_sse2(const LaneShape& shape) { return new LaneTangentFor<2, Baseline>(shape); }
 
 }  // namespace cardan::detail

@@ -38,4 +38,24 @@ class Variational {
   int K_;
 };
 
+// MEGNO's quadratures q = (w, u, p) beside the first tangent vector v (chaos/tangent_flow.hpp
+// defines them): their rates at tau = t - t0 > 0 from v and its rate dv (n entries each),
+//   w' = sigma (v . v') / (v . v),   u' = w,   p' = u / tau,
+// with sigma = 2^-7 scaling them in the error norm. For doubles and for lanes (the same
+// operations in the same order); where tau <= 0, or the quadratures do not run yet, the caller
+// sets the rates to 0.
+inline constexpr double kQuadratureScale = 0x1p-7;
+
+template <class T>
+inline void quadrature_rates(int n, const T* v, const T* dv, const T* q, const T& tau, T* dq) {
+  T vdv = 0.0, vv = 0.0;
+  for (int i = 0; i < n; ++i) {
+    vdv += v[i] * dv[i];
+    vv += v[i] * v[i];
+  }
+  dq[0] = kQuadratureScale * vdv / vv;
+  dq[1] = q[0];
+  dq[2] = q[1] / tau;
+}
+
 }  // namespace cardan
