@@ -2,6 +2,7 @@ add_library(cardan_integrate
   integrate.cpp
   run_checks.cpp
   ensemble.cpp
+  tangent_system.cpp
   lane_steppers_sse2.cpp
   poincare.cpp
   time_grid.cpp

@@ -70,24 +70,56 @@ detail::LaneStepper* new_stepper(int width, Method method, LaneDynamics& dynamic
   return detail::new_lane_stepper_sse2(method, dynamics, n, spec.atol, spec.rtol);
 }
 
+// The entries of a member's state: x, or the variational system's s.
+std::size_t state_size_of(const EnsembleMember& m) {
+  return m.tangents.vectors > 0 ? tangent_state_size(*m.model, m.tangents.vectors) : static_cast<std::size_t>(m.model->state_size());
+}
+
 // What integrate_at checks of its arguments before it runs, with its messages.
 void check_arguments(const IntegratorSpec& spec, const EnsembleMember& m) {
-  if (m.x0.size() != static_cast<std::size_t>(m.model->state_size()))
-    throw std::invalid_argument("integrate_at: the state has the wrong size");
+  if (m.x0.size() != state_size_of(m))
+    throw std::invalid_argument(m.tangents.vectors > 0 ? "integrate_extended_at: the state has the wrong size"
+                                                       : "integrate_at: the state has the wrong size");
   if (!(spec.rtol > 0) || !(spec.atol > 0)) throw std::invalid_argument("integrator: rtol and atol must be > 0");
   if (!(spec.dt > 0)) throw std::invalid_argument("integrator.dt: must be > 0");
 }
 
-// One member through integrate_at.
-void run_alone(const IntegratorSpec& spec, EnsembleMember& m) {
-  RunStats stats;
-  try {
-    stats = integrate_at(*m.model, spec, m.x0, m.t0, m.count, m.time, m.observe);
-  } catch (...) {
-    m.finish(RunStats{}, std::current_exception());
-    return;
+// The integrator a member starts with: its own first trial step, if it has one.
+IntegratorSpec member_spec(const IntegratorSpec& spec, const EnsembleMember& m) {
+  IntegratorSpec s = spec;
+  if (m.dt > 0) s.dt = m.dt;
+  return s;
+}
+
+// One member through integrate_at (integrate_extended_at), and the members it continues with.
+void run_alone(const IntegratorSpec& spec, EnsembleMember& first) {
+  for (EnsembleMember m = std::move(first);;) {
+    RunStats stats;
+    try {
+      const IntegratorSpec s = member_spec(spec, m);
+      if (m.tangents.vectors > 0) {
+        const TangentSystem system(*m.model, m.tangents);
+        stats = integrate_extended_at(system, s, m.x0, m.t0, m.count, m.time, m.observe);
+      } else {
+        stats = integrate_at(*m.model, s, m.x0, m.t0, m.count, m.time, m.observe);
+      }
+    } catch (...) {
+      m.finish(RunStats{}, std::current_exception());
+      return;
+    }
+    m.finish(stats, nullptr);
+    EnsembleMember next;
+    if (!m.then || !m.then(next)) return;
+    m = std::move(next);
   }
-  m.finish(stats, nullptr);
+}
+
+// The tangent vectors a member has in lanes: 0 or 1 (with its quadratures), for up to three
+// links (the lane stepper's state holds 32 entries); -1 when it must run alone.
+int lane_tangents(const EnsembleMember& m) {
+  if (m.tangents.vectors == 0) return 0;
+  if (m.tangents.vectors == 1 && tangent_state_size(*m.model, 1) <= rk::kMaxLaneState) return 1;
+  return -1;
 }
 
 // One trajectory in a lane: Loop::controlled's variables.
@@ -109,6 +141,8 @@ struct Lane {
 struct Block {
   LaneShape shape;
   Method method;
+  int tangents;  // 0, or 1: the variational system
+
   LaneMethod control;
   int width, n;
   std::unique_ptr<LaneDynamics> dynamics;
@@ -154,25 +188,31 @@ class Ensemble {
       source_done_ = true;
       return false;
     }
-    const Method method = resolve_method(*m.model, spec_.method);
-    if (!runs_in_lanes(method)) {
-      run_alone(spec_, m);
-      return true;
-    }
-    block_for(LaneShape::of(*m.model), method, m.model->state_size()).queue.push_back(std::move(m));
+    if (!queue(std::move(m))) run_alone(spec_, m);
     return true;
   }
 
-  Block& block_for(const LaneShape& shape, Method method, int n) {
+  // Queues m for the block of its shape, method and tangents; false (m untouched) when it cannot
+  // run in lanes.
+  bool queue(EnsembleMember&& m) {
+    const Method method = resolve_method(*m.model, spec_.method);
+    const int tangents = lane_tangents(m);
+    if (!runs_in_lanes(method) || tangents < 0) return false;
+    block_for(LaneShape::of(*m.model), method, tangents, static_cast<int>(state_size_of(m))).queue.push_back(std::move(m));
+    return true;
+  }
+
+  Block& block_for(const LaneShape& shape, Method method, int tangents, int n) {
     for (auto& b : blocks_)
-      if (b->shape == shape && b->method == method) return *b;
+      if (b->shape == shape && b->method == method && b->tangents == tangents) return *b;
     auto b = std::make_unique<Block>();
     b->shape = shape;
     b->method = method;
+    b->tangents = tangents;
     b->control = lane_method(method);
     b->width = width_;
     b->n = n;
-    b->dynamics = make_lane_dynamics(width_, shape);
+    b->dynamics = tangents ? make_lane_tangent_dynamics(width_, shape) : make_lane_dynamics(width_, shape);
     b->stepper.reset(new_stepper(width_, method, *b->dynamics, n, spec_));
     blocks_.push_back(std::move(b));
     return *blocks_.back();
@@ -215,14 +255,19 @@ class Ensemble {
       end(b, l, std::current_exception());
       return;
     }
-    b.dynamics->set_model(l, *lane.member.model);
+    set_lane_model(b, l, lane.member);
     b.stepper->load(l, lane.member.x0.data());
     lane.x = lane.member.x0;
     lane.t = lane.member.t0;
-    lane.dt = spec_.dt;
+    lane.dt = lane.member.dt > 0 ? lane.member.dt : spec_.dt;
     lane.controller = {};
     lane.next = 0;
     reach_stops(b, l);
+  }
+
+  void set_lane_model(Block& b, int l, const EnsembleMember& m) {
+    b.dynamics->set_model(l, *m.model);
+    if (b.tangents) b.dynamics->set_quadratures(l, m.tangents.counting, m.tangents.t0);
   }
 
   // Observes the stops the lane has reached (all with t >= stop); ends it after its last.
@@ -257,6 +302,15 @@ class Ensemble {
     lane.member = {};
     lane.checks.reset();
     m.finish(stats, error);
+    EnsembleMember next;
+    if (error || !m.then || !m.then(next)) return;
+    // The continuation takes this lane when it is of this block, else its own block's queue.
+    if (resolve_method(*next.model, spec_.method) == b.method && lane_tangents(next) == b.tangents &&
+        LaneShape::of(*next.model) == b.shape) {
+      start(b, l, std::move(next));
+    } else if (!queue(std::move(next))) {
+      run_alone(spec_, next);
+    }
   }
 
   // Idle lanes take the state, model, time and step of a busy lane, once.
@@ -269,7 +323,7 @@ class Ensemble {
     for (int l = 0; l < b.width; ++l) {
       Lane& lane = b.lanes[l];
       if (lane.busy || lane.shadowing) continue;
-      b.dynamics->set_model(l, *src.member.model);
+      set_lane_model(b, l, src.member);
       b.stepper->load(l, src.x.data());
       lane.idle_t = src.t;
       lane.idle_h = src.dt;

@@ -10,8 +10,14 @@
 // observations, stats and error are bit for bit those of integrate_at for it alone, whatever the
 // lane width, the other members or the thread.
 //
+// A member may integrate the variational system instead (tangent_system.hpp: one tangent vector
+// and MEGNO's quadratures, for chains of up to three links, in lanes too), start with a trial step
+// of its own, and continue in its lane with a member it makes when it ends (the next period of a
+// chaos indicator, renormalised: chaos/megno.hpp).
+//
 // Lanes need one of cardan's explicit embedded Runge-Kutta pairs (runs_in_lanes); members of
-// other methods are integrated one at a time by integrate_at on the same thread.
+// other methods (or of more tangent vectors or links) are integrated one at a time by
+// integrate_at (integrate_extended_at) on the same thread.
 #pragma once
 
 #include <cstddef>
@@ -22,6 +28,7 @@
 #include <vector>
 
 #include "integrate/integrate.hpp"
+#include "integrate/tangent_system.hpp"
 #include "model/model.hpp"
 #include "scene/spec.hpp"
 
@@ -38,6 +45,14 @@ struct EnsembleMember {
   // Called once when the member ends: its stats and no error, or an empty RunStats and the error
   // that stopped it (integrate_at's exception; what was observed before stays observed). Must not throw.
   std::function<void(const RunStats&, std::exception_ptr)> finish;
+  // Optional. With vectors > 0 the member integrates TangentSystem(*model, tangents), and x0 and
+  // the observed states are its state s (tangent_state_size entries).
+  TangentSpec tangents;
+  // The first trial step, when > 0; else the integrator's dt.
+  double dt = 0;
+  // Optional, called after a finish without error: fills in the member that takes over the
+  // lane (returns true), or returns false. Must not throw.
+  std::function<bool(EnsembleMember&)> then;
 };
 
 // Fills in the next member and returns true, or returns false when none is left. Ensembles on
