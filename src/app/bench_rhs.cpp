@@ -1,8 +1,8 @@
 // `cardan bench --rhs`: thread-CPU time of one right-hand-side evaluation q, q' -> q'' of the
 // paper's chain for 1, 2 and 5 links, both kinematics, the closed form too, of the tangent
 // dynamics (F, J V) for 1, 2 and 4N tangent vectors and the full Jacobian, and per lane of the
-// lane evaluators (model/lane_dynamics.hpp) of widths 1 (the scalar Dynamics), 2 and 4 for the
-// double link (medians of repeats).
+// lane evaluators (model/lane_dynamics.hpp) of widths 1 (the scalar Dynamics, or TangentSystem),
+// 2 and 4 for the double link, plain and variational (medians of repeats).
 #include <algorithm>
 #include <cstdio>
 #include <random>
@@ -12,6 +12,7 @@
 #include "io/provenance.hpp"
 #include "io/system.hpp"
 #include "io/version.hpp"
+#include "integrate/tangent_system.hpp"
 #include "model/dynamics.hpp"
 #include "model/lane_dynamics.hpp"
 
@@ -122,27 +123,33 @@ struct LaneTiming {
   double ns_per_lane;
   double speedup;  // scalar ns per evaluation / this width's ns per lane
 };
-std::vector<LaneTiming> ns_per_lane(const Model& model, int repeats) {
+// With `tangent`, the variational system with one tangent vector and MEGNO's quadratures
+// running (TangentSystem; its lane evaluator) instead of the plain dynamics.
+std::vector<LaneTiming> ns_per_lane(const Model& model, int repeats, bool tangent) {
   std::vector<int> widths{1};
   for (int w : {2, 4})
     if (lanes_available(w)) widths.push_back(w);
-  const int n = model.state_size();
+  const int n = tangent ? static_cast<int>(tangent_state_size(model, 1)) : model.state_size();
   const auto states = random_vectors(n, 64, 7);
   Dynamics dyn(model);
+  const TangentSystem system(model, TangentSpec{1, true, -1.0});
   std::vector<double> dx(n);
   std::vector<std::unique_ptr<LaneDynamics>> lanes(widths.size());
   std::vector<std::vector<double>> packed(widths.size());
   for (std::size_t k = 1; k < widths.size(); ++k) {
     const int w = widths[k];
-    lanes[k] = make_lane_dynamics(w, LaneShape::of(model));
-    for (int l = 0; l < w; ++l) lanes[k]->set_model(l, model);
+    lanes[k] = tangent ? make_lane_tangent_dynamics(w, LaneShape::of(model)) : make_lane_dynamics(w, LaneShape::of(model));
+    for (int l = 0; l < w; ++l) {
+      lanes[k]->set_model(l, model);
+      if (tangent) lanes[k]->set_quadratures(l, true, -1.0);
+    }
     // 64 groups of w states, lane-minor: group g holds states g, g + 1, ..., g + w - 1 (mod 64).
     packed[k].resize(static_cast<std::size_t>(64 * n * w));
     for (int g = 0; g < 64; ++g)
       for (int l = 0; l < w; ++l)
         for (int i = 0; i < n; ++i) packed[k][static_cast<std::size_t>((g * n + i) * w + l)] = states[(g + l) & 63][i];
   }
-  const int evals = 200000;
+  const int evals = tangent ? 100000 : 200000;
   std::vector<std::vector<double>> ns(widths.size()), ratios(widths.size());
   double sink = 0;
   std::vector<double> out(static_cast<std::size_t>(n * kMaxLanes));
@@ -154,7 +161,11 @@ std::vector<LaneTiming> ns_per_lane(const Model& model, int repeats) {
       const double t0 = io::thread_cpu_seconds();
       if (w == 1) {
         for (int i = 0; i < calls; ++i) {
-          dyn(states[i & 63], dx, 0.001 * i);
+          if (tangent) {
+            system.rhs(states[i & 63].data(), dx.data(), 0.001 * i);
+          } else {
+            dyn(states[i & 63], dx, 0.001 * i);
+          }
           sink += dx[n - 1];
         }
       } else {
@@ -241,19 +252,24 @@ void run_rhs_bench(const BenchOptions& o) {
   }
   std::printf("\nlanes: W trajectories per evaluation, one per vector lane (docs/ensembles.md), the double link;\n"
               "ns per evaluation per lane (thread CPU time, median of %d runs), and the median ratio of the\n"
-              "scalar evaluation's time to it (timed in turn); width 1 is the scalar Dynamics\n",
+              "scalar evaluation's time to it (timed in turn); width 1 is the scalar Dynamics (plain) or\n"
+              "TangentSystem (tangent: one tangent vector and MEGNO's quadratures, as a MEGNO cell)\n",
               o.repeats);
-  std::printf("%-9s %6s %12s %9s\n", "kinematics", "width", "ns/lane", "speedup");
+  std::printf("%-9s %-8s %6s %12s %9s\n", "kinematics", "system", "width", "ns/lane", "speedup");
   struct LaneRow {
     std::string kinematics;
+    bool tangent;
     LaneTiming timing;
   };
   std::vector<LaneRow> lane_rows;
-  for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
-    const Model model = Model::compile(paper_chain(2, kin));
-    for (const LaneTiming& t : ns_per_lane(model, o.repeats)) {
-      lane_rows.push_back({std::string(model.joint->name), t});
-      std::printf("%-9s %6d %12.1f %9.2f\n", model.joint->name.data(), t.width, t.ns_per_lane, t.speedup);
+  for (bool tangent : {false, true}) {
+    for (Kinematics kin : {Kinematics::gimbal, Kinematics::hooke}) {
+      const Model model = Model::compile(paper_chain(2, kin));
+      for (const LaneTiming& t : ns_per_lane(model, o.repeats, tangent)) {
+        lane_rows.push_back({std::string(model.joint->name), tangent, t});
+        std::printf("%-9s %-8s %6d %12.1f %9.2f\n", model.joint->name.data(), tangent ? "tangent" : "plain", t.width,
+                    t.ns_per_lane, t.speedup);
+      }
     }
   }
   if (!lanes_available(4)) std::printf("(width 4 needs AVX2, which this CPU lacks)\n");
@@ -278,6 +294,7 @@ void run_rhs_bench(const BenchOptions& o) {
     for (const auto& r : lane_rows)
       doc["lanes"].push_back({{"links", 2},
                               {"kinematics", r.kinematics},
+                              {"system", r.tangent ? "tangent" : "plain"},
                               {"width", r.timing.width},
                               {"ns_per_lane", r.timing.ns_per_lane},
                               {"speedup", r.timing.speedup}});

@@ -110,14 +110,16 @@ void add_scan_command(CLI::App& app) {
       "  cardan merge out/kseries_scan/scan.csv out/kseries_scan/scan.shard-*-of-2.csv\n"
       "  cardan scan scenes/kseries_scan.toml --npz      # out/kseries_scan/scan.npz, for numpy.load\n"
       "One row per cell (ix,iy,x,y,indicator,verdict,time,evaluations), y major: cell c = iy * nx + ix.\n"
-      "Shard I/N holds the cells with c % N == I - 1. The bytes are the same for any --threads and\n"
-      "sharding. A cell in numerical trouble stops the scan, naming the cell, and writes nothing.\n"
+      "Shard I/N holds the cells with c % N == I - 1. The bytes are the same for any --threads,\n"
+      "sharding and CARDAN_LANES (docs/ensembles.md). A cell in numerical trouble stops the scan, naming the cell, and writes nothing.\n"
       "--npz (or an --out name ending in .npz) writes the cells as a NumPy archive instead:\n"
       "numpy.load(f)[\"cells\"], a structured array in cell order, the record in [\"provenance\"].");
   add_scene_args(cmd, o->scene);
   cmd->add_option("--out", o->out, "Output file (default out/<scene>/scan.csv, or scan.shard-I-of-N.csv); a name ending in .npz writes NumPy");
   cmd->add_flag("--npz", o->npz, "Write a NumPy archive (.npz) instead of CSV: out/<scene>/scan.npz, or scan.shard-I-of-N.npz");
-  add_threads(cmd, o->scene.threads, "Worker threads, one cell each (default: all cores, more workers when that evens out the rounds)");
+  add_threads(cmd, o->scene.threads,
+              "Worker threads, each integrating cells in vector lanes (4 with AVX2, 2 with SSE2, CARDAN_LANES=1|2|4 "
+              "forces it; chains of up to 3 links) (default: all cores, the lanes filled first)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (the cells c with c % N == I - 1), for job arrays");
   cmd->callback([o] { run_scan_command(*o); });
 }

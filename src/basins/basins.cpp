@@ -181,29 +181,32 @@ std::vector<Settled> settle_starts(const SceneSpec& scene, const StrobeMap& map,
                           : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), N, width);
   run_parallel(widths.size(), static_cast<int>(widths.size()), [&](std::size_t w) { worker(widths[w]); });
 
-  // The verdicts of the starts that did not settle, before the first failed start.
+  // The verdicts of the starts that did not settle, before the first failed start: their MEGNO
+  // runs in lanes, each bit for bit judge()'s alone.
   std::sort(unsettled.begin(), unsettled.end());
-  run_parallel(unsettled.size(), options.threads, [&](std::size_t i) {
-    const std::size_t k = unsettled[i];
-    {
-      std::lock_guard lock(mutex);
-      if (k > limit) return;
-    }
-    std::exception_ptr error;
-    try {
-      state[k]->judge(map);
-    } catch (const std::exception&) {
-      error = std::current_exception();
-    }
+  while (!unsettled.empty() && unsettled.back() > limit) unsettled.pop_back();
+  std::vector<chaos::MegnoJob> jobs;
+  for (std::size_t k : unsettled) jobs.push_back(state[k]->verdict_job(map));
+  chaos::MegnoEnsembleOptions verdicts;
+  verdicts.threads = options.threads;
+  verdicts.lanes = lanes;
+  verdicts.progress = [&](std::size_t, std::size_t) {
     std::lock_guard lock(mutex);
-    if (error) {
-      fail(k, std::move(error));
-      return;
+    report();
+  };
+  std::vector<std::exception_ptr> verdict_failures;
+  const std::vector<chaos::Megno> megnos = chaos::megno_ensemble(jobs, map.integrator(), verdict_failures, verdicts);
+  for (std::size_t i = 0; i < unsettled.size(); ++i) {
+    const std::size_t k = unsettled[i];
+    if (k > limit) break;
+    if (verdict_failures[i]) {
+      fail(k, verdict_failures[i]);
+      continue;
     }
+    state[k]->judge_with(megnos[i]);
     out[k] = state[k]->take();
     state[k].reset();
-    report();
-  });
+  }
 
   for (std::size_t k = 0; k < N; ++k) {
     if (!failures[k]) continue;

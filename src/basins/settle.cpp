@@ -135,10 +135,19 @@ void Settling::close() {
 
 void Settling::judge(const StrobeMap& map) {
   if (settled_) return;
+  const chaos::MegnoJob job = verdict_job(map);
+  judge_with(chaos::megno(*job.model, map.integrator(), job.x0, job.periods, job.transient));
+}
+
+chaos::MegnoJob Settling::verdict_job(const StrobeMap& map) const {
   if (!closed_) throw std::logic_error("Settling::judge: the start still has chunks to run");
   const auto last = out_.last();
-  const chaos::Megno g = chaos::megno(map.model(), map.integrator(), std::vector<double>(last.begin(), last.end()),
-                                      s_.indicator_periods, 0);
+  // The map's own model (the map outlives the run, so it is not owned).
+  return {std::shared_ptr<const Model>(std::shared_ptr<const Model>(), &map.model()),
+          std::vector<double>(last.begin(), last.end()), s_.indicator_periods, 0};
+}
+
+void Settling::judge_with(const chaos::Megno& g) {
   out_.megno = g.mean;
   out_.exponent = g.largest;
   out_.evaluations += g.evaluations;

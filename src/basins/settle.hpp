@@ -21,6 +21,8 @@
 // The largest finite-time Lyapunov exponent of the same MEGNO run (1/s) comes with it.
 #pragma once
 
+#include "chaos/megno.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -93,6 +95,10 @@ class Settling {
   // After the last chunk, when it did not settle: MEGNO from its last point and the verdict.
   // Throws NumericalError.
   void judge(const StrobeMap& map);
+  // The same in two halves, for MEGNO runs in lanes (chaos::megno_ensemble): the run judge makes,
+  // and the verdict from its result.
+  chaos::MegnoJob verdict_job(const StrobeMap& map) const;
+  void judge_with(const chaos::Megno& g);
   // The result (after judge when it did not settle).
   Settled take() { return std::move(out_); }
 

@@ -34,7 +34,11 @@ double default_threshold(Indicator indicator) {
 IndicatorValue evaluate_indicator(const SceneSpec& scene, Indicator indicator, std::int64_t periods,
                                   std::int64_t transient, double threshold) {
   const Model model = Model::compile(scene.model);
-  const Megno m = megno(model, scene.integrator, initial_state(model, scene.initial), periods, transient);
+  return indicator_value(megno(model, scene.integrator, initial_state(model, scene.initial), periods, transient), indicator,
+                         threshold);
+}
+
+IndicatorValue indicator_value(const Megno& m, Indicator indicator, double threshold) {
   IndicatorValue out;
   out.value = indicator == Indicator::megno ? m.mean : m.largest;
   out.chaotic = out.value > threshold;

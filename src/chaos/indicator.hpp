@@ -20,6 +20,10 @@ struct IndicatorValue {
 // The scene's default verdict threshold for an indicator (the scan's `threshold` key overrides it).
 double default_threshold(Indicator indicator);
 
+// A MEGNO run's indicator and verdict.
+struct Megno;
+IndicatorValue indicator_value(const Megno& m, Indicator indicator, double threshold);
+
 // Integrates `scene` (already carrying the cell's values) and returns its indicator. Throws
 // runs-style errors (time, link, cause) on numerical trouble, like a simulation would.
 IndicatorValue evaluate_indicator(const SceneSpec& scene, Indicator indicator, std::int64_t periods,

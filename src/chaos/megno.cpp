@@ -1,38 +1,198 @@
-// MEGNO (megno.hpp) on the tangent flow of tangent_flow.hpp with one vector. Y needs the log
+// MEGNO (megno.hpp) on the variational system of tangent_flow.hpp with one vector. Y needs the log
 // growth rate of v at every instant, not only at the period ends where v is renormalised, so its
 // quadratures (w = ln|v|, u = int w, p = int u / tau: tangent_flow.hpp) are integrated with the
 // orbit, in the same state and under the same error control, and
 // <Y>(t) = 2 (u - p) / tau. The renormalisations' ln|v| sum gives the largest exponent on the way.
+//
+// One orbit is a MegnoRun: each drive period an ensemble member (integrate/ensemble.hpp) from the
+// state the last one left, at the mean accepted step of the last as its first trial step, as
+// TangentFlow advances; when it ends, the tangent vector is renormalised and the next period
+// continues in the same lane. megno() runs one orbit alone, megno_ensemble many in lanes, on
+// the same code.
 #include "chaos/megno.hpp"
 
+#include <atomic>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+
+#include "integrate/ensemble.hpp"
+#include "integrate/poincare.hpp"
+#include "model/lane_dynamics.hpp"
 
 namespace cardan::chaos {
 
+namespace {
+
+class MegnoRun : public std::enable_shared_from_this<MegnoRun> {
+ public:
+  using Ended = std::function<void(Megno&&, std::exception_ptr)>;
+
+  MegnoRun(std::shared_ptr<const Model> model, const IntegratorSpec& integrator, const std::vector<double>& x0,
+           std::int64_t periods, std::int64_t transient)
+      : model_(std::move(model)), integrator_(integrator), periods_(periods), transient_(transient) {
+    if (periods < 1) throw std::invalid_argument("MEGNO: periods must be >= 1 (got " + std::to_string(periods) + ")");
+    if (transient < 0) throw std::invalid_argument("MEGNO: transient must be >= 0 (got " + std::to_string(transient) + ")");
+    // TangentFlow's checks and its start: x0 with the vector initial_tangents(4N, 1), no quadratures.
+    if (model_->omega == 0.0)
+      throw std::invalid_argument("chaos indicators renormalise once per drive period T = 2 pi / |omega|: model.omega must not be 0");
+    T_ = drive_period(*model_);
+    n4_ = static_cast<std::size_t>(model_->state_size());
+    if (x0.size() != n4_) throw std::invalid_argument("tangent flow: the state has the wrong size");
+    s_.assign(tangent_state_size(*model_, 1), 0.0);
+    std::copy(x0.begin(), x0.end(), s_.begin());
+    const Eigen::MatrixXd V = initial_tangents(static_cast<int>(n4_), 1);
+    std::copy(V.data(), V.data() + V.size(), s_.begin() + static_cast<std::ptrdiff_t>(n4_));
+  }
+
+  bool done() const { return n_ == transient_ + periods_; }
+
+  // The next period as a member, which holds this run; `ended` is told the result when the orbit
+  // is done, or the error that stopped it.
+  void member(EnsembleMember& m, const Ended& ended) {
+    if (n_ == transient_) {
+      tangents_.counting = true;
+      tangents_.t0 = t_;
+      std::fill(s_.end() - 3, s_.end(), 0.0);
+    }
+    const double t_next = static_cast<double>(n_ + 1) * T_;
+    m.model = model_;
+    m.x0 = s_;
+    m.t0 = t_;
+    m.count = 1;
+    m.time = [t_next](std::int64_t) { return t_next; };
+    const std::shared_ptr<MegnoRun> self = shared_from_this();
+    m.observe = [self](double, std::span<const double> s) { std::copy(s.begin(), s.end(), self->s_.begin()); };
+    m.tangents = tangents_;
+    m.dt = integrator_.dt;
+    m.finish = [self, t_next, ended](const RunStats& stats, std::exception_ptr error) {
+      if (error) {
+        self->failed_ = true;
+        ended(Megno{}, std::move(error));
+        return;
+      }
+      self->period_done(stats, t_next);
+      if (self->done()) ended(std::move(self->out_), nullptr);
+    };
+    m.then = [self, ended](EnsembleMember& next) {
+      if (self->done() || self->failed_ || (self->stop_ && self->stop_->load())) return false;
+      self->member(next, ended);
+      return true;
+    };
+  }
+
+  // No more periods once this is set (the ensemble's other orbit failed).
+  void stop_with(const std::atomic<bool>* stop) { stop_ = stop; }
+  Progress progress;
+  bool keep_running = true;  // Megno::running
+
+ private:
+  // TangentFlow::advance's end and megno()'s loop body.
+  void period_done(const RunStats& stats, double t_next) {
+    out_.evaluations += stats.rhs_evals;
+    detail::next_first_step(*model_, integrator_, stats, t_, t_next);
+    t_ = t_next;
+    const double log_r = detail::renormalise_tangents(s_.data() + n4_, static_cast<int>(n4_), 1)[0];
+    if (n_ >= transient_) {
+      log_growth_ += log_r;
+      if (keep_running) out_.running.push_back(detail::megno_of(&s_[2 * n4_], t_ - tangents_.t0));
+    }
+    ++n_;
+    if (progress) progress(n_, transient_ + periods_);
+    if (done()) {
+      out_.mean = detail::megno_of(&s_[2 * n4_], t_ - tangents_.t0);
+      out_.time = static_cast<double>(periods_) * T_;
+      out_.largest = log_growth_ / out_.time;
+      out_.periods = periods_;
+    }
+  }
+
+  std::shared_ptr<const Model> model_;
+  IntegratorSpec integrator_;
+  std::int64_t periods_, transient_;
+  double T_ = 0;
+  std::size_t n4_ = 0;
+  std::vector<double> s_;
+  double t_ = 0;
+  std::int64_t n_ = 0;
+  TangentSpec tangents_{1, false, 0.0};
+  double log_growth_ = 0;
+  bool failed_ = false;
+  const std::atomic<bool>* stop_ = nullptr;
+  Megno out_;
+};
+
+}  // namespace
+
 Megno megno(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, std::int64_t periods,
             std::int64_t transient, const Progress& progress) {
-  if (periods < 1) throw std::invalid_argument("MEGNO: periods must be >= 1 (got " + std::to_string(periods) + ")");
-  if (transient < 0) throw std::invalid_argument("MEGNO: transient must be >= 0 (got " + std::to_string(transient) + ")");
-  detail::TangentFlow flow(model, integrator, x0, 1);
-  const std::int64_t total = transient + periods;
+  auto run = std::make_shared<MegnoRun>(std::make_shared<const Model>(model), integrator, x0, periods, transient);
+  run->progress = progress;
   Megno out;
-  double log_growth = 0;
-  for (std::int64_t n = 0; n < total; ++n) {
-    if (n == transient) flow.start_megno();
-    flow.advance();
-    const double log_r = flow.renormalise()[0];
-    if (n >= transient) {
-      log_growth += log_r;
-      out.running.push_back(flow.megno());
+  std::exception_ptr error;
+  bool given = false;
+  const MemberSource source = [&](EnsembleMember& m) {
+    if (given) return false;
+    given = true;
+    run->member(m, [&](Megno&& result, std::exception_ptr e) {
+      out = std::move(result);
+      error = std::move(e);
+    });
+    return true;
+  };
+  integrate_ensemble(integrator, source, 1);
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const IntegratorSpec& integrator,
+                                  std::vector<std::exception_ptr>& failures, const MegnoEnsembleOptions& options) {
+  const std::size_t N = jobs.size();
+  std::vector<Megno> out(N);
+  failures.assign(N, nullptr);
+  std::mutex mutex;
+  std::size_t next = 0, finished = 0;
+  std::atomic<bool> stop{false};
+  auto ended = [&](std::size_t k, Megno&& result, std::exception_ptr error) {
+    std::lock_guard lock(mutex);
+    if (error) {
+      failures[k] = std::move(error);
+      if (options.stop_on_failure) stop = true;
+    } else {
+      out[k] = std::move(result);
     }
-    if (progress) progress(n + 1, total);
-  }
-  out.mean = flow.megno();
-  out.time = static_cast<double>(periods) * flow.period();
-  out.largest = log_growth / out.time;
-  out.periods = periods;
-  out.evaluations = flow.evaluations();
+    ++finished;
+    if (options.progress) options.progress(finished, N);
+  };
+  const MemberSource source = [&](EnsembleMember& m) {
+    for (;;) {
+      std::size_t k;
+      {
+        std::lock_guard lock(mutex);
+        if (next == N || stop.load()) return false;
+        k = next++;
+      }
+      try {
+        auto run = std::make_shared<MegnoRun>(jobs[k].model, integrator, jobs[k].x0, jobs[k].periods, jobs[k].transient);
+        run->stop_with(&stop);
+        run->keep_running = options.keep_running;
+        run->member(m, [&ended, k](Megno&& result, std::exception_ptr e) { ended(k, std::move(result), std::move(e)); });
+        return true;
+      } catch (const std::exception&) {
+        ended(k, Megno{}, std::current_exception());
+      }
+    }
+  };
+  int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
+  if (lanes > 1 && !lanes_available(lanes))
+    throw std::invalid_argument("MEGNO: " + std::to_string(lanes) + " lanes do not run on this CPU");
+  if (N > 0 && !runs_in_lanes(resolve_method(*jobs[0].model, integrator.method))) lanes = 1;
+  const std::vector<int> widths = options.threads > 0
+                                      ? std::vector<int>(static_cast<std::size_t>(options.threads), lanes)
+                                      : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), N, lanes);
+  run_parallel(widths.size(), static_cast<int>(widths.size()),
+               [&](std::size_t w) { integrate_ensemble(integrator, source, widths[w]); });
   return out;
 }
 

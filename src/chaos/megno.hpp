@@ -9,7 +9,11 @@
 // Dimensionless. docs/chaos.md gives the verdict threshold and how it was checked.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "chaos/tangent_flow.hpp"
@@ -33,5 +37,28 @@ struct Megno {
 // std::invalid_argument for omega = 0 (no drive period), periods < 1 or transient < 0.
 Megno megno(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, std::int64_t periods,
             std::int64_t transient, const Progress& progress = {});
+
+// One orbit of megno_ensemble.
+struct MegnoJob {
+  std::shared_ptr<const Model> model;
+  std::vector<double> x0;
+  std::int64_t periods = 0, transient = 0;
+};
+
+struct MegnoEnsembleOptions {
+  int threads = 0;  // workers (0: ensemble_workers over all cores)
+  int lanes = 0;    // lane width (0: ensemble_lanes())
+  bool stop_on_failure = false;  // start no job after one failed (the others' results stay empty)
+  bool keep_running = false;     // fill Megno::running (200 periods: 1.6 kB a job)
+  std::function<void(std::size_t done, std::size_t total)> progress;  // after each job, serialised
+};
+
+// megno() of every job, on ensembles (integrate/ensemble.hpp): each period of each orbit is a
+// member, renormalised when it ends and continued in its lane, so the orbits run `lanes` at a time
+// on each worker, and each result (every number, the running <Y>, the evaluations) is bit for bit
+// megno() of that job alone, whatever the lanes, threads or other jobs. failures[i] holds job i's
+// exception (its result is then empty).
+std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const IntegratorSpec& integrator,
+                                  std::vector<std::exception_ptr>& failures, const MegnoEnsembleOptions& options = {});
 
 }  // namespace cardan::chaos

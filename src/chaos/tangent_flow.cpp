@@ -8,6 +8,7 @@
 // accepts or adjusts in a step or two. Fixed-step methods keep their dt (it is their grid).
 #include "chaos/tangent_flow.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 
 #include "integrate/methods.hpp"
 #include "integrate/poincare.hpp"
+#include "model/variational.hpp"
 
 namespace cardan::chaos {
 
@@ -34,50 +36,42 @@ Eigen::MatrixXd initial_tangents(int n, int K) {
 
 namespace detail {
 
-namespace {
-constexpr double kQuadratureScale = 0x1p-7;  // sigma of tangent_flow.hpp
-}  // namespace
-
 std::int64_t integrate_period(const ExtendedSystem& system, IntegratorSpec& integrator, std::vector<double>& s, double t,
                               double t_next) {
   const std::function<double(std::int64_t)> at = [&](std::int64_t) { return t_next; };
   const RunStats st = integrate_extended_at(system, integrator, s, t, 1, at, [&](double, std::span<const double> end) {
     std::copy(end.begin(), end.end(), s.begin());
   });
-  const MethodKind kind = method_info(resolve_method(system.model(), integrator.method)).kind;
-  if (kind != MethodKind::fixed_step && st.steps > 0) integrator.dt = (t_next - t) / static_cast<double>(st.steps);
+  next_first_step(system.model(), integrator, st, t, t_next);
   return st.rhs_evals;
 }
 
-TangentFlow::System::System(const Model& model, int K_) : K(K_), dyn_(model) {}
-
-std::size_t TangentFlow::System::state_size() const {
-  return static_cast<std::size_t>(dyn_.model().state_size()) * (1 + static_cast<std::size_t>(K)) + 3;
+void next_first_step(const Model& model, IntegratorSpec& integrator, const RunStats& stats, double t, double t_next) {
+  const MethodKind kind = method_info(resolve_method(model, integrator.method)).kind;
+  if (kind != MethodKind::fixed_step && stats.steps > 0) integrator.dt = (t_next - t) / static_cast<double>(stats.steps);
 }
 
-void TangentFlow::System::rhs(const double* s, double* ds, double t) const {
-  const int n = dyn_.model().state_size();
-  dyn_.tangent(s, t, s + n, K, ds, ds + n);
-  const std::size_t m = static_cast<std::size_t>(n) * (1 + static_cast<std::size_t>(K));
-  if (!counting) {
-    ds[m] = ds[m + 1] = ds[m + 2] = 0.0;
-    return;
+std::vector<double> renormalise_tangents(double* data, int n, int K) {
+  Eigen::Map<Eigen::MatrixXd> V(data, n, K);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
+  std::vector<double> log_r(static_cast<std::size_t>(K));
+  Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, K);
+  for (int j = 0; j < K; ++j) {
+    const double r = qr.matrixQR()(j, j);
+    log_r[static_cast<std::size_t>(j)] = std::log(std::abs(r));
+    if (r < 0) Q.col(j) = -Q.col(j);
   }
-  const double* v = s + n;
-  const double* dv = ds + n;
-  double vdv = 0, vv = 0;
-  for (int i = 0; i < n; ++i) {
-    vdv += v[i] * dv[i];
-    vv += v[i] * v[i];
-  }
-  const double tau = t - t0;
-  ds[m] = kQuadratureScale * vdv / vv;
-  ds[m + 1] = s[m];
-  ds[m + 2] = tau > 0 ? s[m + 1] / tau : 0.0;
+  V = Q;
+  return log_r;
+}
+
+double megno_of(const double* q, double tau) {
+  if (!(tau > 0)) return 0.0;
+  return 2 * (q[1] - q[2]) / (kQuadratureScale * tau);
 }
 
 TangentFlow::TangentFlow(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, int K)
-    : system_(model, K), integrator_(integrator), n4_(static_cast<std::size_t>(model.state_size())), K_(K) {
+    : system_(model, TangentSpec{std::max(K, 1), false, 0.0}), integrator_(integrator), n4_(static_cast<std::size_t>(model.state_size())), K_(K) {
   if (model.omega == 0.0)
     throw std::invalid_argument("chaos indicators renormalise once per drive period T = 2 pi / |omega|: model.omega must not be 0");
   T_ = drive_period(model);
@@ -97,31 +91,19 @@ void TangentFlow::advance() {
 }
 
 std::vector<double> TangentFlow::renormalise() {
-  Eigen::Map<Eigen::MatrixXd> V(s_.data() + n4_, static_cast<Eigen::Index>(n4_), K_);
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
-  std::vector<double> log_r(static_cast<std::size_t>(K_));
-  Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n4_), K_);
-  for (int j = 0; j < K_; ++j) {
-    const double r = qr.matrixQR()(j, j);
-    log_r[static_cast<std::size_t>(j)] = std::log(std::abs(r));
-    if (r < 0) Q.col(j) = -Q.col(j);
-  }
-  V = Q;
-  return log_r;
+  return renormalise_tangents(s_.data() + n4_, static_cast<int>(n4_), K_);
 }
 
 void TangentFlow::start_megno() {
-  system_.counting = true;
-  system_.t0 = t_;
+  system_.spec.counting = true;
+  system_.spec.t0 = t_;
   const auto q = s_.begin() + static_cast<std::ptrdiff_t>(n4_ * (1 + static_cast<std::size_t>(K_)));
   std::fill(q, q + 3, 0.0);
 }
 
 double TangentFlow::megno() const {
-  const double tau = t_ - system_.t0;
-  if (!system_.counting || !(tau > 0)) return 0.0;
-  const std::size_t m = n4_ * (1 + static_cast<std::size_t>(K_));
-  return 2 * (s_[m + 1] - s_[m + 2]) / (kQuadratureScale * tau);
+  if (!system_.spec.counting) return 0.0;
+  return megno_of(s_.data() + n4_ * (1 + static_cast<std::size_t>(K_)), t_ - system_.spec.t0);
 }
 
 }  // namespace detail

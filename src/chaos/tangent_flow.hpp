@@ -12,7 +12,8 @@
 //   Y(t) = 2 / tau int_0^tau s w'(s) ds = 2 (w - u / tau),    <Y>(t) = 2 (u - p) / tau.
 //
 // w' does not change when v_1 is scaled, so renormalising the tangent vectors between periods
-// leaves the quadratures exact. The state carries sigma (w, u, p), sigma = 2^-7 (exact in binary):
+// leaves the quadratures exact. The system is integrate/tangent_system.hpp's. The state carries
+// sigma (w, u, p), sigma = 2^-7 (exact in binary):
 // the quadratures are in the error norm with 128 times x's absolute tolerance (their relative one
 // unchanged), as CVODES leaves quadratures out of its error test by default, so they steer the
 // step size no more than x does. On the paper's double link at rtol 1e-10 the quadratures then cost
@@ -28,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "integrate/integrate.hpp"
+#include "integrate/tangent_system.hpp"
 #include "model/dynamics.hpp"
 
 namespace cardan::chaos {
@@ -45,6 +47,15 @@ namespace detail {
 // method's first trial step in the next call becomes this run's mean accepted step.
 std::int64_t integrate_period(const ExtendedSystem& system, IntegratorSpec& integrator, std::vector<double>& s, double t,
                               double t_next);
+// That rule: the integrator's dt after a period [t, t_next] of `stats` on `model`.
+void next_first_step(const Model& model, IntegratorSpec& integrator, const RunStats& stats, double t, double t_next);
+
+// Re-orthonormalises the K tangent vectors V (n x K, column-major, in place): V = Q R by
+// Householder, V becomes Q with diag R > 0; returns ln R_ii, i = 1..K.
+std::vector<double> renormalise_tangents(double* V, int n, int K);
+
+// <Y> from the quadratures q = (w, u, p) counted over tau (0 when tau is not > 0).
+double megno_of(const double* q, double tau);
 
 class TangentFlow {
  public:
@@ -67,21 +78,7 @@ class TangentFlow {
   std::span<const double> x() const { return {s_.data(), n4_}; }
 
  private:
-  class System final : public ExtendedSystem {
-   public:
-    System(const Model& model, int K);
-    const Model& model() const override { return dyn_.model(); }
-    std::size_t state_size() const override;
-    void rhs(const double* s, double* ds, double t) const override;
-    int K;
-    bool counting = false;  // the quadratures run (from t0)
-    double t0 = 0;
-
-   private:
-    Dynamics dyn_;
-  };
-
-  System system_;
+  TangentSystem system_;
   IntegratorSpec integrator_;
   std::size_t n4_;
   int K_;

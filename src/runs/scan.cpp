@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "chaos/megno.hpp"
 #include "integrate/poincare.hpp"
+#include "model/model.hpp"
 #include "io/format.hpp"
 #include "scene/parameters.hpp"
 
@@ -30,44 +32,82 @@ double verdict_threshold(const IndicatorSettings& settings) {
   return settings.threshold.value_or(chaos::default_threshold(settings.indicator));
 }
 
+namespace {
+
+// The MEGNO runs of scene points (each the scene with its parameter values), as
+// evaluate_indicator integrates each alone, on ensembles: failures[i] names point i's error.
+std::vector<chaos::Megno> megno_of_points(const SceneSpec& scene, std::size_t count,
+                                          const std::function<SceneSpec(std::size_t)>& point,
+                                          const IndicatorSettings& settings, std::vector<std::exception_ptr>& failures,
+                                          chaos::MegnoEnsembleOptions options) {
+  std::vector<chaos::MegnoJob> jobs(count);
+  std::vector<std::exception_ptr> compile(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    try {
+      const SceneSpec p = point(i);
+      auto model = std::make_shared<const Model>(Model::compile(p.model));
+      jobs[i] = {model, initial_state(*model, p.initial), settings.periods, settings.transient};
+    } catch (const std::exception&) {
+      compile[i] = std::current_exception();
+    }
+  }
+  // With stop_on_failure, a point that does not compile stops the rest, as a failing run does.
+  std::vector<std::size_t> good;
+  bool bad = false;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!compile[i]) good.push_back(i);
+    bad = bad || compile[i];
+  }
+  if (bad && options.stop_on_failure) good.clear();
+  std::vector<chaos::MegnoJob> runnable;
+  for (std::size_t i : good) runnable.push_back(std::move(jobs[i]));
+  std::vector<std::exception_ptr> run_failures;
+  std::vector<chaos::Megno> got = chaos::megno_ensemble(runnable, scene.integrator, run_failures, options);
+  std::vector<chaos::Megno> out(count);
+  failures = std::move(compile);
+  for (std::size_t j = 0; j < good.size(); ++j) {
+    out[good[j]] = std::move(got[j]);
+    failures[good[j]] = run_failures[j];
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<ScanCell> run_scan(const SceneSpec& scene, const ScanOptions& options) {
   if (!scene.scan) throw std::invalid_argument(scene.file.string() + ": the scene has no [scan] table");
   const ScanSpec& scan = *scene.scan;
   const std::vector<Parameter> axes{Parameter::resolve(scene, scan.x.key), Parameter::resolve(scene, scan.y.key)};
-  const double threshold = verdict_threshold(scan.settings());
+  const IndicatorSettings settings = scan.settings();
+  const double threshold = verdict_threshold(settings);
   const std::vector<std::size_t> cells = scan_shard_cells(scan, options.shard);
   std::vector<ScanCell> out(cells.size());
-  std::vector<std::exception_ptr> failures(cells.size());
-  std::atomic<bool> stop{false};
-  run_parallel(
-      cells.size(), options.threads,
-      [&](std::size_t k) {
-        if (stop.load()) return;
-        ScanCell& cell = out[k];
-        cell = scan_cell_at(scan, cells[k]);
-        try {
-          const SceneSpec point = with_parameters(scene, axes, {cell.x, cell.y});
-          const chaos::IndicatorValue v = chaos::evaluate_indicator(point, scan.indicator, scan.periods, scan.transient, threshold);
-          cell.value = v.value;
-          cell.chaotic = v.chaotic;
-          cell.time = v.time;
-          cell.evaluations = v.evaluations;
-        } catch (const std::exception&) {
-          failures[k] = std::current_exception();
-          stop = true;
-        }
-      },
-      options.progress);
+  for (std::size_t k = 0; k < cells.size(); ++k) out[k] = scan_cell_at(scan, cells[k]);
+  std::vector<std::exception_ptr> failures;
+  chaos::MegnoEnsembleOptions run;
+  run.threads = options.threads;
+  run.lanes = options.lanes;
+  run.stop_on_failure = true;
+  run.progress = options.progress;
+  const std::vector<chaos::Megno> m = megno_of_points(
+      scene, cells.size(), [&](std::size_t k) { return with_parameters(scene, axes, {out[k].x, out[k].y}); }, settings,
+      failures, run);
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    if (!failures[k]) continue;
-    try {
-      std::rethrow_exception(failures[k]);
-    } catch (const std::exception& e) {
-      const ScanCell& c = out[k];
-      throw std::runtime_error("scan: cell " + std::to_string(cells[k]) + " (ix " + std::to_string(c.ix) + ", iy " +
-                               std::to_string(c.iy) + ": " + scan.x.key + " = " + format_number(c.x) + ", " + scan.y.key +
-                               " = " + format_number(c.y) + "): " + e.what());
+    if (failures[k]) {
+      try {
+        std::rethrow_exception(failures[k]);
+      } catch (const std::exception& e) {
+        const ScanCell& c = out[k];
+        throw std::runtime_error("scan: cell " + std::to_string(cells[k]) + " (ix " + std::to_string(c.ix) + ", iy " +
+                                 std::to_string(c.iy) + ": " + scan.x.key + " = " + format_number(c.x) + ", " +
+                                 scan.y.key + " = " + format_number(c.y) + "): " + e.what());
+      }
     }
+    const chaos::IndicatorValue v = chaos::indicator_value(m[k], scan.indicator, threshold);
+    out[k].value = v.value;
+    out[k].chaotic = v.chaotic;
+    out[k].time = v.time;
+    out[k].evaluations = v.evaluations;
   }
   return out;
 }
@@ -77,23 +117,21 @@ std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, cons
   const std::vector<Parameter> key{Parameter::resolve(scene, scene.sweep->key)};
   const double threshold = verdict_threshold(settings);
   const std::vector<double>& values = scene.sweep->values;
+  std::vector<std::exception_ptr> failures;
+  chaos::MegnoEnsembleOptions run;
+  run.threads = threads;
+  const std::vector<chaos::Megno> m = megno_of_points(
+      scene, values.size(), [&](std::size_t i) { return with_parameters(scene, key, {values[i]}); }, settings, failures, run);
   std::vector<chaos::IndicatorValue> out(values.size());
-  std::vector<std::exception_ptr> failures(values.size());
-  run_parallel(values.size(), threads, [&](std::size_t i) {
-    try {
-      out[i] = chaos::evaluate_indicator(with_parameters(scene, key, {values[i]}), settings.indicator, settings.periods,
-                                         settings.transient, threshold);
-    } catch (const std::exception&) {
-      failures[i] = std::current_exception();
-    }
-  });
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!failures[i]) continue;
-    try {
-      std::rethrow_exception(failures[i]);
-    } catch (const std::exception& e) {
-      throw std::runtime_error("the indicator of " + scene.sweep->key + " = " + format_number(values[i]) + ": " + e.what());
+    if (failures[i]) {
+      try {
+        std::rethrow_exception(failures[i]);
+      } catch (const std::exception& e) {
+        throw std::runtime_error("the indicator of " + scene.sweep->key + " = " + format_number(values[i]) + ": " + e.what());
+      }
     }
+    out[i] = chaos::indicator_value(m[i], settings.indicator, threshold);
   }
   return out;
 }

@@ -7,11 +7,12 @@
 // with c % N == I - 1, as runs::shard_values deals sweep values: neighbouring cells, which tend
 // to cost alike (a chaotic region, a regular one), go to different shards.
 //
-// Each cell runs chaos::evaluate_indicator on its own copy of the scene, on worker threads; a
-// cell's numbers depend on nothing but its scene, so they are the same for any thread count or
-// sharding. The first cell (in cell order) that meets numerical trouble stops the scan: the
-// workers start no further cell and the error names the cell, its values, the time, the link
-// and the cause.
+// Each cell is MEGNO's run (chaos::megno_ensemble) of its own copy of the scene, the cells in
+// the lanes of ensembles on worker threads; a cell's numbers depend on nothing but its scene, so
+// they are the same (bit for bit chaos::evaluate_indicator's) for any lane width, thread count or
+// sharding. The first cell (in cell order) of those that met numerical trouble stops the scan:
+// the workers start no further cell and the error names the cell, its values, the time, the
+// link and the cause.
 #pragma once
 
 #include <cstddef>
@@ -45,7 +46,8 @@ ScanCell scan_cell_at(const ScanSpec& scan, std::size_t c);
 double verdict_threshold(const IndicatorSettings& settings);
 
 struct ScanOptions {
-  int threads = 0;                  // workers (0: balanced_workers over all cores)
+  int threads = 0;                  // workers (0: ensemble_workers over all cores)
+  int lanes = 0;                    // lane width of the ensembles (0: ensemble_lanes())
   Shard shard;                      // the cells to compute
   std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
 };

@@ -4,10 +4,15 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "chaos/indicator.hpp"
 #include "chaos/megno.hpp"
 #include "integrate/poincare.hpp"
+#include "model/lane_dynamics.hpp"
 #include "model/variational.hpp"
 #include "scenes.hpp"
 
@@ -147,4 +152,153 @@ TEST_CASE("MEGNO's arguments are checked", "[chaos][megno]") {
   CHECK_THROWS_WITH(chaos::megno(model, scene.integrator, x0, 10, -1), Catch::Contains("transient must be >= 0"));
   const SceneSpec still = scene_of(paper_single(), {"model.omega=0.0"});
   CHECK_THROWS_WITH(chaos::evaluate_indicator(still, Indicator::megno, 10, 0, 4.0), Catch::Contains("omega"));
+}
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Four links of the paper's kind (their MEGNO runs alone: the lanes hold up to three).
+std::string four_links() {
+  std::string link = "[[model.link]]\nmass = 1.0\nlength = 5.0\ncom = 2.5\ninertia = [0.005, 0.005, 2.0]\nstiffness = 35.0\n";
+  return "[model]\nomega = 0.5\n" + link + link + link + link +
+         "[initial]\nphi = [0.2, -0.1, 0.0, 0.1]\ntheta = [0.1, 0.0, 0.0, 0.0]\n[integrator]\nrtol = 1e-8\natol = 1e-8\n";
+}
+
+}  // namespace
+
+TEST_CASE("MEGNO in ensembles is megno() of each orbit alone, at every lane width and thread count",
+          "[chaos][megno][lanes]") {
+  // Orbits of several shapes, each its own integrator dt history: the double link at several k
+  // and starts (gimbal and hooke), one link (closed form), a damped one, four links (alone), with
+  // and without a transient, and one that cannot run (omega = 0).
+  const std::vector<std::string> base{"integrator.rtol=1e-8", "integrator.atol=1e-8"};
+  struct Orbit {
+    std::string text;
+    std::vector<std::string> overrides;
+    std::int64_t periods, transient;
+  };
+  std::vector<Orbit> orbits;
+  for (double k : {33.0, 34.5, 36.0, 37.5}) {
+    auto o = base;
+    o.push_back("model.link[*].stiffness=" + std::to_string(k));
+    orbits.push_back({paper_double(), o, 25, k == 34.5 ? 3 : 0});
+  }
+  orbits.push_back({paper_double(0.0, "hooke"), base, 20, 0});
+  orbits.push_back({paper_single(), {}, 40, 2});
+  orbits.push_back({paper_single(0.5), {}, 30, 0});
+  orbits.push_back({four_links(), {}, 6, 1});
+  orbits.push_back({paper_single(), {"model.omega=0.0"}, 10, 0});
+  orbits.push_back({paper_double(0.1), base, 15, 0});
+
+  // Every orbit alone (megno(): one member at a time through integrate_extended_at), with the
+  // ensemble's one integrator.
+  const IntegratorSpec integrator = scene_of(paper_double(), base).integrator;
+  std::vector<chaos::MegnoJob> jobs;
+  std::vector<chaos::Megno> alone;
+  std::vector<bool> fails;
+  for (const Orbit& o : orbits) {
+    const SceneSpec scene = scene_of(o.text, o.overrides);
+    auto model = std::make_shared<const Model>(Model::compile(scene.model));
+    jobs.push_back({model, initial_state(*model, scene.initial), o.periods, o.transient});
+    try {
+      alone.push_back(chaos::megno(*model, integrator, jobs.back().x0, o.periods, o.transient));
+      fails.push_back(false);
+    } catch (const std::invalid_argument&) {
+      alone.push_back({});
+      fails.push_back(true);
+    }
+  }
+  REQUIRE(fails[8]);
+
+  std::vector<int> widths{1, 2};
+  if (lanes_available(4)) widths.push_back(4);
+  for (int lanes : widths) {
+    for (int threads : {1, 3}) {
+      for (bool running : {false, true}) {
+        chaos::MegnoEnsembleOptions options;
+        options.lanes = lanes;
+        options.threads = threads;
+        options.keep_running = running;
+        std::vector<std::exception_ptr> failures;
+        std::size_t reported = 0;
+        options.progress = [&](std::size_t done, std::size_t total) {
+          CHECK(total == jobs.size());
+          reported = done;
+        };
+        const std::vector<chaos::Megno> got = chaos::megno_ensemble(jobs, integrator, failures, options);
+        CHECK(reported == jobs.size());
+        REQUIRE(got.size() == jobs.size());
+        for (std::size_t i = 0; i < jobs.size(); ++i) {
+          INFO(lanes << " lanes, " << threads << " threads, orbit " << i << ": <Y> " << got[i].mean << " vs " << alone[i].mean);
+          CHECK(static_cast<bool>(failures[i]) == fails[i]);
+          if (fails[i]) continue;
+          CHECK(same_bits(got[i].mean, alone[i].mean));
+          CHECK(same_bits(got[i].largest, alone[i].largest));
+          CHECK(same_bits(got[i].time, alone[i].time));
+          CHECK(got[i].periods == alone[i].periods);
+          CHECK(got[i].evaluations == alone[i].evaluations);
+          if (running) {
+            REQUIRE(got[i].running.size() == alone[i].running.size());
+            for (std::size_t j = 0; j < got[i].running.size(); ++j) CHECK(same_bits(got[i].running[j], alone[i].running[j]));
+          } else {
+            CHECK(got[i].running.empty());
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("MEGNO in lanes stops at a singular mass matrix with the message of the orbit alone", "[chaos][megno][lanes]") {
+  // Link 2 without inertia reaching phi_2 = 90 deg (scenes/hard/zero_inertia_link2.toml in verner87):
+  // its mass matrix loses a pivot.
+  const std::string text = R"(
+[model]
+omega = 0.5
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.005, 0.005, 33.0]
+stiffness = 35.005
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.0, 0.0, 0.0]
+stiffness = 35.005
+[initial]
+phi = [0.0, 1.5697963]
+theta = [0.0, 0.0]
+dphi = [0.0, 1.0]
+)";
+  const SceneSpec scene = scene_of(text);
+  auto model = std::make_shared<const Model>(Model::compile(scene.model));
+  const auto x0 = initial_state(*model, scene.initial);
+  std::string want;
+  try {
+    chaos::megno(*model, scene.integrator, x0, 5, 0);
+  } catch (const NumericalError& e) {
+    want = e.what();
+  }
+  REQUIRE_FALSE(want.empty());
+  INFO(want);
+  CHECK(want.find("singular mass matrix") != std::string::npos);
+  std::vector<chaos::MegnoJob> jobs{{model, x0, 5, 0}, {model, x0, 5, 0}};
+  for (int lanes : {1, 2}) {
+    chaos::MegnoEnsembleOptions options;
+    options.lanes = lanes;
+    options.threads = 1;
+    std::vector<std::exception_ptr> failures;
+    chaos::megno_ensemble(jobs, scene.integrator, failures, options);
+    for (const auto& f : failures) {
+      REQUIRE(f);
+      try {
+        std::rethrow_exception(f);
+      } catch (const NumericalError& e) {
+        CHECK(std::string(e.what()) == want);
+      }
+    }
+  }
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `cardan scan` end to end, on scenes/kseries_scan.toml cut to 4 x 3 cells of 60 periods:
-#   - the same bytes with 1 and 2 threads, the default, and as 3 shards joined by `cardan merge`;
+#   - the same bytes with 1 and 2 threads, the default, and as 3 shards joined by `cardan merge`,
+#     with the cells in lanes of 1, 2 and 4 (CARDAN_LANES; 4 where the CPU has AVX2);
 #   - merge refuses a missing shard, a truncated row and a shard of another scene, writing nothing;
 #   - a cell in numerical trouble stops the scan, naming the cell, and leaves no file;
 #   - a scanmap computed by `cardan figure` and one drawn from the scan file have the same pixels,
@@ -35,9 +36,16 @@ for i in 1 2 3; do "$cardan" scan "$scene" "${small[@]}" --shard $i/3 --out s$i.
 cmp t1.csv t2.csv || fail "1 and 2 threads differ"
 cmp t1.csv t0.csv || fail "1 thread and the default differ"
 cmp t1.csv merged.csv || fail "the merged shards differ from the whole scan"
+for w in 1 2 4; do
+  if [ $w = 4 ] && ! grep -qw avx2 /proc/cpuinfo; then echo "  skip  4 lanes: this CPU has no AVX2"; continue; fi
+  CARDAN_LANES=$w "$cardan" scan "$scene" "${small[@]}" --threads 2 --out w$w.csv || fail "scan in $w lanes"
+  cmp t1.csv w$w.csv || fail "$w lanes differ from the default"
+  CARDAN_LANES=$w "$cardan" scan "$scene" "${small[@]}" --threads 1 --shard 2/3 --out w${w}s2.csv || fail "shard 2/3 in $w lanes"
+  cmp s2.csv w${w}s2.csv || fail "shard 2/3 in $w lanes differs"
+done
 [ "$(grep -vc '^#' t1.csv)" -eq 13 ] || fail "expected a header and 12 cells: $(cat t1.csv)"
 [ "$(grep -vc '^#' s2.csv)" -eq 5 ] || fail "shard 2/3 should hold the cells 1 4 7 10"
-echo "  ok  1 thread, 2 threads, the default and 3 merged shards: the same bytes, 12 cells"
+echo "  ok  1 thread, 2 threads, the default, 3 merged shards, 1, 2 and 4 lanes: the same bytes, 12 cells"
 
 echo "merge refuses what does not belong:"
 expect 1 "merge: cells missing from the parts: 1 4 7 10 \(run shard 2/3\)" "$cardan" merge m.csv s1.csv s3.csv
