@@ -36,8 +36,8 @@
 
 #include "app/commands.hpp"
 #include "basins/basins.hpp"
-#include "scene/scene.hpp"
 #include "io/atomic_file.hpp"
+#include "io/format.hpp"
 #include "scene/scene.hpp"
 
 extern char** environ;
@@ -93,13 +93,6 @@ struct SlurmOptions {
   int tasks = 0, cpus = 1;
   bool submit = false, npz = false;
 };
-
-// `s` as one word for a POSIX shell: single-quoted, inner quotes as '\''.
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 // Throws unless `value` can stand in an #SBATCH line as is: sbatch splits those lines at blanks
 // and expands %-patterns in file names, and a newline would end the line.

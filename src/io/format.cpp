@@ -17,4 +17,10 @@ std::string format_number(double x) {
   return std::string(buf, res.ptr);
 }
 
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 }  // namespace cardan

@@ -91,13 +91,6 @@ basins::BasinResult scene_basins(const SceneSpec& spec, const OutputSpec& o, con
   return basins::find_attractors(spec, settings, bo);
 }
 
-// `s` as one word for a POSIX shell.
-std::string shell_word(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // The `cardan attractors` options of a basins output's settling keys (those it sets).
 std::string settling_options(const BasinFigureSpec& b) {
   std::string o;
@@ -254,8 +247,8 @@ void check_basin_outputs(const SceneSpec& spec, const std::vector<const OutputSp
         char value[32];
         const auto end = std::to_chars(value, value + sizeof value, movie.values[i]).ptr;  // the shortest text that reads back exactly
         throw std::runtime_error(frame + ": " + file.string() + " is missing: make it with `cardan attractors " +
-                                 shell_word(spec.file.string()) + " --set " + shell_word(movie.key + "=" + std::string(value, end)) +
-                                 settling_options(o->figure.basins) + " --json " + shell_word(file.string()) +
+                                 shell_quote(spec.file.string()) + " --set " + shell_quote(movie.key + "=" + std::string(value, end)) +
+                                 settling_options(o->figure.basins) + " --json " + shell_quote(file.string()) +
                                  "` (with the scene's other --set values)");
       }
       basins::read_attractors(file, at, settings);
