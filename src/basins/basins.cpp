@@ -190,6 +190,7 @@ std::vector<Settled> settle_starts(const SceneSpec& scene, const StrobeMap& map,
   chaos::MegnoEnsembleOptions verdicts;
   verdicts.threads = options.threads;
   verdicts.lanes = lanes;
+  verdicts.stop_on_failure = true;  // past the first failed start nothing is reported
   verdicts.progress = [&](std::size_t, std::size_t) {
     std::lock_guard lock(mutex);
     report();

@@ -76,14 +76,18 @@ class MegnoRun : public std::enable_shared_from_this<MegnoRun> {
       if (self->done()) ended(std::move(self->out_), nullptr);
     };
     m.then = [self, ended](EnsembleMember& next) {
-      if (self->done() || self->failed_ || (self->stop_ && self->stop_->load())) return false;
+      if (self->done() || self->failed_ || (self->first_failed_ && self->index_ > self->first_failed_->load())) return false;
       self->member(next, ended);
       return true;
     };
   }
 
-  // No more periods once this is set (the ensemble's other orbit failed).
-  void stop_with(const std::atomic<bool>* stop) { stop_ = stop; }
+  // This is orbit `index` of an ensemble; no more periods once an earlier orbit has failed
+  // (first_failed below index).
+  void stop_after(std::size_t index, const std::atomic<std::size_t>* first_failed) {
+    index_ = index;
+    first_failed_ = first_failed;
+  }
   Progress progress;
   bool keep_running = true;  // Megno::running
 
@@ -119,7 +123,8 @@ class MegnoRun : public std::enable_shared_from_this<MegnoRun> {
   TangentSpec tangents_{1, false, 0.0};
   double log_growth_ = 0;
   bool failed_ = false;
-  const std::atomic<bool>* stop_ = nullptr;
+  std::size_t index_ = 0;
+  const std::atomic<std::size_t>* first_failed_ = nullptr;
   Megno out_;
 };
 
@@ -148,17 +153,22 @@ Megno megno(const Model& model, const IntegratorSpec& integrator, const std::vec
 
 std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const IntegratorSpec& integrator,
                                   std::vector<std::exception_ptr>& failures, const MegnoEnsembleOptions& options) {
-  const std::size_t N = jobs.size();
+  return megno_ensemble(jobs.size(), [&](std::size_t i) { return jobs[i]; }, integrator, failures, options);
+}
+
+std::vector<Megno> megno_ensemble(std::size_t N, const std::function<MegnoJob(std::size_t)>& job,
+                                  const IntegratorSpec& integrator, std::vector<std::exception_ptr>& failures,
+                                  const MegnoEnsembleOptions& options) {
   std::vector<Megno> out(N);
   failures.assign(N, nullptr);
   std::mutex mutex;
   std::size_t next = 0, finished = 0;
-  std::atomic<bool> stop{false};
+  std::atomic<std::size_t> first_failed{N};  // with stop_on_failure: the first job that failed
   auto ended = [&](std::size_t k, Megno&& result, std::exception_ptr error) {
     std::lock_guard lock(mutex);
     if (error) {
       failures[k] = std::move(error);
-      if (options.stop_on_failure) stop = true;
+      if (options.stop_on_failure && k < first_failed.load()) first_failed = k;
     } else {
       out[k] = std::move(result);
     }
@@ -170,12 +180,13 @@ std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const Integ
       std::size_t k;
       {
         std::lock_guard lock(mutex);
-        if (next == N || stop.load()) return false;
+        if (next == N || next > first_failed.load()) return false;
         k = next++;
       }
       try {
-        auto run = std::make_shared<MegnoRun>(jobs[k].model, integrator, jobs[k].x0, jobs[k].periods, jobs[k].transient);
-        run->stop_with(&stop);
+        MegnoJob j = job(k);
+        auto run = std::make_shared<MegnoRun>(std::move(j.model), integrator, j.x0, j.periods, j.transient);
+        run->stop_after(k, &first_failed);
         run->keep_running = options.keep_running;
         run->member(m, [&ended, k](Megno&& result, std::exception_ptr e) { ended(k, std::move(result), std::move(e)); });
         return true;
@@ -184,10 +195,10 @@ std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const Integ
       }
     }
   };
-  int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
+  // Members whose method does not run in lanes run alone in the workers' ensembles.
+  const int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
   if (lanes > 1 && !lanes_available(lanes))
     throw std::invalid_argument("MEGNO: " + std::to_string(lanes) + " lanes do not run on this CPU");
-  if (N > 0 && !runs_in_lanes(resolve_method(*jobs[0].model, integrator.method))) lanes = 1;
   const std::vector<int> widths = options.threads > 0
                                       ? std::vector<int>(static_cast<std::size_t>(options.threads), lanes)
                                       : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), N, lanes);

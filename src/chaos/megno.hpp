@@ -48,7 +48,10 @@ struct MegnoJob {
 struct MegnoEnsembleOptions {
   int threads = 0;  // workers (0: ensemble_workers over all cores)
   int lanes = 0;    // lane width (0: ensemble_lanes())
-  bool stop_on_failure = false;  // start no job after one failed (the others' results stay empty)
+  // After a failure, start no later job and stop the later ones running (their results stay empty
+  // and unreported); earlier jobs run on, so failures[] names the same first failing job whatever
+  // the lanes, threads or timing.
+  bool stop_on_failure = false;
   bool keep_running = false;     // fill Megno::running (200 periods: 1.6 kB a job)
   std::function<void(std::size_t done, std::size_t total)> progress;  // after each job, serialised
 };
@@ -60,5 +63,10 @@ struct MegnoEnsembleOptions {
 // exception (its result is then empty).
 std::vector<Megno> megno_ensemble(const std::vector<MegnoJob>& jobs, const IntegratorSpec& integrator,
                                   std::vector<std::exception_ptr>& failures, const MegnoEnsembleOptions& options = {});
+// The same for `count` jobs made when a worker takes them (job(i) may throw: job i's failure), so
+// a scan holds only the orbits it runs. job must be safe to call from several threads at once.
+std::vector<Megno> megno_ensemble(std::size_t count, const std::function<MegnoJob(std::size_t)>& job,
+                                  const IntegratorSpec& integrator, std::vector<std::exception_ptr>& failures,
+                                  const MegnoEnsembleOptions& options = {});
 
 }  // namespace cardan::chaos

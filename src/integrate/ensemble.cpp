@@ -7,7 +7,9 @@
 // (rk::control) on its error norm, and on acceptance the state check, the step count and the
 // observations of the stops it reached; a rejected lane only takes its smaller step size, and
 // tries again in the next round with the others. A member that ends frees its lane, which takes
-// the next member of its shape (from the block's queue, or the source); a lane with none left
+// its continuation (EnsembleMember::then) when that is of this block, else the next member of its
+// shape (from the block's queue, or the source; a continuation of another block joins that
+// block's queue); a lane with none left
 // shadows a busy lane's state and model, frozen, so that its arithmetic stays that of a real
 // state and never asks for a fresh first stage, and its results are ignored.
 //
@@ -166,16 +168,19 @@ class Ensemble {
  public:
   Ensemble(const IntegratorSpec& spec, const MemberSource& next, int width) : spec_(spec), next_(next), width_(width) {}
 
+  // Blocks are visited by index: a member's continuation may make a new block (block_for) while
+  // a loop over them runs.
   void run() {
     for (;;) {
       refill();
       bool stepped = false;
-      for (auto& b : blocks_) {
-        if (!b->busy()) continue;
-        round(*b);
+      for (std::size_t i = 0; i < blocks_.size(); ++i) {
+        Block& b = *blocks_[i];
+        if (!b.busy()) continue;
+        round(b);
         stepped = true;
       }
-      if (!stepped && source_done_) return;  // nothing busy, so nothing queued either (refill took it)
+      if (!stepped && source_done_ && !queued()) return;
     }
   }
 
@@ -202,6 +207,12 @@ class Ensemble {
     return true;
   }
 
+  bool queued() const {
+    for (const auto& b : blocks_)
+      if (!b->queue.empty()) return true;
+    return false;
+  }
+
   Block& block_for(const LaneShape& shape, Method method, int tangents, int n) {
     for (auto& b : blocks_)
       if (b->shape == shape && b->method == method && b->tangents == tangents) return *b;
@@ -224,18 +235,19 @@ class Ensemble {
   void refill() {
     for (int pulls = 0;; ++pulls) {
       bool room = blocks_.empty();
-      for (auto& b : blocks_) {
-        for (int l = 0; l < b->width && !b->queue.empty(); ++l) {
-          if (b->lanes[l].busy) continue;
-          EnsembleMember m = std::move(b->queue.front());
-          b->queue.pop_front();
-          start(*b, l, std::move(m));
+      for (std::size_t i = 0; i < blocks_.size(); ++i) {
+        Block& b = *blocks_[i];
+        for (int l = 0; l < b.width && !b.queue.empty(); ++l) {
+          if (b.lanes[l].busy) continue;
+          EnsembleMember m = std::move(b.queue.front());
+          b.queue.pop_front();
+          start(b, l, std::move(m));
         }
-        room = room || (b->has_free_lane() && b->queue.empty());
+        room = room || (b.has_free_lane() && b.queue.empty());
       }
       if (!room || pulls == 2 * width_ || !pull()) break;
     }
-    for (auto& b : blocks_) shadow_idle(*b);
+    for (std::size_t i = 0; i < blocks_.size(); ++i) shadow_idle(*blocks_[i]);
   }
 
   // A member starts in lane l: integrate_at's argument checks and first state check, its stops
@@ -248,7 +260,7 @@ class Ensemble {
     lane.start = Clock::now();
     lane.evaluations = 0;
     try {
-      check_arguments(spec_, lane.member);
+      check_arguments(member_spec(spec_, lane.member), lane.member);
       lane.checks.emplace(*lane.member.model, spec_);
       lane.checks->check_state(lane.member.x0, lane.member.t0);
     } catch (...) {

@@ -48,6 +48,12 @@ struct LaneDual {
     d -= o.d;
     return *this;
   }
+  // Dual<1>'s += double: the value alone (adding a zero derivative could turn -0.0 into +0.0).
+  template <class C>
+  LaneDual& operator+=(const C& s) requires LaneConstant<C, V> {
+    v += V(s);
+    return *this;
+  }
 
   friend LaneDual operator+(const LaneDual& a, const LaneDual& b) { return {a.v + b.v, a.d + b.d}; }
   friend LaneDual operator-(const LaneDual& a, const LaneDual& b) { return {a.v - b.v, a.d - b.d}; }

@@ -35,41 +35,19 @@ double verdict_threshold(const IndicatorSettings& settings) {
 namespace {
 
 // The MEGNO runs of scene points (each the scene with its parameter values), as
-// evaluate_indicator integrates each alone, on ensembles: failures[i] names point i's error.
+// evaluate_indicator integrates each alone, on ensembles; a point's model is compiled when a
+// worker takes it, and failures[i] names point i's error (its compilation's too).
 std::vector<chaos::Megno> megno_of_points(const SceneSpec& scene, std::size_t count,
                                           const std::function<SceneSpec(std::size_t)>& point,
                                           const IndicatorSettings& settings, std::vector<std::exception_ptr>& failures,
-                                          chaos::MegnoEnsembleOptions options) {
-  std::vector<chaos::MegnoJob> jobs(count);
-  std::vector<std::exception_ptr> compile(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    try {
-      const SceneSpec p = point(i);
-      auto model = std::make_shared<const Model>(Model::compile(p.model));
-      jobs[i] = {model, initial_state(*model, p.initial), settings.periods, settings.transient};
-    } catch (const std::exception&) {
-      compile[i] = std::current_exception();
-    }
-  }
-  // With stop_on_failure, a point that does not compile stops the rest, as a failing run does.
-  std::vector<std::size_t> good;
-  bool bad = false;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!compile[i]) good.push_back(i);
-    bad = bad || compile[i];
-  }
-  if (bad && options.stop_on_failure) good.clear();
-  std::vector<chaos::MegnoJob> runnable;
-  for (std::size_t i : good) runnable.push_back(std::move(jobs[i]));
-  std::vector<std::exception_ptr> run_failures;
-  std::vector<chaos::Megno> got = chaos::megno_ensemble(runnable, scene.integrator, run_failures, options);
-  std::vector<chaos::Megno> out(count);
-  failures = std::move(compile);
-  for (std::size_t j = 0; j < good.size(); ++j) {
-    out[good[j]] = std::move(got[j]);
-    failures[good[j]] = run_failures[j];
-  }
-  return out;
+                                          const chaos::MegnoEnsembleOptions& options) {
+  const auto job = [&](std::size_t i) {
+    const SceneSpec p = point(i);
+    auto model = std::make_shared<const Model>(Model::compile(p.model));
+    std::vector<double> x0 = initial_state(*model, p.initial);
+    return chaos::MegnoJob{std::move(model), std::move(x0), settings.periods, settings.transient};
+  };
+  return chaos::megno_ensemble(count, job, scene.integrator, failures, options);
 }
 
 }  // namespace

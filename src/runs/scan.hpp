@@ -10,9 +10,10 @@
 // Each cell is MEGNO's run (chaos::megno_ensemble) of its own copy of the scene, the cells in
 // the lanes of ensembles on worker threads; a cell's numbers depend on nothing but its scene, so
 // they are the same (bit for bit chaos::evaluate_indicator's) for any lane width, thread count or
-// sharding. The first cell (in cell order) of those that met numerical trouble stops the scan:
-// the workers start no further cell and the error names the cell, its values, the time, the
-// link and the cause.
+// sharding. The first cell (in cell order) that meets numerical trouble stops the scan: the
+// workers start no later cell and stop the later ones running, the earlier ones run on, and the
+// error names that cell, its values, the time, the link and the cause, whatever the lanes or
+// threads.
 #pragma once
 
 #include <cstddef>

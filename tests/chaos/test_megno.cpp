@@ -302,3 +302,88 @@ dphi = [0.0, 1.0]
     }
   }
 }
+
+TEST_CASE("megno() is the period-by-period loop on TangentFlow, bit for bit", "[chaos][megno]") {
+  // The loop megno() ran before its periods became ensemble members, written out on TangentFlow.
+  for (const std::string& text : {paper_double(), paper_single(), paper_single(0.5)}) {
+    const SceneSpec scene = scene_of(text, {"integrator.rtol=1e-8", "integrator.atol=1e-8"});
+    const Model model = Model::compile(scene.model);
+    const auto x0 = initial_state(model, scene.initial);
+    const std::int64_t periods = 12, transient = 3;
+    chaos::detail::TangentFlow flow(model, scene.integrator, x0, 1);
+    std::vector<double> running;
+    double log_growth = 0;
+    for (std::int64_t n = 0; n < transient + periods; ++n) {
+      if (n == transient) flow.start_megno();
+      flow.advance();
+      const double log_r = flow.renormalise()[0];
+      if (n >= transient) {
+        log_growth += log_r;
+        running.push_back(flow.megno());
+      }
+    }
+    const chaos::Megno m = chaos::megno(model, scene.integrator, x0, periods, transient);
+    CHECK(same_bits(m.mean, flow.megno()));
+    CHECK(same_bits(m.largest, log_growth / (static_cast<double>(periods) * flow.period())));
+    CHECK(m.evaluations == flow.evaluations());
+    REQUIRE(m.running.size() == running.size());
+    for (std::size_t j = 0; j < running.size(); ++j) CHECK(same_bits(m.running[j], running[j]));
+  }
+}
+
+TEST_CASE("an ensemble that stops on failure names the same first failing orbit at every width and thread count",
+          "[chaos][megno][lanes]") {
+  // Orbits 3 and 6 meet a singular mass matrix (link 2 without inertia), the others are the
+  // double link at several k; 3 fails after orbit 2 has started, 6 may or may not have run.
+  const std::vector<std::string> base{"integrator.rtol=1e-8", "integrator.atol=1e-8"};
+  const SceneSpec regular = scene_of(paper_double(), base);
+  const std::string singular = R"(
+[model]
+omega = 0.5
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.005, 0.005, 33.0]
+stiffness = 35.005
+[[model.link]]
+mass = 1.0
+length = 20.0
+com = 10.0
+inertia = [0.0, 0.0, 0.0]
+stiffness = 35.005
+[initial]
+phi = [0.0, 1.5697963]
+theta = [0.0, 0.0]
+dphi = [0.0, 1.0]
+)";
+  const SceneSpec bad = scene_of(singular);
+  std::vector<chaos::MegnoJob> jobs;
+  for (int i = 0; i < 9; ++i) {
+    const SceneSpec& s = i == 3 || i == 6 ? bad : regular;
+    auto model = std::make_shared<const Model>(Model::compile(s.model));
+    jobs.push_back({model, initial_state(*model, s.initial), 8 + i, 0});
+  }
+  std::vector<int> widths{1, 2};
+  if (lanes_available(4)) widths.push_back(4);
+  for (int lanes : widths) {
+    for (int threads : {1, 2, 3}) {
+      chaos::MegnoEnsembleOptions options;
+      options.lanes = lanes;
+      options.threads = threads;
+      options.stop_on_failure = true;
+      std::vector<std::exception_ptr> failures;
+      const std::vector<chaos::Megno> got = chaos::megno_ensemble(jobs, regular.integrator, failures, options);
+      INFO(lanes << " lanes, " << threads << " threads");
+      std::size_t first = jobs.size();
+      for (std::size_t i = 0; i < jobs.size() && first == jobs.size(); ++i)
+        if (failures[i]) first = i;
+      CHECK(first == 3);
+      for (std::size_t i = 0; i < 3; ++i) {
+        const chaos::Megno alone = chaos::megno(*jobs[i].model, regular.integrator, jobs[i].x0, jobs[i].periods, 0);
+        CHECK(same_bits(got[i].mean, alone.mean));
+        CHECK(got[i].evaluations == alone.evaluations);
+      }
+    }
+  }
+}

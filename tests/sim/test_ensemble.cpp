@@ -4,10 +4,14 @@
 // 3-link chains of both kinematics with and without damping, each explicit pair that runs in
 // lanes, sweeps that mix lane shapes and methods, and any thread count. Width 4 runs only on a CPU
 // with AVX2 (else a warning says it was skipped; tests/sim/ensemble_cli_test.sh skips then).
+// Members that continue in their lane (into another block too) with their own first step.
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -244,4 +248,73 @@ TEST_CASE("CARDAN_LANES forces the lane width, and names itself when it cannot",
   unsetenv("CARDAN_LANES");
   CHECK(ensemble_lanes() == (lanes_available(4) ? 4 : 2));
   if (saved) setenv("CARDAN_LANES", keep.c_str(), 1);
+}
+
+TEST_CASE("members continue in their lane, into another block too, with their own first step", "[ensemble]") {
+  // Chains of 2 links (one block) continued by 1-link chains of another shape (another block),
+  // each leg with its own first trial step: every leg is integrate_at of it alone with that dt.
+  const Model two = Model::compile(parse_scene(chain_scene(2, "gimbal", 0.1, "verner87"), "two.toml").model);
+  const Model one = Model::compile(parse_scene(chain_scene(1, "hooke", 0.0, "verner87"), "one.toml").model);
+  REQUIRE_FALSE(LaneShape::of(two) == LaneShape::of(one));
+  const IntegratorSpec spec = parse_scene(chain_scene(2, "gimbal", 0.1, "verner87"), "two.toml").integrator;
+  static constexpr int legs = 3;
+  const std::size_t chains = 6;
+  auto model_of = [&](std::size_t c, int leg) { return (leg + static_cast<int>(c)) % 2 ? one : two; };
+  auto x0_of = [&](std::size_t c, int leg) {
+    const Model& m = model_of(c, leg);
+    std::vector<double> x(static_cast<std::size_t>(m.state_size()), 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.1 * static_cast<double>(i + 1) + 0.01 * static_cast<double>(c + leg);
+    return x;
+  };
+  auto dt_of = [](std::size_t c, int leg) { return 1e-3 * static_cast<double>(1 + c + leg); };
+  auto stop = [](std::int64_t i) { return 0.25 * static_cast<double>(i + 1); };
+
+  // Alone: each leg through integrate_at with its first step.
+  std::vector<std::vector<double>> want(chains * legs);
+  for (std::size_t c = 0; c < chains; ++c)
+    for (int leg = 0; leg < legs; ++leg) {
+      IntegratorSpec s = spec;
+      s.dt = dt_of(c, leg);
+      auto& w = want[c * legs + leg];
+      integrate_at(model_of(c, leg), s, x0_of(c, leg), 0.0, 4, stop,
+                   [&](double, std::span<const double> x) { w.insert(w.end(), x.begin(), x.end()); });
+    }
+
+  for (int width : widths_here()) {
+    std::vector<std::vector<double>> got(chains * legs);
+    std::vector<int> finished(chains * legs, 0);
+    std::vector<std::shared_ptr<const Model>> models{std::make_shared<const Model>(two), std::make_shared<const Model>(one)};
+    std::function<void(std::size_t, int, EnsembleMember&)> fill = [&](std::size_t c, int leg, EnsembleMember& m) {
+      m.model = models[(leg + static_cast<int>(c)) % 2];
+      m.x0 = x0_of(c, leg);
+      m.t0 = 0.0;
+      m.count = 4;
+      m.time = stop;
+      m.dt = dt_of(c, leg);
+      auto& g = got[c * legs + leg];
+      m.observe = [&g](double, std::span<const double> x) { g.insert(g.end(), x.begin(), x.end()); };
+      m.finish = [&finished, c, leg](const RunStats&, std::exception_ptr e) {
+        CHECK_FALSE(e);
+        ++finished[c * legs + leg];
+      };
+      m.then = [&fill, c, leg](EnsembleMember& next) {
+        if (leg + 1 == legs) return false;
+        fill(c, leg + 1, next);
+        return true;
+      };
+    };
+    std::size_t next = 0;
+    const MemberSource source = [&](EnsembleMember& m) {
+      if (next == chains) return false;
+      fill(next++, 0, m);
+      return true;
+    };
+    integrate_ensemble(spec, source, width);
+    for (std::size_t k = 0; k < chains * legs; ++k) {
+      INFO("width " << width << ", chain " << k / legs << ", leg " << k % legs);
+      CHECK(finished[k] == 1);
+      REQUIRE(got[k].size() == want[k].size());
+      CHECK(std::memcmp(got[k].data(), want[k].data(), got[k].size() * sizeof(double)) == 0);
+    }
+  }
 }
