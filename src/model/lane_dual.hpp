@@ -6,7 +6,7 @@
 // which changes no double), its derivative a.d b.v + a.v b.d; a quotient's derivative
 // (a.d - (a.v / b.v) b.d) (1 / b.v); sums, differences and products by constants part by part.
 // So lane l of a computation on LaneDual<V> is bit for bit that computation on Dual<1> from lane
-// l's inputs (tests/sim/test_lane_tangent.cpp compares them). Model parameters next to these are
+// l's inputs (tests/sim/test_lanes.cpp compares them). Model parameters next to these are
 // lanes (one model per lane), and act as Dual<1>'s double constants do.
 #pragma once
 

@@ -51,6 +51,16 @@ atol = 1e-10
 )";
 }
 
+// The paper's double link with link 2 without inertia, reaching phi_2 = 90 deg within 0.01 s
+// (scenes/hard/zero_inertia_link2.toml in verner87): a singular mass matrix.
+inline std::string zero_inertia_double() {
+  std::string s = paper_double();
+  const std::string inertia = "inertia = [0.005, 0.005, 33.0]", start = "phi = [0.2, -0.1]\ntheta = [0.1, 0.3]";
+  s.replace(s.rfind(inertia), inertia.size(), "inertia = [0.0, 0.0, 0.0]");
+  s.replace(s.find(start), start.size(), "phi = [0.0, 1.5697963]\ntheta = [0.0, 0.0]\ndphi = [0.0, 1.0]");
+  return s;
+}
+
 inline SceneSpec scene_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return parse_scene(text, "test.toml", overrides);
 }

@@ -251,28 +251,8 @@ TEST_CASE("MEGNO in ensembles is megno() of each orbit alone, at every lane widt
 }
 
 TEST_CASE("MEGNO in lanes stops at a singular mass matrix with the message of the orbit alone", "[chaos][megno][lanes]") {
-  // Link 2 without inertia reaching phi_2 = 90 deg (scenes/hard/zero_inertia_link2.toml in verner87):
-  // its mass matrix loses a pivot.
-  const std::string text = R"(
-[model]
-omega = 0.5
-[[model.link]]
-mass = 1.0
-length = 20.0
-com = 10.0
-inertia = [0.005, 0.005, 33.0]
-stiffness = 35.005
-[[model.link]]
-mass = 1.0
-length = 20.0
-com = 10.0
-inertia = [0.0, 0.0, 0.0]
-stiffness = 35.005
-[initial]
-phi = [0.0, 1.5697963]
-theta = [0.0, 0.0]
-dphi = [0.0, 1.0]
-)";
+  // Its mass matrix loses a pivot (scenes.hpp).
+  const std::string text = zero_inertia_double();
   const SceneSpec scene = scene_of(text);
   auto model = std::make_shared<const Model>(Model::compile(scene.model));
   const auto x0 = initial_state(*model, scene.initial);
@@ -337,26 +317,7 @@ TEST_CASE("an ensemble that stops on failure names the same first failing orbit 
   // double link at several k; 3 fails after orbit 2 has started, 6 may or may not have run.
   const std::vector<std::string> base{"integrator.rtol=1e-8", "integrator.atol=1e-8"};
   const SceneSpec regular = scene_of(paper_double(), base);
-  const std::string singular = R"(
-[model]
-omega = 0.5
-[[model.link]]
-mass = 1.0
-length = 20.0
-com = 10.0
-inertia = [0.005, 0.005, 33.0]
-stiffness = 35.005
-[[model.link]]
-mass = 1.0
-length = 20.0
-com = 10.0
-inertia = [0.0, 0.0, 0.0]
-stiffness = 35.005
-[initial]
-phi = [0.0, 1.5697963]
-theta = [0.0, 0.0]
-dphi = [0.0, 1.0]
-)";
+  const std::string singular = zero_inertia_double();
   const SceneSpec bad = scene_of(singular);
   std::vector<chaos::MegnoJob> jobs;
   for (int i = 0; i < 9; ++i) {

@@ -8,7 +8,6 @@ add_executable(cardan_tests_sim
   test_hard.cpp
   test_map_compare.cpp
   test_lanes.cpp
-  test_lane_tangent.cpp
   test_ensemble.cpp
   test_limits.cpp
 )

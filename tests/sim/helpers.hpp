@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -10,6 +11,9 @@
 #include "scene/spec.hpp"
 
 namespace cardan::test {
+
+// Whether two doubles have the same bits (NaN payloads and signed zeros included).
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // The scene's [poincare] map, through the runs layer as every command computes it.
 inline MapPoints scene_map(const SceneSpec& scene) {
