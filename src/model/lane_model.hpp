@@ -27,13 +27,6 @@
 #include "model/lanes.hpp"
 #include "model/mass_solve.hpp"
 
-// On lanes, equations_n's loops for 4 to 8 links (NL = 0) are too large for clang to unroll as
-// its pragmas ask, which it would say for every unit that includes this. GCC unrolls them.
-#if defined(__clang__)
-#pragma clang diagnostic push
-#pragma clang diagnostic ignored "-Wpass-failed"
-#endif
-
 namespace cardan::detail {
 
 template <class V>
@@ -188,7 +181,3 @@ LaneDynamics* new_lane_tangent_sse2(const LaneShape& shape);
 LaneDynamics* new_lane_tangent_avx2(const LaneShape& shape);
 
 }  // namespace cardan::detail
-
-#if defined(__clang__)
-#pragma clang diagnostic pop
-#endif

@@ -10,11 +10,6 @@
 #include "model/lane_model.hpp"
 #include "model/variational.hpp"
 
-#if defined(__clang__)
-#pragma clang diagnostic push
-#pragma clang diagnostic ignored "-Wpass-failed"
-#endif
-
 namespace cardan::detail {
 
 template <int W, class Tag>
@@ -109,7 +104,3 @@ class LaneTangentFor final : public LaneDynamics {
 };
 
 }  // namespace cardan::detail
-
-#if defined(__clang__)
-#pragma clang diagnostic pop
-#endif
