@@ -34,16 +34,9 @@ class MegnoRun : public std::enable_shared_from_this<MegnoRun> {
       : model_(std::move(model)), integrator_(integrator), periods_(periods), transient_(transient) {
     if (periods < 1) throw std::invalid_argument("MEGNO: periods must be >= 1 (got " + std::to_string(periods) + ")");
     if (transient < 0) throw std::invalid_argument("MEGNO: transient must be >= 0 (got " + std::to_string(transient) + ")");
-    // TangentFlow's checks and its start: x0 with the vector initial_tangents(4N, 1), no quadratures.
-    if (model_->omega == 0.0)
-      throw std::invalid_argument("chaos indicators renormalise once per drive period T = 2 pi / |omega|: model.omega must not be 0");
+    s_ = detail::start_state(*model_, x0, 1);  // TangentFlow's checks and its start
     T_ = drive_period(*model_);
     n4_ = static_cast<std::size_t>(model_->state_size());
-    if (x0.size() != n4_) throw std::invalid_argument("tangent flow: the state has the wrong size");
-    s_.assign(tangent_state_size(*model_, 1), 0.0);
-    std::copy(x0.begin(), x0.end(), s_.begin());
-    const Eigen::MatrixXd V = initial_tangents(static_cast<int>(n4_), 1);
-    std::copy(V.data(), V.data() + V.size(), s_.begin() + static_cast<std::ptrdiff_t>(n4_));
   }
 
   bool done() const { return n_ == transient_ + periods_; }

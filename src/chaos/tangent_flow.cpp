@@ -70,17 +70,24 @@ double megno_of(const double* q, double tau) {
   return 2 * (q[1] - q[2]) / (kQuadratureScale * tau);
 }
 
-TangentFlow::TangentFlow(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, int K)
-    : system_(model, TangentSpec{std::max(K, 1), false, 0.0}), integrator_(integrator), n4_(static_cast<std::size_t>(model.state_size())), K_(K) {
+std::vector<double> start_state(const Model& model, const std::vector<double>& x0, int K) {
   if (model.omega == 0.0)
     throw std::invalid_argument("chaos indicators renormalise once per drive period T = 2 pi / |omega|: model.omega must not be 0");
-  T_ = drive_period(model);
   if (K < 1) throw std::invalid_argument("tangent flow: K must be >= 1");
-  if (x0.size() != n4_) throw std::invalid_argument("tangent flow: the state has the wrong size");
-  s_.assign(system_.state_size(), 0.0);
-  std::copy(x0.begin(), x0.end(), s_.begin());
-  const Eigen::MatrixXd V = initial_tangents(static_cast<int>(n4_), K);
-  std::copy(V.data(), V.data() + V.size(), s_.begin() + static_cast<std::ptrdiff_t>(n4_));
+  const std::size_t n4 = static_cast<std::size_t>(model.state_size());
+  if (x0.size() != n4) throw std::invalid_argument("tangent flow: the state has the wrong size");
+  std::vector<double> s(tangent_state_size(model, K), 0.0);
+  std::copy(x0.begin(), x0.end(), s.begin());
+  const Eigen::MatrixXd V = initial_tangents(static_cast<int>(n4), K);
+  std::copy(V.data(), V.data() + V.size(), s.begin() + static_cast<std::ptrdiff_t>(n4));
+  return s;
+}
+
+// (The system is made before start_state checks K, so it gets at least one vector.)
+TangentFlow::TangentFlow(const Model& model, const IntegratorSpec& integrator, const std::vector<double>& x0, int K)
+    : system_(model, TangentSpec{std::max(K, 1), false, 0.0}), integrator_(integrator),
+      n4_(static_cast<std::size_t>(model.state_size())), K_(K), s_(start_state(model, x0, K)) {
+  T_ = drive_period(model);
 }
 
 void TangentFlow::advance() {

@@ -54,6 +54,10 @@ void next_first_step(const Model& model, IntegratorSpec& integrator, const RunSt
 // Householder, V becomes Q with diag R > 0; returns ln R_ii, i = 1..K.
 std::vector<double> renormalise_tangents(double* V, int n, int K);
 
+// The state s = (x0, initial_tangents(4N, K), 0, 0, 0) a tangent flow starts from. Throws
+// std::invalid_argument for omega = 0 (no drive period), K < 1 or an x0 of the wrong size.
+std::vector<double> start_state(const Model& model, const std::vector<double>& x0, int K);
+
 // <Y> from the quadratures q = (w, u, p) counted over tau (0 when tau is not > 0).
 double megno_of(const double* q, double tau);
 

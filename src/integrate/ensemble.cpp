@@ -7,9 +7,8 @@
 // (rk::control) on its error norm, and on acceptance the state check, the step count and the
 // observations of the stops it reached; a rejected lane only takes its smaller step size, and
 // tries again in the next round with the others. A member that ends frees its lane, which takes
-// its continuation (EnsembleMember::then) when that is of this block, else the next member of its
-// shape (from the block's queue, or the source; a continuation of another block joins that
-// block's queue); a lane with none left
+// the next member of its shape: its own continuation (EnsembleMember::then), which goes first in
+// its block's queue, else from the block's queue, or the source; a lane with none left
 // shadows a busy lane's state and model, frozen, so that its arithmetic stays that of a real
 // state and never asks for a fresh first stage, and its results are ignored.
 //
@@ -197,13 +196,18 @@ class Ensemble {
     return true;
   }
 
-  // Queues m for the block of its shape, method and tangents; false (m untouched) when it cannot
-  // run in lanes.
-  bool queue(EnsembleMember&& m) {
+  // Queues m for the block of its shape, method and tangents (at the front: a continuation);
+  // false (m untouched) when it cannot run in lanes.
+  bool queue(EnsembleMember&& m, bool front = false) {
     const Method method = resolve_method(*m.model, spec_.method);
     const int tangents = lane_tangents(m);
     if (!runs_in_lanes(method) || tangents < 0) return false;
-    block_for(LaneShape::of(*m.model), method, tangents, static_cast<int>(state_size_of(m))).queue.push_back(std::move(m));
+    Block& b = block_for(LaneShape::of(*m.model), method, tangents, static_cast<int>(state_size_of(m)));
+    if (front) {
+      b.queue.push_front(std::move(m));
+    } else {
+      b.queue.push_back(std::move(m));
+    }
     return true;
   }
 
@@ -259,8 +263,9 @@ class Ensemble {
     lane.shadowing = false;
     lane.start = Clock::now();
     lane.evaluations = 0;
+    const IntegratorSpec spec = member_spec(spec_, lane.member);
     try {
-      check_arguments(member_spec(spec_, lane.member), lane.member);
+      check_arguments(spec, lane.member);
       lane.checks.emplace(*lane.member.model, spec_);
       lane.checks->check_state(lane.member.x0, lane.member.t0);
     } catch (...) {
@@ -271,7 +276,7 @@ class Ensemble {
     b.stepper->load(l, lane.member.x0.data());
     lane.x = lane.member.x0;
     lane.t = lane.member.t0;
-    lane.dt = lane.member.dt > 0 ? lane.member.dt : spec_.dt;
+    lane.dt = spec.dt;
     lane.controller = {};
     lane.next = 0;
     reach_stops(b, l);
@@ -314,15 +319,11 @@ class Ensemble {
     lane.member = {};
     lane.checks.reset();
     m.finish(stats, error);
+    // The continuation goes first in its block's queue: the next refill starts it in this lane
+    // when it is of this block.
     EnsembleMember next;
     if (error || !m.then || !m.then(next)) return;
-    // The continuation takes this lane when it is of this block, else its own block's queue.
-    if (resolve_method(*next.model, spec_.method) == b.method && lane_tangents(next) == b.tangents &&
-        LaneShape::of(*next.model) == b.shape) {
-      start(b, l, std::move(next));
-    } else if (!queue(std::move(next))) {
-      run_alone(spec_, next);
-    }
+    if (!queue(std::move(next), true)) run_alone(spec_, next);
   }
 
   // Idle lanes take the state, model, time and step of a busy lane, once.

@@ -50,8 +50,9 @@ struct EnsembleMember {
   TangentSpec tangents;
   // The first trial step, when > 0; else the integrator's dt.
   double dt = 0;
-  // Optional, called after a finish without error: fills in the member that takes over the
-  // lane (returns true), or returns false. Must not throw.
+  // Optional, called after a finish without error: fills in the member that continues it (returns
+  // true), which goes before every other member of its block, so the lane just freed takes it
+  // when it is of the same block; or returns false. Must not throw.
   std::function<bool(EnsembleMember&)> then;
 };
 
