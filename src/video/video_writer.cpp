@@ -246,6 +246,12 @@ struct VideoWriter::Impl {
       // veryfast: at 1280x720 it costs what write_png at level 1 does (superfast is no faster
       // here, files 2.8 times larger; faster costs 1.6 times more for 3% smaller files).
       av_dict_set(&opts, "preset", "veryfast", 0);
+      // No macroblock tree: x264's mbtree reads memory it never wrote (the bytes came out
+      // different with MALLOC_PERTURB_=1 and =165 at 641x361, 160x96, 64x48, and from one file
+      // to the next in one process). Without it the bytes are a function of the frames.
+      // It made files of mostly still frames smaller (0.17 MB against 0.38 MB for
+      // cardan_bench_video's 120 frames at 1280x720), but a file must be the same bytes each time.
+      av_dict_set(&opts, "x264-params", "mbtree=0", 0);
     } else {
       // Real-time mode at speed 6: at 1280x720 about 23 ms a frame, 3 times faster than the
       // "good" mode at speed 4 for files 1.45 times larger at the same PSNR.

@@ -41,18 +41,18 @@
 //
 // Speed (cardan_bench_video: 1280x720 render-like frames, one thread): mp4 costs what
 // image::write_png at level 1 does for the same frames (about 9 ms of CPU a frame each on the
-// 2-core machine) for files 48 times smaller; webm about 11 ms, gif about 7 ms. The encoder's
-// threads help mp4 (frame threads) and webm (threads share out VP9 tile columns, each at least
-// 256 pixels wide: up to 4 at 1280 wide) when a core is free.
+// 2-core machine) for files 11 times smaller (24 with the macroblock tree, below); webm about
+// 11 ms, gif about 7 ms. The encoder's threads help mp4 (frame threads) and webm (threads share
+// out VP9 tile columns, each at least 256 pixels wide: up to 4 at 1280 wide) when a core is free.
 //
 // Determinism. The same frames, options and thread count give the same bytes on every run (no
 // dates, no random ids: the muxer and encoder run in bit-exact mode, swscale too, so its output
 // does not depend on the CPU's SIMD). mp4 bytes change with the thread count (x264's frame
 // threads see less of the frames they refer to; the first frame decodes the same), so keep
 // `threads` fixed where hashes of the file are kept; webm and gif bytes do not depend on it.
-// Small mp4 frames are the exception: x264's output for frames of 64x48 to 160x96 was seen to
-// change from one file to the next within one process, depending on what the process encoded
-// before (never at 640x360 or above; reruns in fresh processes agree).
+// x264 runs without its macroblock tree (mbtree=0): with it, the bytes depended on what the heap
+// held before (different files from one run to the next in one process at 641x361, 160x96,
+// 64x48), which is more than a hash can live with; the cost is larger files of still scenes.
 //
 // Tags. VideoOptions::tags go into the container (read back by read_video_tags, video_tags.hpp):
 // mp4 keeps the keys of its iTunes-style list (title, comment, description, ...; other keys are

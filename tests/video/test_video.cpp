@@ -2,6 +2,7 @@
 // synthetic source frames; reruns, bottom-up input, bad options, unwritable and full outputs.
 #include <catch2/catch.hpp>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <csignal>
@@ -308,6 +309,26 @@ TEST_CASE("mp4: a rerun writes the same bytes, bottom-up frames the same file", 
   CHECK(first[0].pixels == first[1].pixels);
 }
 
+// What the heap held before must not reach the file. glibc fills each block it hands out with
+// the perturbation byte (mallopt M_PERTURB, as MALLOC_PERTURB_ does): with x264's macroblock tree
+// on, 641x361 and 64x48 came out different under 1 and 165.
+TEST_CASE("mp4: the bytes do not depend on what the memory held before", "[video]") {
+  const fs::path dir = work_dir("perturb_mp4");
+  for (auto [w, h] : {std::pair{641, 361}, std::pair{64, 48}}) {
+    std::string first;
+    for (int perturb : {1, 165}) {
+      const fs::path path = dir / (std::to_string(w) + "x" + std::to_string(h) + "_" + std::to_string(perturb) + ".mp4");
+      REQUIRE(mallopt(M_PERTURB, perturb) == 1);
+      write_video(path, options(VideoFormat::mp4, w, h));
+      mallopt(M_PERTURB, 0);
+      INFO(w << "x" << h << ", perturbation " << perturb);
+      if (first.empty()) first = bytes(path);
+      else CHECK(bytes(path) == first);
+    }
+    CHECK(!first.empty());
+  }
+}
+
 TEST_CASE("webm: a rerun writes the same bytes, with any thread count", "[video]") {
   CHECK(check_reruns(VideoFormat::webm, work_dir("rerun_webm")));
 }
@@ -324,7 +345,6 @@ TEST_CASE("tags: title and a long multi-line comment come back from every format
   for (VideoFormat f : {VideoFormat::mp4, VideoFormat::webm, VideoFormat::gif}) {
     const std::string ext = video::format_name(f);
     INFO(ext);
-    // 640x360: small mp4 frames are not repeatable within a process (video_writer.hpp).
     VideoOptions o = options(f, 640, 360);
     write_video(dir / ("plain." + ext), o);
     o.tags = {{"title", "swing/top"}, {"comment", comment}};

@@ -153,7 +153,6 @@ TEST_CASE("frames = false: the video alone, no PNG folder, nothing for a hash li
 
 TEST_CASE("resume with a video: kept PNG frames stay as they are, the video is written whole", "[video][gl]") {
   const fs::path a = work_dir("resume_a"), b = work_dir("resume_b");
-  // 640x360: small mp4 frames are not repeatable within a process (video_writer.hpp).
   const SceneSpec spec = swing(640, 360, 1.0, {"output[0].video=\"mp4\"", "output[0].frames=true"});
   render_swing(spec, a);
   render_swing(spec, b);
