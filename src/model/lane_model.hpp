@@ -8,15 +8,12 @@
 // step: the closed form, or equations_n and the factor of mass_solve.hpp for the same number of
 // links; a failed pivot is recorded per lane (LaneFailures) where the scalar code throws.
 //
-// The drive angle is past pi/4 almost always, so its sin_cos is libm's, one call per lane and
-// evaluation. Those calls are made before the vector code (where each would spill every live
-// register), and a lane whose drive angle has the same bits as at its last evaluation keeps its
-// sin and cos (the stages at c = 1 and the next step's first stage share their time): sin_cos is
-// a function of the angle alone, so the values are those the scalar code computes again.
+// The drive's sin and cos are taken once per evaluation, before the vector code (prepare_drive):
+// sin_cos of sincos.hpp on the lanes' drive angles, the same function of the angle the scalar
+// code calls.
 #pragma once
 
 #include <array>
-#include <bit>
 #include <cstdint>
 
 #include "model/closed_form.hpp"
@@ -58,13 +55,11 @@ struct LaneModel {
   bool use_closed_form = false;
   V gravity, omega, psi0;
   std::array<LaneLink<V>, kMaxLinks> link;
-  V drive_sin = 0.0, drive_cos = 1.0;              // of the drive angle of the lanes' times
-  std::array<std::uint64_t, V::width> drive_bits;  // that angle's bits, per lane (0 at first)
+  V drive_sin = 0.0, drive_cos = 1.0;  // of the drive angle of the lanes' times
 
   explicit LaneModel(const LaneShape& shape)
       : n(shape.links), joint(&joint_kinematics(shape.kinematics)), use_closed_form(shape.closed_form) {
     for (int i = 0; i < n; ++i) link[i].axisymmetric = shape.axisymmetric[i];
-    drive_bits.fill(std::bit_cast<std::uint64_t>(0.0));
   }
   int links() const { return n; }
   int dofs() const { return 2 * n; }
@@ -72,18 +67,7 @@ struct LaneModel {
   V drive_angle(const V& t) const { return omega * t + psi0; }
 
   // drive_sin and drive_cos for the drive angles at times t.
-  void prepare_drive(const V& t) {
-    const V psi = drive_angle(t);
-    for (int l = 0; l < V::width; ++l) {
-      const auto bits = std::bit_cast<std::uint64_t>(psi[l]);
-      if (bits == drive_bits[l]) continue;
-      double s, c;
-      sin_cos(psi[l], s, c);
-      drive_sin.set(l, s);
-      drive_cos.set(l, c);
-      drive_bits[l] = bits;
-    }
-  }
+  void prepare_drive(const V& t) { sin_cos(drive_angle(t), drive_sin, drive_cos); }
 
   // Lane l takes the numbers of `m` (of this shape).
   void set(int l, const Model& m) {

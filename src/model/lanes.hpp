@@ -7,9 +7,9 @@
 // std::min do, sqrt. So code written once for S gives in lane l, bit for bit, what it gives on
 // doubles from lane l's inputs: the same operations in the same order, none fused
 // (-ffp-contract=off on both sides), none across lanes. What has no lane instruction (libm's sin,
-// cos, sincos) is called lane by lane; sin_cos of joint angles evaluates the msun polynomials of
-// sincos.hpp on all lanes at once (the same arithmetic), and libm's sincos on the lanes outside
-// their range, exactly as the scalar sin_cos decides per angle.
+// cos) is called lane by lane; sin_cos of joint and drive angles evaluates the argument reduction
+// and the msun polynomials of sincos.hpp on all lanes at once (the same arithmetic), and libm's
+// sincos on the lanes beyond their range, exactly as the scalar sin_cos decides per angle.
 //
 // W is 2 or 4 (GCC vector extensions: one SSE2 register, or one AVX register when the translation
 // unit is compiled with -mavx2). Tag tells apart the instantiations of translation units built for
@@ -176,19 +176,51 @@ inline Lanes<W, Tag> dot(const detail::Vec3<Lanes<W, Tag>>& a, const detail::Vec
   return a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
 }
 
-// sin_cos of sincos.hpp in every lane: the kernels' polynomials on all lanes, libm's sincos on
-// the lanes beyond pi/4 (or NaN), as the scalar sin_cos decides for each.
+// by_quadrant of sincos.hpp in every lane: n mod 4 from the low bits of `rounded`, the swap and the
+// signs as masks (a negation is exact, as the scalar's).
 template <int W, class Tag>
-inline void sin_cos(const Lanes<W, Tag>& x, Lanes<W, Tag>& s, Lanes<W, Tag>& c) {
-  detail::sin_cos_kernel(x, s, c);
-  const auto inside = abs(x) <= Lanes<W, Tag>(detail::kQuarterPi);
-  for (int l = 0; l < W; ++l) {
-    if (inside[l]) continue;
+inline void by_quadrant(const Lanes<W, Tag>& rounded, const Lanes<W, Tag>& ks, const Lanes<W, Tag>& kc,
+                        Lanes<W, Tag>& s, Lanes<W, Tag>& c) {
+  using Mask = typename Lanes<W, Tag>::Mask;
+  const Mask n = std::bit_cast<Mask>(rounded.v);
+  const Mask odd = (n & 1) != 0, negate_s = (n & 2) != 0, negate_c = ((n + 1) & 2) != 0;
+  const auto sv = odd ? kc.v : ks.v, cv = odd ? ks.v : kc.v;
+  s = Lanes<W, Tag>(negate_s ? -sv : sv);
+  c = Lanes<W, Tag>(negate_c ? -cv : cv);
+}
+
+// sin_cos of sincos.hpp for lanes with an angle beyond pi/4: the reduction and the kernels on all
+// lanes at once, the kernels alone where a lane is within pi/4, and libm's sincos lane by lane
+// beyond kReducedMax (and for infinities and NaN). Out of line, as the scalar's.
+template <int W, class Tag>
+[[gnu::noinline]] void sin_cos_beyond(const Lanes<W, Tag>& x, Lanes<W, Tag>& s, Lanes<W, Tag>& c) {
+  constexpr unsigned all = (1u << W) - 1;
+  const Lanes<W, Tag> ax = abs(x);
+  const auto inside = ax <= Lanes<W, Tag>(detail::kQuarterPi);
+  detail::sin_cos_reduced(x, s, c);
+  if (lane_bits<W>(inside) != 0) {
+    Lanes<W, Tag> ks, kc;
+    detail::sin_cos_kernel(x, ks, kc);
+    s = select(inside, ks, s);
+    c = select(inside, kc, c);
+  }
+  const unsigned far = all & ~lane_bits<W>(ax <= Lanes<W, Tag>(detail::kReducedMax));
+  for (int l = 0; far != 0 && l < W; ++l) {
+    if (!(far & (1u << l))) continue;
     double sl, cl;
     ::sincos(x[l], &sl, &cl);
     s.set(l, sl);
     c.set(l, cl);
   }
+}
+
+// sin_cos of sincos.hpp in every lane, as the scalar decides for each: the kernels when every lane
+// is within pi/4, else sin_cos_beyond.
+template <int W, class Tag>
+inline void sin_cos(const Lanes<W, Tag>& x, Lanes<W, Tag>& s, Lanes<W, Tag>& c) {
+  constexpr unsigned all = (1u << W) - 1;
+  if (lane_bits<W>(abs(x) <= Lanes<W, Tag>(detail::kQuarterPi)) == all) detail::sin_cos_kernel(x, s, c);
+  else sin_cos_beyond(x, s, c);
 }
 
 }  // namespace cardan

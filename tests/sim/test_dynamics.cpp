@@ -2,6 +2,9 @@
 // N-link equations against a Lagrangian differentiated exactly).
 #include <catch2/catch.hpp>
 
+#include <functional>
+#include <random>
+
 #include <Eigen/Eigenvalues>
 
 #include "helpers.hpp"
@@ -177,32 +180,56 @@ TEST_CASE("link poses follow docs/model.md: the third column of the paper's matr
   CHECK((x1 - x_expected).norm() < 1e-15);
 }
 
-TEST_CASE("joint-angle sin and cos are within 1 ulp of the exact values, and libm's outside pi/4", "[dynamics][sincos]") {
-  // Exact: long double sinl/cosl (64-bit mantissa), rounded errors measured in ulps of the result.
+TEST_CASE("sin and cos of joint and drive angles are within 1 ulp of the exact values, libm's past 2^20 pi/2", "[dynamics][sincos]") {
+  // Exact: long double sinl/cosl (64-bit mantissa, their own reduction), rounded errors measured
+  // in ulps of the result.
   auto ulps = [](long double exact, double got) {
     const double r = static_cast<double>(exact);
     const double ulp = std::nextafter(std::abs(r), INFINITY) - std::abs(r);
     return static_cast<double>(std::abs(static_cast<long double>(got) - exact) / ulp);
   };
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-0.78539816339744830962, 0.78539816339744830962);
-  double worst_sin = 0, worst_cos = 0;
-  for (int i = 0; i < 300000; ++i) {
-    const double x = i < 1200 ? std::ldexp(u(rng), -(i % 60)) : u(rng);  // tiny arguments too
-    double s, c;
-    detail::sin_cos(x, s, c);
-    worst_sin = std::max(worst_sin, ulps(sinl(x), s));
-    worst_cos = std::max(worst_cos, ulps(cosl(x), c));
+  const double quarter = detail::kQuarterPi, far = detail::kReducedMax;
+  std::uniform_int_distribution<long> multiple(1, 1L << 20);
+  struct Range {
+    const char* what;
+    std::function<double()> draw;
+  };
+  std::uniform_real_distribution<double> inside(-quarter, quarter), near(quarter, 10.0), mid(10.0, 1e4), big(1e4, far);
+  int i = 0;
+  const Range ranges[] = {
+      {"|x| <= pi/4 (the kernels alone), tiny arguments too",
+       [&] { return ++i % 250 == 0 ? std::ldexp(inside(rng), -(i / 250 % 60)) : inside(rng); }},
+      {"pi/4 < |x| <= 10", [&] { return (rng() & 1 ? 1 : -1) * near(rng); }},
+      {"10 < |x| <= 1e4", [&] { return (rng() & 1 ? 1 : -1) * mid(rng); }},
+      {"1e4 < |x| <= 2^20 pi/2 (drive angles)", [&] { return (rng() & 1 ? 1 : -1) * big(rng); }},
+      // The hard cases of the reduction: within a few ulps of k pi/2, where sin or cos is tiny.
+      {"next to k pi/2, k <= 2^20", [&] {
+         double x = static_cast<double>(multiple(rng)) * 1.57079632679489661923;
+         for (int k = static_cast<int>(rng() % 5); k > 0; --k) x = std::nextafter(x, rng() & 1 ? INFINITY : 0.0);
+         return std::min(x, far);
+       }},
+  };
+  for (const Range& r : ranges) {
+    double worst_sin = 0, worst_cos = 0;
+    for (int n = 0; n < 200000; ++n) {
+      const double x = r.draw();
+      double s, c;
+      detail::sin_cos(x, s, c);
+      worst_sin = std::max(worst_sin, ulps(sinl(x), s));
+      worst_cos = std::max(worst_cos, ulps(cosl(x), c));
+    }
+    INFO(r.what << ": worst sin " << worst_sin << " ulp, worst cos " << worst_cos << " ulp");
+    CHECK(worst_sin < 1.0);
+    CHECK(worst_cos < 1.0);
   }
-  INFO("worst sin " << worst_sin << " ulp, worst cos " << worst_cos << " ulp");
-  CHECK(worst_sin < 1.0);
-  CHECK(worst_cos < 1.0);
-  for (double x : {0.7854, -0.9, 2.0, -3.5, 1e5, 2.5e5 + 0.3}) {
+  for (double x : {std::nextafter(far, double(INFINITY)), -2 * far, 1e9 + 0.5, 1e300, double(INFINITY), -double(INFINITY)}) {
     double s, c, ls, lc;
     detail::sin_cos(x, s, c);
     ::sincos(x, &ls, &lc);
-    CHECK(s == ls);
-    CHECK(c == lc);
+    INFO("x = " << x);
+    CHECK((s == ls || (std::isnan(s) && std::isnan(ls))));
+    CHECK((c == lc || (std::isnan(c) && std::isnan(lc))));
   }
   double s, c;
   detail::sin_cos(std::nan(""), s, c);

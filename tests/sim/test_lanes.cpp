@@ -1,13 +1,14 @@
 // Lane evaluators (model/lane_dynamics.hpp) against the scalar Dynamics, bit for bit: random
 // chains of 1 to 4 links, both kinematics, with and without damping, axisymmetric or not (the
 // closed form too), a different model, state and time in every lane; angles beyond pi/4 and
-// large drive angles take libm lane by lane. A singular lane is reported with the pivot the
+// large drive angles take the reduction of sincos.hpp. A singular lane is reported with the pivot the
 // scalar code throws, and leaves the others exact. Width 4 runs only on CPUs with AVX2.
 // The variational system's evaluator (make_lane_tangent_dynamics) the same way against
 // TangentSystem::rhs (integrate/tangent_system.hpp): a tangent vector, a time and a MEGNO start
 // per lane, the quadratures off, running, or starting at that very time.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <string>
@@ -187,25 +188,38 @@ TEST_CASE("a singular lane reports the scalar code's pivot and message, and leav
 }
 
 TEST_CASE("lanes' sin_cos is the scalar sin_cos in every lane", "[lanes][sincos]") {
-  using L2 = Lanes<2>;
   std::mt19937_64 rng(103);
-  std::uniform_real_distribution<double> u(-1.2, 1.2);
-  const double edge = detail::kQuarterPi;
+  std::uniform_real_distribution<double> u(-1.2, 1.2), drive(-2e6, 2e6);
+  const double edge = detail::kQuarterPi, far = detail::kReducedMax;
   std::vector<double> xs = {0.0, -0.0, edge, -edge, std::nextafter(edge, 1.0), std::nextafter(-edge, -1.0), 1e5,
-                            -3.0, INFINITY, -INFINITY, std::nan(""), 1e-300, 5e-324};
-  for (int i = 0; i < 20000; ++i) xs.push_back(i % 5 ? u(rng) : std::ldexp(u(rng), -(i % 40)));
-  for (std::size_t i = 0; i + 2 <= xs.size(); i += 2) {
-    const L2 x = L2::load(&xs[i]);
-    L2 s, c;
-    sin_cos(x, s, c);
-    for (int l = 0; l < 2; ++l) {
-      double ws, wc;
-      detail::sin_cos(xs[i + l], ws, wc);
-      INFO("x = " << xs[i + l]);
-      CHECK(same_bits(s[l], ws));
-      CHECK(same_bits(c[l], wc));
+                            -3.0, INFINITY, -INFINITY, std::nan(""), 1e-300, 5e-324, far, -far,
+                            std::nextafter(far, INFINITY), 1e300, 1.5707963267948966, 3.141592653589793};
+  for (int i = 0; i < 40000; ++i) {
+    switch (i % 5) {
+      case 0: xs.push_back(std::ldexp(u(rng), -(i % 40))); break;
+      case 1: xs.push_back(drive(rng)); break;                                        // the three paths mixed
+      case 2: xs.push_back(static_cast<double>(rng() % (1u << 20)) * 1.5707963267948966); break;  // near k pi/2
+      default: xs.push_back(u(rng));
     }
   }
+  std::shuffle(xs.begin(), xs.end(), rng);
+  auto check = [&]<int W>(std::integral_constant<int, W>) {
+    using L = Lanes<W>;
+    for (std::size_t i = 0; i + W <= xs.size(); i += W) {
+      const L x = L::load(&xs[i]);
+      L s, c;
+      sin_cos(x, s, c);
+      for (int l = 0; l < W; ++l) {
+        double ws, wc;
+        detail::sin_cos(xs[i + l], ws, wc);
+        INFO("width " << W << ", x = " << xs[i + l]);
+        CHECK(same_bits(s[l], ws));
+        CHECK(same_bits(c[l], wc));
+      }
+    }
+  };
+  check(std::integral_constant<int, 2>{});
+  check(std::integral_constant<int, 4>{});
 }
 
 TEST_CASE("lanes' abs, max and comparisons choose as the scalar functions do", "[lanes]") {
