@@ -2,9 +2,10 @@
 # `cardan merge` streams: its peak memory does not grow with the cells. Real scans by
 # `cardan scan` (scenes/single.toml's link, one drive period a cell): 4 shards of 32 x 32 cells
 # and 4 shards of 256 x 256 (64 times the cells), each set merged to CSV and to .npz, the peak RSS
-# of each merge taken by getrusage (RUSAGE_CHILDREN, in a python process of its own). The large
-# merges may use at most a quarter of their output's size more than the small ones: a merge that
-# held the rows needs several times its output (the merge before streaming took 7 times).
+# of each merge taken by getrusage (RUSAGE_CHILDREN, in a python process of its own; the least of
+# three runs). The large merges may use at most a quarter of their output's size more than the
+# small ones: a merge that held the rows needs several times its output (the merge before
+# streaming took 7 times).
 # Usage: merge_memory_test.sh CARDAN SOURCE_DIR
 set -uo pipefail
 cardan=$1; src=$2
@@ -25,9 +26,20 @@ for n in 32 256; do
       --shard $i/4 --out s$n-$i.csv || fail "scan of $n x $n, shard $i/4"
   done
 done
+# least_kib CMD...: the least of three peaks. A merge's peak varies by some hundreds of KiB from
+# run to run (230 to 320 KiB between the two sizes usually, 900 KiB once on a loaded machine);
+# what the merge itself holds is in every run.
+least_kib() {
+  local least="" k
+  for _ in 1 2 3; do
+    k=$(peak_kib "$@") || return 1
+    if [ -z "$least" ] || [ "$k" -lt "$least" ]; then least=$k; fi
+  done
+  echo "$least"
+}
 for ext in csv npz; do
-  small=$(peak_kib "$cardan" merge m32.$ext s32-*.csv) || fail "merge of the 32 x 32 shards to $ext"
-  large=$(peak_kib "$cardan" merge m256.$ext s256-*.csv) || fail "merge of the 256 x 256 shards to $ext"
+  small=$(least_kib "$cardan" merge m32.$ext s32-*.csv) || fail "merge of the 32 x 32 shards to $ext"
+  large=$(least_kib "$cardan" merge m256.$ext s256-*.csv) || fail "merge of the 256 x 256 shards to $ext"
   size=$(( $(stat -c %s m256.$ext) / 1024 ))
   echo "  merge to $ext: peak RSS $small KiB for 1024 cells, $large KiB for 65536 cells ($size KiB written)"
   [ $((large - small)) -le $((size / 4)) ] || fail "merging 64 times the cells took $((large - small)) KiB more, for an output of $size KiB"
