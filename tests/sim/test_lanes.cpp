@@ -218,8 +218,8 @@ TEST_CASE("lanes' sin_cos is the scalar sin_cos in every lane", "[lanes][sincos]
       }
     }
   };
+  // Width 4 is the AVX2 unit's, tested through its evaluator (above): this unit has no AVX.
   check(std::integral_constant<int, 2>{});
-  check(std::integral_constant<int, 4>{});
 }
 
 TEST_CASE("lanes' abs, max and comparisons choose as the scalar functions do", "[lanes]") {
