@@ -20,6 +20,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include <Eigen/Core>
@@ -41,6 +42,17 @@ struct LaneVector<2> {
 template <>
 struct LaneVector<4> {
   typedef double type __attribute__((vector_size(32), __may_alias__));
+};
+// The lanes' bits as unsigned integers (by_quadrant: arithmetic on them wraps).
+template <int W>
+struct LaneBits;
+template <>
+struct LaneBits<2> {
+  typedef std::uint64_t type __attribute__((vector_size(16)));
+};
+template <>
+struct LaneBits<4> {
+  typedef std::uint64_t type __attribute__((vector_size(32)));
 };
 }  // namespace detail
 
@@ -182,8 +194,9 @@ template <int W, class Tag>
 inline void by_quadrant(const Lanes<W, Tag>& rounded, const Lanes<W, Tag>& ks, const Lanes<W, Tag>& kc,
                         Lanes<W, Tag>& s, Lanes<W, Tag>& c) {
   using Mask = typename Lanes<W, Tag>::Mask;
-  const Mask n = std::bit_cast<Mask>(rounded.v);
-  const Mask odd = (n & 1) != 0, negate_s = (n & 2) != 0, negate_c = ((n + 1) & 2) != 0;
+  using Bits = typename detail::LaneBits<W>::type;
+  const Bits n = std::bit_cast<Bits>(rounded.v), zero{};
+  const Mask odd = (n & 1) != zero, negate_s = (n & 2) != zero, negate_c = ((n + 1) & 2) != zero;
   const auto sv = odd ? kc.v : ks.v, cv = odd ? ks.v : kc.v;
   s = Lanes<W, Tag>(negate_s ? -sv : sv);
   c = Lanes<W, Tag>(negate_c ? -cv : cv);

@@ -111,8 +111,9 @@ TEST_CASE("undamped, the full spectrum sums to the phase-volume balance and come
     CHECK(std::abs(sum) < 1.0 / s.time);
     CHECK(s.exponents[0] * s.time >= c.chaos);
     // Pairs cancel to within e^5 of growth over the run, while the largest grows by e^c.chaos
-    // (measured: 0.2, 2.2 and 2.6 for the three orbits; the orbits' last bits, and so these
-    // finite-time values, change with the sin and cos the model takes).
+    // (measured: 0.2, 2.2 and 2.6 for the three orbits). The bound was 3, fitted to one
+    // realisation: when the orbits' last bits moved (cardan's own sin and cos), the Hooke orbit
+    // gave 3.36 over 200 periods.
     CHECK(pair * s.time < 5.0);
     REQUIRE(s.running.size() == static_cast<std::size_t>(c.periods));
     CHECK(s.running.back()[0] == Approx(s.time).epsilon(1e-14));
@@ -151,7 +152,9 @@ TEST_CASE("autonomous (Hooke joints), two exponents vanish: the flow and the ene
   // Along the orbit F(x(t)) is itself a tangent solution, bounded on a bounded orbit: exponent 0;
   // its symplectic partner (the Jacobi integral's gradient) is the second 0.
   // Bounded: |lambda| tau stays of order 1 (measured 3.9 and 5.2 over 400 periods; below 8 is at
-  // most e^8 of growth or decay), while the third smallest grows with tau (42 here).
+  // most e^8 of growth or decay), while the third smallest grows with tau (42 here). Over 200
+  // periods the two gave 3.4 and 3.8 and the third 15.2, too close to tell growing from
+  // bounded, so the run is 400 periods.
   REQUIRE(hooke_chaotic().model.autonomous());
   const chaos::Spectrum& s = hooke_spectrum();
   std::vector<double> size(s.exponents);

@@ -1,8 +1,9 @@
 // Lane evaluators (model/lane_dynamics.hpp) against the scalar Dynamics, bit for bit: random
 // chains of 1 to 4 links, both kinematics, with and without damping, axisymmetric or not (the
 // closed form too), a different model, state and time in every lane; angles beyond pi/4 and
-// large drive angles take the reduction of sincos.hpp. A singular lane is reported with the pivot the
-// scalar code throws, and leaves the others exact. Width 4 runs only on CPUs with AVX2.
+// large drive angles take the reduction of sincos.hpp, the largest libm's sincos. A singular
+// lane is reported with the pivot the scalar code throws, and leaves the others exact. Width 4
+// runs only on CPUs with AVX2.
 // The variational system's evaluator (make_lane_tangent_dynamics) the same way against
 // TangentSystem::rhs (integrate/tangent_system.hpp): a tangent vector, a time and a MEGNO start
 // per lane, the quadratures off, running, or starting at that very time.
@@ -46,7 +47,9 @@ int compare_lanes(int width, std::mt19937_64& rng, int links, Kinematics kin, bo
   for (int l = 0; l < width; ++l) lanes->set_model(l, models[l]);
 
   const int n = models[0].state_size();
-  std::uniform_real_distribution<double> wide(-2.5, 2.5), time(0.0, 5e5);
+  // Times to 5e5 s put drive angles past pi/4 and up to about 1e6 rad (the reduction); from 2e6 s
+  // some lanes' drive angles pass 2^20 pi/2 (libm's sincos) beside lanes that do not.
+  std::uniform_real_distribution<double> wide(-2.5, 2.5), time(0.0, 5e5), far(2e6, 2e7);
   int compared = 0;
   for (int trial = 0; trial < 50; ++trial) {
     std::vector<double> x(static_cast<std::size_t>(n * width)), t(width), dx(x.size());
@@ -54,8 +57,8 @@ int compare_lanes(int width, std::mt19937_64& rng, int links, Kinematics kin, bo
     for (int l = 0; l < width; ++l) {
       std::vector<double> xl = test::random_state(rng, models[l]);
       if (trial % 3 == 1)
-        for (int i = 0; i < models[l].dofs(); ++i) xl[i] = wide(rng);  // past pi/4: libm's sincos
-      t[l] = trial % 2 ? time(rng) : 0.01 * trial;
+        for (int i = 0; i < models[l].dofs(); ++i) xl[i] = wide(rng);  // past pi/4: the reduction
+      t[l] = trial % 2 ? (trial % 4 == 3 && rng() % 2 ? far(rng) : time(rng)) : 0.01 * trial;
       for (int i = 0; i < n; ++i) x[i * width + l] = xl[i];
       xs.push_back(xl);
     }
@@ -85,7 +88,7 @@ int compare_tangent_lanes(int width, std::mt19937_64& rng, int links, Kinematics
   auto lanes = make_lane_tangent_dynamics(width, shape);
   const int n4 = models[0].state_size();
   const std::size_t n = tangent_state_size(models[0], 1);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), time(0.0, 5e5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), time(0.0, 5e5), far(2e6, 2e7);
   int compared = 0;
   for (int trial = 0; trial < 40; ++trial) {
     std::vector<double> s(n * static_cast<std::size_t>(width)), t(width), ds(s.size());
@@ -95,7 +98,7 @@ int compare_tangent_lanes(int width, std::mt19937_64& rng, int links, Kinematics
       std::vector<double> sl = test::random_state(rng, models[l]);
       for (int i = 0; i < n4; ++i) sl.push_back(unit(rng));
       for (int i = 0; i < 3; ++i) sl.push_back(unit(rng));
-      t[l] = trial % 2 ? time(rng) : 0.01 * trial;
+      t[l] = trial % 2 ? (trial % 4 == 3 && rng() % 2 ? far(rng) : time(rng)) : 0.01 * trial;  // as above
       // Quadratures off, counting since before t, or starting at t itself (tau = 0).
       const int mode = (trial + l) % 3;
       const TangentSpec spec{1, mode != 0, mode == 2 ? t[l] : t[l] * 0.5};

@@ -311,8 +311,16 @@ TEST_CASE("mp4: a rerun writes the same bytes, bottom-up frames the same file", 
 
 // What the heap held before must not reach the file. glibc fills each block it hands out with
 // the perturbation byte (mallopt M_PERTURB, as MALLOC_PERTURB_ does): with x264's macroblock tree
-// on, 641x361 and 64x48 came out different under 1 and 165.
+// on, 641x361 and 64x48 came out different under 1 and 165. A sanitizer's allocator has no
+// perturbation (its mallopt returns 0): the test then says so and checks nothing.
 TEST_CASE("mp4: the bytes do not depend on what the memory held before", "[video]") {
+  struct Unperturb {
+    ~Unperturb() { mallopt(M_PERTURB, 0); }
+  } unperturb;
+  if (mallopt(M_PERTURB, 0) != 1) {
+    WARN("this allocator has no M_PERTURB (a sanitizer build?): not checked");
+    return;
+  }
   const fs::path dir = work_dir("perturb_mp4");
   for (auto [w, h] : {std::pair{641, 361}, std::pair{64, 48}}) {
     std::string first;
