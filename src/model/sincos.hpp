@@ -29,19 +29,31 @@ inline constexpr double kQuarterPi = 0.78539816339744830962;
 // The largest |x| reduced here: |n| <= 2^20 keeps n times each piece of pi/2 exact.
 inline constexpr double kReducedMax = 0x1.921fbp+20;
 
+// The kernels' minimax coefficients (k_sin.c's S1..S6, k_cos.c's C1..C6).
+inline constexpr double kS1 = -1.66666666666666324348e-01, kS2 = 8.33333333332248946124e-03,
+                        kS3 = -1.98412698298579493134e-04, kS4 = 2.75573137070700676789e-06,
+                        kS5 = -2.50507602534068634195e-08, kS6 = 1.58969099521155010221e-10;
+inline constexpr double kC1 = 4.16666666666666019037e-02, kC2 = -1.38888888888741095749e-03,
+                        kC3 = 2.48015872894767294178e-05, kC4 = -2.75573143513906633035e-07,
+                        kC5 = 2.08757232129817482790e-09, kC6 = -1.13596475577881948265e-11;
+
+// The polynomials both kernels share, of z = x^2 and w = z^2, in msun's order of operations.
+template <class T>
+inline T sin_polynomial(const T& z, const T& w) {
+  return kS2 + z * (kS3 + z * kS4) + z * w * (kS5 + z * kS6);
+}
+template <class T>
+inline T cos_polynomial(const T& z, const T& w) {
+  return z * (kC1 + z * (kC2 + z * kC3)) + w * w * (kC4 + z * (kC5 + z * kC6));
+}
+
 // The kernels' sin and cos of x for |x| <= pi/4 (k_sin.c and k_cos.c without a tail).
 template <class T>
 inline void sin_cos_kernel(const T& x, T& s, T& c) {
-  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const T z = x * x, w = z * z;
-  const T rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  s = x + z * x * (S1 + z * rs);
-  const T rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const T rs = sin_polynomial(z, w);
+  s = x + z * x * (kS1 + z * rs);
+  const T rc = cos_polynomial(z, w);
   const T hz = 0.5 * z, v = 1.0 - hz;
   c = v + (((1.0 - v) - hz) + z * rc);
 }
@@ -49,17 +61,11 @@ inline void sin_cos_kernel(const T& x, T& s, T& c) {
 // The kernels' sin and cos of y = x + tail, |y| <= pi/4 (k_sin.c with iy = 1, k_cos.c).
 template <class T>
 inline void sin_cos_kernel(const T& x, const T& tail, T& s, T& c) {
-  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const T z = x * x, w = z * z;
-  const T rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  const T rs = sin_polynomial(z, w);
   const T v = z * x;
-  s = x - ((z * (0.5 * tail - v * rs) - tail) - v * S1);
-  const T rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  s = x - ((z * (0.5 * tail - v * rs) - tail) - v * kS1);
+  const T rc = cos_polynomial(z, w);
   const T hz = 0.5 * z, u = 1.0 - hz;
   c = u + (((1.0 - u) - hz) + (z * rc - x * tail));
 }
