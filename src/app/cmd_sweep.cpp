@@ -101,8 +101,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output CSV (default out/<scene>/sweep.csv, or sweep.shard-I-of-N.csv)");
   add_threads(cmd, o->scene.threads,
               "Worker threads, each integrating values in vector lanes (4 with AVX2, 2 with SSE2, CARDAN_LANES=1|2|4 "
-              "forces it) (default: all cores, the lanes filled first: 9 values on 2 cores run as workers of 4, 4 "
-              "and 1 lanes)");
+              "forces it) (default: a worker a core; values that outnumber the lanes take turns in them: 9 values on "
+              "2 cores in 2 workers of 4 lanes)");
   cmd->add_option("--shard", o->shard, "Run only part I of N (values I-1, I-1+N, ...), for job arrays");
   cmd->callback([o] { run_sweep_command(*o); });
 

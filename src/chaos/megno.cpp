@@ -192,11 +192,8 @@ std::vector<Megno> megno_ensemble(std::size_t N, const std::function<MegnoJob(st
   const int lanes = options.lanes > 0 ? options.lanes : ensemble_lanes();
   if (lanes > 1 && !lanes_available(lanes))
     throw std::invalid_argument("MEGNO: " + std::to_string(lanes) + " lanes do not run on this CPU");
-  const std::vector<int> widths = options.threads > 0
-                                      ? std::vector<int>(static_cast<std::size_t>(options.threads), lanes)
-                                      : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), N, lanes);
-  run_parallel(widths.size(), static_cast<int>(widths.size()),
-               [&](std::size_t w) { integrate_ensemble(integrator, source, widths[w]); });
+  integrate_ensembles(integrator, source,
+                      plan_ensemble(static_cast<int>(std::thread::hardware_concurrency()), N, lanes, options.threads));
   return out;
 }
 

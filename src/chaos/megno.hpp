@@ -46,7 +46,7 @@ struct MegnoJob {
 };
 
 struct MegnoEnsembleOptions {
-  int threads = 0;  // workers (0: ensemble_workers over all cores)
+  int threads = 0;  // workers (0: plan_ensemble over all cores)
   int lanes = 0;    // lane width (0: ensemble_lanes())
   // After a failure, start no later job and stop the later ones running (their results stay empty
   // and unreported); earlier jobs run on, so failures[] names the same first failing job whatever

@@ -19,7 +19,18 @@
 // 2 cores: 2, 2), since one member alone is fastest on a core of its own; no more members than
 // cores run one per core. With many members (more than 4 workers a core) W-wide workers refill
 // their lanes, as many as balanced_workers gives for the blocks. The bytes do not depend on any
-// of it.
+// of it. plan_ensemble takes these workers except between the two: more members than the cores'
+// lanes, up to 4 times as many, get a worker of W lanes a core, and turns.
+//
+// Turns: a member that outnumbers the lanes would otherwise wait for a whole run (the ninth of
+// nine values on two workers of 4 lanes doubles the time), so the workers share a queue of
+// waiting members. A lane whose member has used a slice of its time span (1/32 of it,
+// checked after accepted steps) hands it over when a member waits there or the source has one
+// more: the member keeps everything Loop::controlled would carry to its next step (state, time,
+// step size, controller, checks and counts, the stepper's first stage), and resumes in the next
+// lane free on any worker as if it had never stopped. A leg that continues (then) is handed over
+// at its end instead. Once the source is empty the queue only shrinks, and a worker leaves only
+// when it is empty, so no member is left behind.
 #include "integrate/ensemble.hpp"
 
 #include <algorithm>
@@ -27,6 +38,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <deque>
+#include <limits>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,8 +54,48 @@ namespace cardan {
 detail::LaneStepper::~LaneStepper() = default;
 
 namespace {
-
 using Clock = std::chrono::steady_clock;
+}
+
+// What a lane holds of a member's run between two of its turns.
+struct detail::PausedRun {
+  std::optional<RunChecks> checks;
+  rk::ControllerState controller;
+  double t = 0, dt = 0, target = 0, slice = 0, slice_end = 0;
+  std::int64_t next = 0, evaluations = 0;
+  Clock::time_point start;
+  std::vector<double> x;
+  FirstStage first;
+};
+
+namespace {
+
+// The slices of a member's time span after which it may hand its lane over.
+constexpr int kSlicesPerRun = 32;
+
+// Members waiting for a turn in a lane, shared by the workers of one plan.
+class Turns {
+ public:
+  bool waiting() {
+    std::lock_guard lock(mutex_);
+    return !queue_.empty();
+  }
+  bool take(EnsembleMember& m) {
+    std::lock_guard lock(mutex_);
+    if (queue_.empty()) return false;
+    m = std::move(queue_.front());
+    queue_.pop_front();
+    return true;
+  }
+  void give(EnsembleMember&& m) {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(m));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::deque<EnsembleMember> queue_;
+};
 
 // The step controller and the order of its error estimate: those of the method's scalar stepper.
 struct LaneMethod {
@@ -134,6 +187,8 @@ struct Lane {
   std::int64_t evaluations = 0;
   Clock::time_point start;
   std::vector<double> x;             // the state at t
+  // With turns: the slice of its time span, and the time past which it may hand the lane over.
+  double slice = 0, slice_end = std::numeric_limits<double>::infinity();
   // A lane without a member: the time and step it repeats.
   double idle_t = 0, idle_h = 0;
   bool shadowing = false;
@@ -165,7 +220,8 @@ struct Block {
 
 class Ensemble {
  public:
-  Ensemble(const IntegratorSpec& spec, const MemberSource& next, int width) : spec_(spec), next_(next), width_(width) {}
+  Ensemble(const IntegratorSpec& spec, const MemberSource& next, int width, Turns* turns)
+      : spec_(spec), next_(next), width_(width), turns_(turns) {}
 
   // Blocks are visited by index: a member's continuation may make a new block (block_for) while
   // a loop over them runs.
@@ -179,22 +235,27 @@ class Ensemble {
         round(b);
         stepped = true;
       }
-      if (!stepped && source_done_ && !queued()) return;
+      if (!stepped && source_done_ && !queued() && !(turns_ && turns_->waiting())) return;
     }
   }
 
  private:
-  // Takes one member from the source: runs it alone when it cannot run in lanes, else queues it
-  // for the block of its shape and method. False when the source is done.
+  // Takes one member waiting for its turn, else from the source: runs it alone when it cannot run
+  // in lanes, else queues it for the block of its shape and method. False when neither has one.
   bool pull() {
     EnsembleMember m;
-    if (source_done_ || !next_(m)) {
-      source_done_ = true;
-      return false;
+    if (!(turns_ && turns_->take(m))) {
+      if (source_done_ || !next_(m)) {
+        source_done_ = true;
+        return false;
+      }
     }
     if (!queue(std::move(m))) run_alone(spec_, m);
     return true;
   }
+
+  // With turns: whether a member waits for a lane, in the shared queue or (then queued here) the source.
+  bool someone_waiting() { return turns_ && (turns_->waiting() || (!source_done_ && pull())); }
 
   // Queues m for the block of its shape, method and tangents (at the front: a continuation);
   // false (m untouched) when it cannot run in lanes.
@@ -257,10 +318,15 @@ class Ensemble {
   // A member starts in lane l: integrate_at's argument checks and first state check, its stops
   // at t0; it may end there.
   void start(Block& b, int l, EnsembleMember&& m) {
+    if (m.paused) {
+      resume(b, l, std::move(m));
+      return;
+    }
     Lane& lane = b.lanes[l];
     lane.member = std::move(m);
     lane.busy = true;
     lane.shadowing = false;
+    lane.slice_end = std::numeric_limits<double>::infinity();
     lane.start = Clock::now();
     lane.evaluations = 0;
     const IntegratorSpec spec = member_spec(spec_, lane.member);
@@ -268,6 +334,11 @@ class Ensemble {
       check_arguments(spec, lane.member);
       lane.checks.emplace(*lane.member.model, spec_);
       lane.checks->check_state(lane.member.x0, lane.member.t0);
+      // A leg that continues hands its lane over at its end (end()), the others after slices.
+      if (turns_ && !lane.member.then && lane.member.count > 0) {
+        lane.slice = (lane.member.time(lane.member.count - 1) - lane.member.t0) / kSlicesPerRun;
+        if (lane.slice > 0) lane.slice_end = lane.member.t0 + lane.slice;
+      }
     } catch (...) {
       end(b, l, std::current_exception());
       return;
@@ -280,6 +351,54 @@ class Ensemble {
     lane.controller = {};
     lane.next = 0;
     reach_stops(b, l);
+  }
+
+  // Lane l hands its member over to the shared queue, with what its next step needs.
+  void pause(Block& b, int l) {
+    Lane& lane = b.lanes[l];
+    auto p = std::make_shared<detail::PausedRun>();
+    p->checks.emplace(std::move(*lane.checks));
+    p->controller = lane.controller;
+    p->t = lane.t;
+    p->dt = lane.dt;
+    p->target = lane.target;
+    p->slice = lane.slice;
+    p->slice_end = lane.slice_end;
+    p->next = lane.next;
+    p->evaluations = lane.evaluations;
+    p->start = lane.start;
+    p->x = std::move(lane.x);
+    b.stepper->save_first_stage(l, p->first);
+    EnsembleMember m = std::move(lane.member);
+    m.paused = std::move(p);
+    lane.member = {};
+    lane.checks.reset();
+    lane.busy = false;
+    lane.shadowing = false;
+    turns_->give(std::move(m));
+  }
+
+  // A paused member takes lane l up where it stopped.
+  void resume(Block& b, int l, EnsembleMember&& m) {
+    Lane& lane = b.lanes[l];
+    const std::shared_ptr<detail::PausedRun> p = std::move(m.paused);
+    lane.member = std::move(m);
+    lane.busy = true;
+    lane.shadowing = false;
+    lane.checks.emplace(std::move(*p->checks));
+    lane.controller = p->controller;
+    lane.t = p->t;
+    lane.dt = p->dt;
+    lane.target = p->target;
+    lane.slice = p->slice;
+    lane.slice_end = p->slice_end;
+    lane.next = p->next;
+    lane.evaluations = p->evaluations;
+    lane.start = p->start;
+    lane.x = std::move(p->x);
+    set_lane_model(b, l, lane.member);
+    b.stepper->load(l, lane.x.data());
+    b.stepper->restore_first_stage(l, p->first);
   }
 
   void set_lane_model(Block& b, int l, const EnsembleMember& m) {
@@ -323,6 +442,10 @@ class Ensemble {
     // when it is of this block.
     EnsembleMember next;
     if (error || !m.then || !m.then(next)) return;
+    if (someone_waiting()) {
+      turns_->give(std::move(next));
+      return;
+    }
     if (!queue(std::move(next), true)) run_alone(spec_, next);
   }
 
@@ -409,12 +532,16 @@ class Ensemble {
         continue;
       }
       reach_stops(b, l);
+      if (!lane.busy || lane.t < lane.slice_end) continue;
+      while (lane.slice_end <= lane.t) lane.slice_end += lane.slice;
+      if (someone_waiting()) pause(b, l);
     }
   }
 
   const IntegratorSpec& spec_;
   const MemberSource& next_;
   int width_;
+  Turns* turns_;
   bool source_done_ = false;
   std::vector<std::unique_ptr<Block>> blocks_;
 };
@@ -469,13 +596,47 @@ std::vector<int> ensemble_workers(int cores, std::size_t jobs, int lanes) {
   return widths;
 }
 
-void integrate_ensemble(const IntegratorSpec& spec, const MemberSource& next, int lanes) {
+namespace {
+
+void run_worker(const IntegratorSpec& spec, const MemberSource& next, int lanes, Turns* turns) {
   if (lanes <= 1) {
     for (EnsembleMember m; next(m); m = {}) run_alone(spec, m);
     return;
   }
   if (!lanes_available(lanes)) throw std::invalid_argument("ensemble: " + std::to_string(lanes) + " lanes do not run here");
-  Ensemble(spec, next, lanes).run();
+  Ensemble(spec, next, lanes, turns).run();
+}
+
+}  // namespace
+
+void integrate_ensemble(const IntegratorSpec& spec, const MemberSource& next, int lanes) {
+  run_worker(spec, next, lanes, nullptr);
+}
+
+EnsemblePlan plan_ensemble(int cores, std::size_t jobs, int lanes, int threads) {
+  EnsemblePlan plan;
+  cores = std::max(1, cores);
+  const auto lanes_of = [&](std::size_t workers) { return workers * static_cast<std::size_t>(std::max(1, lanes)); };
+  const auto take_turns = [&](std::size_t workers) { return lanes > 1 && jobs > lanes_of(workers) && jobs <= 4 * lanes_of(workers); };
+  if (threads > 0) {
+    plan.widths.assign(static_cast<std::size_t>(threads), lanes);
+    plan.turns = take_turns(static_cast<std::size_t>(threads));
+  } else if (take_turns(static_cast<std::size_t>(cores))) {
+    plan.widths.assign(static_cast<std::size_t>(cores), lanes);
+    plan.turns = true;
+  } else {
+    plan.widths = ensemble_workers(cores, jobs, lanes);
+  }
+  return plan;
+}
+
+void integrate_ensembles(const IntegratorSpec& spec, const MemberSource& next, const EnsemblePlan& plan) {
+  for (int w : plan.widths)
+    if (w > 1 && !lanes_available(w)) throw std::invalid_argument("ensemble: " + std::to_string(w) + " lanes do not run here");
+  Turns turns;
+  Turns* shared = plan.turns ? &turns : nullptr;
+  run_parallel(plan.widths.size(), static_cast<int>(plan.widths.size()),
+               [&](std::size_t w) { run_worker(spec, next, plan.widths[w], shared); });
 }
 
 }  // namespace cardan

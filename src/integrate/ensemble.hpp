@@ -18,6 +18,12 @@
 // Lanes need one of cardan's explicit embedded Runge-Kutta pairs (runs_in_lanes); members of
 // other methods (or of more tangent vectors or links) are integrated one at a time by
 // integrate_at (integrate_extended_at) on the same thread.
+//
+// Members that outnumber the lanes of all workers by up to 4 times take turns in them
+// (EnsemblePlan::turns): a member gives up its lane after each 1/32 of its time span, or at the end
+// of a leg that continues, when another member waits, and the next lane free on any worker takes
+// it up where it stopped, with its step size, controller and first stage. Nine sweep values on two
+// workers of 4 lanes then take 9/8 of the time of eight, not twice it; the bytes are the same.
 #pragma once
 
 #include <cstddef>
@@ -33,6 +39,10 @@
 #include "scene/spec.hpp"
 
 namespace cardan {
+
+namespace detail {
+struct PausedRun;  // a member's run between its turns in a lane (ensemble.cpp)
+}
 
 // One trajectory: what integrate_at takes, and what to do when it ends.
 struct EnsembleMember {
@@ -54,6 +64,8 @@ struct EnsembleMember {
   // true), which goes before every other member of its block, so the lane just freed takes it
   // when it is of the same block; or returns false. Must not throw.
   std::function<bool(EnsembleMember&)> then;
+  // Set by the ensemble while the member waits for its next turn in a lane; leave it empty.
+  std::shared_ptr<detail::PausedRun> paused;
 };
 
 // Fills in the next member and returns true, or returns false when none is left. Ensembles on
@@ -77,5 +89,19 @@ std::vector<int> ensemble_workers(int cores, std::size_t jobs, int lanes);
 
 // Integrates every member `next` gives, on this thread, `lanes` (1, 2 or 4, available) at a time.
 void integrate_ensemble(const IntegratorSpec& spec, const MemberSource& next, int lanes);
+
+// The workers for `jobs` members of about equal length: `threads` workers of `lanes` lanes when
+// threads > 0, else one of `lanes` lanes a core when the jobs outnumber the cores' lanes by up to
+// 4 times, else ensemble_workers. `turns` when lanes > 1 and the jobs outnumber the workers'
+// lanes by up to 4 times: they then take turns in them (the top of this file).
+struct EnsemblePlan {
+  std::vector<int> widths;
+  bool turns = false;
+};
+EnsemblePlan plan_ensemble(int cores, std::size_t jobs, int lanes, int threads = 0);
+
+// Integrates every member `next` gives on plan.widths.size() threads, worker w with
+// plan.widths[w] lanes (each available). `next` must be safe to call from them at once.
+void integrate_ensembles(const IntegratorSpec& spec, const MemberSource& next, const EnsemblePlan& plan);
 
 }  // namespace cardan

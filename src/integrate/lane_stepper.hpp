@@ -31,6 +31,14 @@ struct LaneSingular {
   double x[rk::kMaxLaneState] = {};
 };
 
+// A lane's cached first stage, carried with its trajectory to another lane (a member's turns,
+// ensemble.hpp): f at (x, t), when the lane has one.
+struct FirstStage {
+  bool have = false;
+  double t = 0;
+  double x[rk::kMaxLaneState] = {}, f[rk::kMaxLaneState] = {};
+};
+
 class LaneStepper {
  public:
   // Defined in ensemble.cpp, so that the class's code is compiled there and not in the AVX2 unit.
@@ -42,6 +50,10 @@ class LaneStepper {
   virtual void load(int lane, const double* x) = 0;
   // Lane l's state (n entries) into x.
   virtual void read(int lane, double* x) const = 0;
+  // Lane l's cached first stage (saved after an accepted step: an FSAL tableau's last stage), and
+  // that stage given back to a lane just loaded with the same state.
+  virtual void save_first_stage(int lane, FirstStage& out) const = 0;
+  virtual void restore_first_stage(int lane, const FirstStage& in) = 0;
   // One trial step of size h[l] from (x, t[l]) in every lane, its error norm into err[l]. Returns
   // the lanes (bit l) that evaluated their first stage: the others reused it, as after a rejected
   // step or an FSAL stage. Bit l of `singular` is set when lane l's mass matrix was singular at
@@ -79,6 +91,26 @@ class LaneStepperFor final : public LaneStepper {
 
   void read(int lane, double* x) const override {
     for (int m = 0; m < n_; ++m) x[m] = x_[m][lane];
+  }
+
+  void save_first_stage(int lane, FirstStage& out) const override {
+    out.have = have_k0_ >> lane & 1u;
+    if (!out.have) return;
+    out.t = t0_[lane];
+    for (int m = 0; m < n_; ++m) {
+      out.x[m] = x0_[m][lane];
+      out.f[m] = k_[0][m][lane];
+    }
+  }
+
+  void restore_first_stage(int lane, const FirstStage& in) override {
+    if (!in.have) return;
+    t0_.set(lane, in.t);
+    for (int m = 0; m < n_; ++m) {
+      x0_[m].set(lane, in.x[m]);
+      k_[0][m].set(lane, in.f[m]);
+    }
+    have_k0_ |= 1u << lane;
   }
 
   unsigned step(const double* t, const double* h, double* err, unsigned& singular, LaneSingular* where) override {

@@ -212,12 +212,9 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
   if (lanes > 1 && !lanes_available(lanes))
     throw std::invalid_argument("runs: " + std::to_string(lanes) + " lanes do not run on this CPU");
   const bool laneable = runs_in_lanes(resolve_method(*model_, scene_.integrator.method));
-  const std::vector<int> widths =
-      options.threads > 0 ? std::vector<int>(static_cast<std::size_t>(options.threads), laneable ? lanes : 1)
-                          : ensemble_workers(static_cast<int>(std::thread::hardware_concurrency()), values.size(),
-                                             laneable ? lanes : 1);
-  run_parallel(widths.size(), static_cast<int>(widths.size()),
-               [&](std::size_t w) { integrate_ensemble(scene_.integrator, source, widths[w]); });
+  integrate_ensembles(scene_.integrator, source,
+                      plan_ensemble(static_cast<int>(std::thread::hardware_concurrency()), values.size(),
+                                    laneable ? lanes : 1, options.threads));
   out.sweep.resize(values.size());
   for (std::size_t k = 0; k < values.size(); ++k) {
     Record& r = out.sweep[k];

@@ -83,7 +83,7 @@ struct Shard {
 };
 
 struct RunOptions {
-  int threads = 0;                  // sweep workers (0: ensemble_workers over all cores)
+  int threads = 0;                  // sweep workers (0: plan_ensemble over all cores)
   int lanes = 0;                    // sweep values per worker at once (0: ensemble_lanes(), CARDAN_LANES)
   Shard shard;                      // the sweep values to run
   bool keep_going = false;          // a sweep value that fails is recorded with its error (else rethrown)

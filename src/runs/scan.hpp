@@ -47,7 +47,7 @@ ScanCell scan_cell_at(const ScanSpec& scan, std::size_t c);
 double verdict_threshold(const IndicatorSettings& settings);
 
 struct ScanOptions {
-  int threads = 0;                  // workers (0: ensemble_workers over all cores)
+  int threads = 0;                  // workers (0: plan_ensemble over all cores)
   int lanes = 0;                    // lane width of the ensembles (0: ensemble_lanes())
   Shard shard;                      // the cells to compute
   std::function<void(std::size_t done, std::size_t total)> progress;  // serialised

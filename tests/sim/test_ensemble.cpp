@@ -7,6 +7,7 @@
 // Members that continue in their lane (into another block too) with their own first step.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
@@ -228,6 +229,122 @@ TEST_CASE("ensemble workers fill their lanes first, and give every core work", "
   CHECK(ensemble_workers(2, 9, 1) == W{1, 1, 1});   // balanced_workers
   CHECK(ensemble_workers(2, 100, 4) == W(5, 4));    // 25 blocks: refilled lanes, balanced rounds
   CHECK(ensemble_workers(0, 5, 4) == W{4, 1});
+}
+
+TEST_CASE("members that outnumber the lanes take turns in them, on one core a lane each", "[ensemble][sweep]") {
+  using W = std::vector<int>;
+  CHECK(plan_ensemble(2, 9, 4).widths == W{4, 4});   // the k-series: 9 values take turns in 8 lanes
+  CHECK(plan_ensemble(2, 9, 4).turns);
+  CHECK(plan_ensemble(2, 32, 4).turns);
+  CHECK_FALSE(plan_ensemble(2, 33, 4).turns);        // many: lanes refilled (ensemble_workers)
+  CHECK(plan_ensemble(2, 33, 4).widths == ensemble_workers(2, 33, 4));
+  CHECK(plan_ensemble(2, 8, 4).widths == W{4, 4});   // as many as the lanes: no turns
+  CHECK_FALSE(plan_ensemble(2, 8, 4).turns);
+  CHECK(plan_ensemble(2, 5, 4).widths == W{4, 1});
+  CHECK_FALSE(plan_ensemble(2, 5, 4).turns);
+  CHECK(plan_ensemble(2, 9, 1).widths == W{1, 1, 1});  // no lanes, no turns
+  CHECK_FALSE(plan_ensemble(2, 9, 1).turns);
+  CHECK(plan_ensemble(2, 9, 4, 1).widths == W{4});     // --threads 1
+  CHECK(plan_ensemble(2, 9, 4, 1).turns);
+  CHECK_FALSE(plan_ensemble(2, 9, 4, 3).turns);        // 12 lanes for 9
+}
+
+TEST_CASE("members that take turns in lanes observe what they observe alone, and start before others end", "[ensemble]") {
+  // Five chains of 2 links on one worker of 2 or 4 lanes, 40 stops each: without turns member W
+  // would start when the first W end. Each member gives its lane up 32 times to a waiting one
+  // (with its step, controller and first stage: FSAL verner65 keeps one across the hand-over);
+  // the observations stay integrate_at's alone. A continued leg takes its turn at its end.
+  for (const char* method : {"verner87", "verner65", "dop853"}) {
+    const SceneSpec scene = parse_scene(chain_scene(2, "hooke", 0.05, method), "turns.toml");
+    const Model model = Model::compile(scene.model);
+    const auto shared = std::make_shared<const Model>(model);
+    constexpr std::size_t members = 5;
+    constexpr std::int64_t stops = 40;
+    auto x0_of = [&](std::size_t k) {
+      std::vector<double> x(static_cast<std::size_t>(model.state_size()), 0.0);
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.05 * static_cast<double>(i + 1) + 0.02 * static_cast<double>(k);
+      return x;
+    };
+    auto stop = [](std::int64_t i) { return 0.2 * static_cast<double>(i + 1); };
+    for (bool legs : {false, true}) {
+      INFO(method << (legs ? ", two legs of 20 stops" : ", one leg of 40 stops"));
+      const std::int64_t per_leg = legs ? stops / 2 : stops;
+      std::vector<std::vector<double>> want(members);
+      std::vector<RunStats> want_stats(members);
+      const auto add = [](RunStats& sum, const RunStats& s) {
+        sum.steps += s.steps;
+        sum.rejected += s.rejected;
+        sum.rhs_evals += s.rhs_evals;
+      };
+      for (std::size_t k = 0; k < members; ++k) {
+        auto& w = want[k];
+        const auto keep = [&w](double, std::span<const double> x) { w.insert(w.end(), x.begin(), x.end()); };
+        if (!legs) {
+          add(want_stats[k], integrate_at(model, scene.integrator, x0_of(k), 0.0, stops, stop, keep));
+          continue;
+        }
+        add(want_stats[k], integrate_at(model, scene.integrator, x0_of(k), 0.0, per_leg, stop, keep));
+        const std::vector<double> mid(w.end() - model.state_size(), w.end());
+        add(want_stats[k], integrate_at(model, scene.integrator, mid, stop(per_leg - 1), per_leg,
+                                        [&](std::int64_t i) { return stop(per_leg + i); }, keep));
+      }
+      for (int width : widths_here()) {
+        if (width == 1) continue;
+        std::vector<std::vector<double>> got(members);
+        std::vector<std::int64_t> seen(members, 0);
+        std::vector<std::size_t> order;  // member of each observation, in the order made
+        std::vector<int> finished(members, 0);
+        std::vector<RunStats> stats(members);
+        std::size_t next = 0;
+        std::function<void(std::size_t, int, EnsembleMember&)> fill = [&](std::size_t k, int leg, EnsembleMember& m) {
+          m.model = shared;
+          m.x0 = leg == 0 ? x0_of(k) : std::vector<double>(got[k].end() - model.state_size(), got[k].end());
+          m.t0 = leg == 0 ? 0.0 : stop(per_leg - 1);
+          m.count = per_leg;
+          const std::int64_t first = leg * per_leg;
+          m.time = [stop, first](std::int64_t i) { return stop(first + i); };
+          m.observe = [&, k](double, std::span<const double> x) {
+            got[k].insert(got[k].end(), x.begin(), x.end());
+            order.push_back(k);
+          };
+          m.finish = [&finished, &stats, &add, k](const RunStats& s, std::exception_ptr e) {
+            CHECK_FALSE(e);
+            ++finished[k];
+            add(stats[k], s);
+          };
+          if (legs)  // a member without a continuation takes turns after slices
+            m.then = [&fill, k, leg](EnsembleMember& more) {
+              if (leg == 1) return false;
+              fill(k, 1, more);
+              return true;
+            };
+        };
+        const MemberSource source = [&](EnsembleMember& m) {
+          if (next == members) return false;
+          fill(next++, 0, m);
+          return true;
+        };
+        EnsemblePlan plan = plan_ensemble(1, members, width, 1);
+        REQUIRE(plan.turns);
+        integrate_ensembles(scene.integrator, source, plan);
+        for (std::size_t k = 0; k < members; ++k) {
+          INFO("width " << width << ", member " << k);
+          CHECK(finished[k] == (legs ? 2 : 1));
+          CHECK(stats[k].steps == want_stats[k].steps);
+          CHECK(stats[k].rejected == want_stats[k].rejected);
+          CHECK(stats[k].rhs_evals == want_stats[k].rhs_evals);
+          REQUIRE(got[k].size() == want[k].size());
+          CHECK(std::memcmp(got[k].data(), want[k].data(), got[k].size() * sizeof(double)) == 0);
+        }
+        // The first member that found no lane observed its first stop before the first member its
+        // last: it did not wait for a lane to end.
+        const auto first_of_next = std::find(order.begin(), order.end(), static_cast<std::size_t>(width));
+        const auto last_of_first = std::find(order.rbegin(), order.rend(), std::size_t{0});
+        INFO("width " << width);
+        CHECK(first_of_next - order.begin() < order.rend() - last_of_first - 1);
+      }
+    }
+  }
 }
 
 TEST_CASE("CARDAN_LANES forces the lane width, and names itself when it cannot", "[ensemble]") {
