@@ -97,8 +97,10 @@ void run_maps_bench(const BenchOptions& o) {
       runs::RunOptions ro;
       ro.threads = o.scene.threads;
       ro.keep_going = true;
-      ro.progress = [&](std::size_t done, std::size_t total) {
-        if (show) std::fprintf(stderr, "\rcardan: maps %s %zu/%zu values", labels[std::min<std::size_t>(k, 2)], done, total);
+      ro.progress = [&](const runs::SweepProgress& p) {
+        if (show)
+          std::fprintf(stderr, "\rcardan: maps %s %5.1f%%, %zu/%zu values done", labels[std::min<std::size_t>(k, 2)],
+                       100 * p.fraction, p.done, p.values);
       };
       runs[k] = runs::SceneRuns(scenes[k]).run(plan, ro).sweep;
       if (show) std::fprintf(stderr, "\n");

@@ -43,8 +43,8 @@ void run_sweep_command(const SweepOptions& o) {
   ro.shard = shard;
   ro.keep_going = true;
   const bool show = show_progress(o.scene.quiet);
-  ro.progress = [&](std::size_t done, std::size_t total) {
-    if (show) std::fprintf(stderr, "\rcardan: sweep %zu/%zu values", done, total);
+  ro.progress = [&](const runs::SweepProgress& p) {
+    if (show) std::fprintf(stderr, "\rcardan: sweep %5.1f%%, %zu/%zu values done", 100 * p.fraction, p.done, p.values);
   };
   const runs::SceneRuns scene_runs(spec);
   const runs::Results results = scene_runs.run(plan, ro);

@@ -157,8 +157,24 @@ std::vector<Megno> megno_ensemble(std::size_t N, const std::function<MegnoJob(st
   std::mutex mutex;
   std::size_t next = 0, finished = 0;
   std::atomic<std::size_t> first_failed{N};  // with stop_on_failure: the first job that failed
+  std::vector<std::int64_t> permille(N, 0);   // of each job's periods done, for periods_progress
+  std::int64_t permille_sum = 0, told = 0;
+  auto advance = [&](std::size_t k, std::int64_t m) {  // with the mutex held
+    if (!options.periods_progress || m == permille[k]) return;
+    permille_sum += m - permille[k];
+    permille[k] = m;
+    const std::int64_t overall = permille_sum / static_cast<std::int64_t>(N);
+    if (overall <= told) return;
+    told = overall;
+    options.periods_progress(static_cast<double>(overall) / 1000.0);
+  };
+  auto periods_done = [&](std::size_t k, std::int64_t done, std::int64_t total) {
+    std::lock_guard lock(mutex);
+    advance(k, 1000 * done / total);
+  };
   auto ended = [&](std::size_t k, Megno&& result, std::exception_ptr error) {
     std::lock_guard lock(mutex);
+    advance(k, 1000);  // a job that failed is done too
     if (error) {
       failures[k] = std::move(error);
       if (options.stop_on_failure && k < first_failed.load()) first_failed = k;
@@ -181,6 +197,8 @@ std::vector<Megno> megno_ensemble(std::size_t N, const std::function<MegnoJob(st
         auto run = std::make_shared<MegnoRun>(std::move(j.model), integrator, j.x0, j.periods, j.transient);
         run->stop_after(k, &first_failed);
         run->keep_running = options.keep_running;
+        if (options.periods_progress)
+          run->progress = [&periods_done, k](std::int64_t done, std::int64_t total) { periods_done(k, done, total); };
         run->member(m, [&ended, k](Megno&& result, std::exception_ptr e) { ended(k, std::move(result), std::move(e)); });
         return true;
       } catch (const std::exception&) {

@@ -54,6 +54,8 @@ struct MegnoEnsembleOptions {
   bool stop_on_failure = false;
   bool keep_running = false;     // fill Megno::running (200 periods: 1.6 kB a job)
   std::function<void(std::size_t done, std::size_t total)> progress;  // after each job, serialised
+  // The share of all jobs' periods done (jobs weighted alike), at each thousandth; serialised.
+  std::function<void(double fraction)> periods_progress;
 };
 
 // megno() of every job, on ensembles (integrate/ensemble.hpp): each period of each orbit is a

@@ -292,7 +292,12 @@ class Indicators {
 
   // The indicator of each sweep value, for a sheet whose label names {verdict} or {indicator}.
   void label_sheet(const OutputSpec& o, plot::FigureData& data) {
-    const std::vector<chaos::IndicatorValue> v = runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads);
+    std::function<void(double)> progress;
+    if (options_.progress)
+      progress = [&](double f) { std::fprintf(stderr, "\rcardan: %s/%s: labels %5.1f%%", spec_.name.c_str(), o.name.c_str(), 100 * f); };
+    const std::vector<chaos::IndicatorValue> v =
+        runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads, progress);
+    if (options_.progress) std::fprintf(stderr, "\n");
     integrations_ += static_cast<int>(v.size());
     for (std::size_t i = 0; i < data.sweep.size() && i < v.size(); ++i) data.sweep[i].indicator = plot::Verdict{v[i].value, v[i].chaotic};
   }
@@ -365,7 +370,12 @@ SceneRender render_scene(const SceneSpec& spec, const std::filesystem::path& out
   const runs::SceneRuns scene_runs(spec);
   runs::RunOptions ro;
   ro.threads = options.sweep_threads;
+  if (options.progress && spec.sweep && (plan.sweep.map || !plan.sweep.grids.empty()))
+    ro.progress = [&](const runs::SweepProgress& p) {
+      std::fprintf(stderr, "\rcardan: %s: sweep %5.1f%%, %zu/%zu values done", spec.name.c_str(), 100 * p.fraction, p.done, p.values);
+    };
   const runs::Results results = scene_runs.run(plan, ro);
+  if (ro.progress) std::fprintf(stderr, "\n");
   result.integrations = results.integrations;
   if (options.verbose) std::fprintf(stderr, "cardan: debug: %s: integrations: %d\n", spec.name.c_str(), results.integrations);
   if (results.scene) results.scene->rethrow();

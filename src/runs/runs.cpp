@@ -160,12 +160,33 @@ Record SceneRuns::run_point(std::shared_ptr<const Model> model, const std::vecto
 void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Results& out) const {
   const std::vector<std::size_t> values = shard_values(scene_.sweep->values.size(), options.shard);
   std::vector<PointRun> points(values.size());
+  // Progress: the values finished, and the share of all values' stops reached (values that take
+  // turns in lanes all end near the end), told when it grows by a thousandth.
   std::mutex progress_mutex;
   std::size_t finished = 0;
-  auto done = [&] {
+  std::vector<std::int64_t> permille(values.size(), 0);  // of each value's stops reached
+  std::int64_t permille_sum = 0, told = -1;
+  auto tell = [&] {
+    const std::int64_t overall = permille_sum / static_cast<std::int64_t>(values.size());
+    told = overall;
+    options.progress(SweepProgress{finished, values.size(), static_cast<double>(overall) / 1000.0});
+  };
+  auto done = [&](std::size_t k) {
     if (!options.progress) return;
     std::lock_guard lock(progress_mutex);
-    options.progress(++finished, values.size());
+    ++finished;
+    permille_sum += 1000 - permille[k];
+    permille[k] = 1000;
+    tell();
+  };
+  auto reached = [&](std::size_t k, std::size_t reached, std::size_t stops) {
+    if (!options.progress) return;
+    const auto m = static_cast<std::int64_t>(1000 * reached / stops);
+    std::lock_guard lock(progress_mutex);
+    if (m == permille[k]) return;
+    permille_sum += m - permille[k];
+    permille[k] = m;
+    if (permille_sum / static_cast<std::int64_t>(values.size()) > told) tell();
   };
   // Each value's point is planned by the worker that takes it; a value whose model or plan fails
   // records its error and is done at once, one without stops (a section map alone) runs at once.
@@ -184,12 +205,12 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
       } catch (const std::exception& e) {
         p.r.error = e.what();
         p.r.failure = std::current_exception();
-        done();
+        done(k);
         continue;
       }
       if (p.r.stops.empty()) {
         complete_point(p, {}, nullptr);
-        done();
+        done(k);
         continue;
       }
       m.model = p.r.model;
@@ -197,13 +218,14 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
       m.t0 = 0.0;
       m.count = static_cast<std::int64_t>(p.r.stops.size());
       m.time = [&p](std::int64_t i) { return p.r.stops[static_cast<std::size_t>(i)]; };
-      m.observe = [&p](double, std::span<const double> x) {
+      m.observe = [&p, &reached, k](double, std::span<const double> x) {
         p.r.states.insert(p.r.states.end(), x.begin(), x.end());
         ++p.reached;
+        reached(k, static_cast<std::size_t>(p.reached), p.r.stops.size());
       };
       m.finish = [&, k](const RunStats& stats, std::exception_ptr error) {
         complete_point(points[k], stats, error);
-        done();
+        done(k);
       };
       return true;
     }

@@ -82,12 +82,18 @@ struct Shard {
   std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
 
+// How far a sweep is: values finished of all, and the share of all values' stops reached.
+struct SweepProgress {
+  std::size_t done = 0, values = 0;
+  double fraction = 0;
+};
+
 struct RunOptions {
   int threads = 0;                  // sweep workers (0: plan_ensemble over all cores)
   int lanes = 0;                    // sweep values per worker at once (0: ensemble_lanes(), CARDAN_LANES)
   Shard shard;                      // the sweep values to run
   bool keep_going = false;          // a sweep value that fails is recorded with its error (else rethrown)
-  std::function<void(std::size_t done, std::size_t total)> progress;  // serialised
+  std::function<void(const SweepProgress&)> progress;  // serialised; at each value's end, and each 0.1% of the stops
 };
 
 // The results of a plan.

@@ -90,7 +90,8 @@ std::vector<ScanCell> run_scan(const SceneSpec& scene, const ScanOptions& option
   return out;
 }
 
-std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, const IndicatorSettings& settings, int threads) {
+std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, const IndicatorSettings& settings, int threads,
+                                                    const std::function<void(double)>& progress) {
   if (!scene.sweep) throw std::invalid_argument(scene.file.string() + ": the scene has no [sweep] table");
   const std::vector<Parameter> key{Parameter::resolve(scene, scene.sweep->key)};
   const double threshold = verdict_threshold(settings);
@@ -98,6 +99,7 @@ std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, cons
   std::vector<std::exception_ptr> failures;
   chaos::MegnoEnsembleOptions run;
   run.threads = threads;
+  run.periods_progress = progress;
   const std::vector<chaos::Megno> m = megno_of_points(
       scene, values.size(), [&](std::size_t i) { return with_parameters(scene, key, {values[i]}); }, settings, failures, run);
   std::vector<chaos::IndicatorValue> out(values.size());

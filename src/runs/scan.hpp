@@ -59,6 +59,8 @@ std::vector<ScanCell> run_scan(const SceneSpec& scene, const ScanOptions& option
 
 // The indicator of each value of the scene's [sweep] (a sheet's {verdict} labels), in value
 // order, on `threads` workers; throws naming the value that failed.
-std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, const IndicatorSettings& settings, int threads = 0);
+// progress, when set, is told the share of the values' periods done (chaos::MegnoEnsembleOptions).
+std::vector<chaos::IndicatorValue> sweep_indicators(const SceneSpec& scene, const IndicatorSettings& settings, int threads = 0,
+                                                    const std::function<void(double)>& progress = {});
 
 }  // namespace cardan::runs

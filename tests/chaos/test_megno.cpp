@@ -3,6 +3,8 @@
 // chaotic one, with the verdicts of evaluate_indicator agreeing with the largest exponent's sign.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -226,8 +228,14 @@ TEST_CASE("MEGNO in ensembles is megno() of each orbit alone, at every lane widt
           CHECK(total == jobs.size());
           reported = done;
         };
+        std::vector<double> fractions;
+        options.periods_progress = [&](double f) { fractions.push_back(f); };
         const std::vector<chaos::Megno> got = chaos::megno_ensemble(jobs, integrator, failures, options);
         CHECK(reported == jobs.size());
+        // The periods' progress grows to 1 by thousandths, not by jobs (10 of them).
+        REQUIRE(fractions.size() > 100);
+        CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+        CHECK(fractions.back() == 1.0);
         REQUIRE(got.size() == jobs.size());
         for (std::size_t i = 0; i < jobs.size(); ++i) {
           INFO(lanes << " lanes, " << threads << " threads, orbit " << i << ": <Y> " << got[i].mean << " vs " << alone[i].mean);

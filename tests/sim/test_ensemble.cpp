@@ -249,6 +249,33 @@ TEST_CASE("members that outnumber the lanes take turns in them, on one core a la
   CHECK_FALSE(plan_ensemble(2, 9, 4, 3).turns);        // 12 lanes for 9
 }
 
+TEST_CASE("a sweep's progress counts the stops reached, so it moves while values take turns", "[ensemble][sweep]") {
+  const SceneSpec scene = parse_scene(chain_scene(2, "gimbal", 0.0, "verner87"), "progress.toml");
+  runs::RunPlan plan;
+  plan.sweep.map = true;
+  for (int lanes : widths_here()) {
+    if (lanes == 1) continue;
+    std::vector<runs::SweepProgress> told;
+    runs::RunOptions o;
+    o.threads = 1;
+    o.lanes = lanes;  // 6 values on 2 or 4 lanes: they take turns
+    o.progress = [&](const runs::SweepProgress& p) { told.push_back(p); };
+    runs::SceneRuns(scene).run(plan, o);
+    INFO(lanes << " lanes");
+    REQUIRE(told.size() > 100);
+    for (std::size_t i = 1; i < told.size(); ++i) {
+      CHECK(told[i].fraction >= told[i - 1].fraction);
+      CHECK(told[i].done >= told[i - 1].done);
+      CHECK(told[i].values == 6);
+    }
+    CHECK(told.back().done == 6);
+    CHECK(told.back().fraction == 1.0);
+    // Before any value ended, 40% of the work was told done: on 2 lanes the first three values take
+    // turns and end together at half of it (without turns two would end at a third).
+    CHECK(std::any_of(told.begin(), told.end(), [](const auto& p) { return p.done == 0 && p.fraction >= 0.4; }));
+  }
+}
+
 TEST_CASE("members that take turns in lanes observe what they observe alone, and start before others end", "[ensemble]") {
   // Five chains of 2 links on one worker of 2 or 4 lanes, 40 stops each: without turns member W
   // would start when the first W end. Each member gives its lane up 32 times to a waiting one
