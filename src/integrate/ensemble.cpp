@@ -29,13 +29,16 @@
 // more: the member keeps everything Loop::controlled would carry to its next step (state, time,
 // step size, controller, checks and counts, the stepper's first stage), and resumes in the next
 // lane free on any worker as if it had never stopped. A leg that continues (then) is handed over
-// at its end instead. Once the source is empty the queue only shrinks, and a worker leaves only
-// when it is empty, so no member is left behind.
+// at its end instead. A worker gives the queue a member only while it runs, and leaves only when
+// the queue is empty and its own lanes and queues are, so no member is left behind. (A member of
+// another shape than a worker's free lanes may wait in that worker's block queue meanwhile: only
+// throughput, for ensembles of mixed shapes.) A member's RunStats::seconds counts its waits too.
 #include "integrate/ensemble.hpp"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <deque>
 #include <limits>
@@ -76,9 +79,9 @@ constexpr int kSlicesPerRun = 32;
 // Members waiting for a turn in a lane, shared by the workers of one plan.
 class Turns {
  public:
-  bool waiting() {
+  std::size_t waiting() {
     std::lock_guard lock(mutex_);
-    return !queue_.empty();
+    return queue_.size();
   }
   bool take(EnsembleMember& m) {
     std::lock_guard lock(mutex_);
@@ -235,27 +238,41 @@ class Ensemble {
         round(b);
         stepped = true;
       }
-      if (!stepped && source_done_ && !queued() && !(turns_ && turns_->waiting())) return;
+      if (!stepped && source_done_ && !queued() && !(turns_ && turns_->waiting() > 0)) return;
     }
   }
 
  private:
   // Takes one member waiting for its turn, else from the source: runs it alone when it cannot run
   // in lanes, else queues it for the block of its shape and method. False when neither has one.
-  bool pull() {
+  bool pull() { return take(true) != Taken::none; }
+
+  enum class Taken { none, queued, ran };
+  Taken take(bool turns_first) {
     EnsembleMember m;
-    if (!(turns_ && turns_->take(m))) {
+    if (!(turns_first && turns_ && turns_->take(m))) {
       if (source_done_ || !next_(m)) {
         source_done_ = true;
-        return false;
+        return Taken::none;
       }
     }
-    if (!queue(std::move(m))) run_alone(spec_, m);
-    return true;
+    if (queue(std::move(m))) return Taken::queued;
+    run_alone(spec_, m);
+    return Taken::ran;
   }
 
-  // With turns: whether a member waits for a lane, in the shared queue or (then queued here) the source.
-  bool someone_waiting() { return turns_ && (turns_->waiting() || (!source_done_ && pull())); }
+  // With turns: whether a member waits for a lane: in the shared queue more members of others
+  // than the lanes this worker freed since its last refill (the members it gave are in the queue
+  // too, behind them), or (then queued here) in the source; members that cannot run in lanes are
+  // run on the way.
+  bool someone_waiting() {
+    if (!turns_) return false;
+    if (turns_->waiting() > 2 * given_) return true;
+    for (;;) {
+      const Taken t = take(false);
+      if (t != Taken::ran) return t == Taken::queued;
+    }
+  }
 
   // Queues m for the block of its shape, method and tangents (at the front: a continuation);
   // false (m untouched) when it cannot run in lanes.
@@ -298,6 +315,7 @@ class Ensemble {
   // and its queue empty (at most a few members a call, so that one thread does not take from the
   // others members it has no lane for); then idle lanes shadow busy ones.
   void refill() {
+    given_ = 0;
     for (int pulls = 0;; ++pulls) {
       bool room = blocks_.empty();
       for (std::size_t i = 0; i < blocks_.size(); ++i) {
@@ -337,7 +355,7 @@ class Ensemble {
       // A leg that continues hands its lane over at its end (end()), the others after slices.
       if (turns_ && !lane.member.then && lane.member.count > 0) {
         lane.slice = (lane.member.time(lane.member.count - 1) - lane.member.t0) / kSlicesPerRun;
-        if (lane.slice > 0) lane.slice_end = lane.member.t0 + lane.slice;
+        if (lane.slice > 0) next_slice(lane);
       }
     } catch (...) {
       end(b, l, std::current_exception());
@@ -376,6 +394,15 @@ class Ensemble {
     lane.busy = false;
     lane.shadowing = false;
     turns_->give(std::move(m));
+    ++given_;
+  }
+
+  // The end of the slice the lane's time is in: t0 + k slice, the first past t (none, once the
+  // slices are finer than the time's resolution there).
+  static void next_slice(Lane& lane) {
+    const double t0 = lane.member.t0;
+    lane.slice_end = t0 + (std::floor((lane.t - t0) / lane.slice) + 1) * lane.slice;
+    if (!(lane.slice_end > lane.t)) lane.slice_end = std::numeric_limits<double>::infinity();
   }
 
   // A paused member takes lane l up where it stopped.
@@ -444,6 +471,7 @@ class Ensemble {
     if (error || !m.then || !m.then(next)) return;
     if (someone_waiting()) {
       turns_->give(std::move(next));
+      ++given_;
       return;
     }
     if (!queue(std::move(next), true)) run_alone(spec_, next);
@@ -533,7 +561,7 @@ class Ensemble {
       }
       reach_stops(b, l);
       if (!lane.busy || lane.t < lane.slice_end) continue;
-      while (lane.slice_end <= lane.t) lane.slice_end += lane.slice;
+      next_slice(lane);
       if (someone_waiting()) pause(b, l);
     }
   }
@@ -542,6 +570,7 @@ class Ensemble {
   const MemberSource& next_;
   int width_;
   Turns* turns_;
+  std::size_t given_ = 0;  // members this worker gave the shared queue since its last refill
   bool source_done_ = false;
   std::vector<std::unique_ptr<Block>> blocks_;
 };

@@ -62,7 +62,8 @@ struct EnsembleMember {
   double dt = 0;
   // Optional, called after a finish without error: fills in the member that continues it (returns
   // true), which goes before every other member of its block, so the lane just freed takes it
-  // when it is of the same block; or returns false. Must not throw.
+  // when it is of the same block (with turns, it may wait for its turn instead: EnsemblePlan); or
+  // returns false. Must not throw.
   std::function<bool(EnsembleMember&)> then;
   // Set by the ensemble while the member waits for its next turn in a lane; leave it empty.
   std::shared_ptr<detail::PausedRun> paused;

@@ -295,8 +295,13 @@ class Indicators {
     std::function<void(double)> progress;
     if (options_.progress)
       progress = [&](double f) { std::fprintf(stderr, "\rcardan: %s/%s: labels %5.1f%%", spec_.name.c_str(), o.name.c_str(), 100 * f); };
-    const std::vector<chaos::IndicatorValue> v =
-        runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads, progress);
+    std::vector<chaos::IndicatorValue> v;
+    try {
+      v = runs::sweep_indicators(spec_, *o.figure.panel_indicator, options_.sweep_threads, progress);
+    } catch (...) {
+      if (options_.progress) std::fprintf(stderr, "\n");
+      throw;
+    }
     if (options_.progress) std::fprintf(stderr, "\n");
     integrations_ += static_cast<int>(v.size());
     for (std::size_t i = 0; i < data.sweep.size() && i < v.size(); ++i) data.sweep[i].indicator = plot::Verdict{v[i].value, v[i].chaotic};

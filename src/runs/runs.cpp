@@ -181,9 +181,10 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
   };
   auto reached = [&](std::size_t k, std::size_t reached, std::size_t stops) {
     if (!options.progress) return;
+    // permille[k] is written only by the thread that runs value k (or, at its end, finishes it).
     const auto m = static_cast<std::int64_t>(1000 * reached / stops);
-    std::lock_guard lock(progress_mutex);
     if (m == permille[k]) return;
+    std::lock_guard lock(progress_mutex);
     permille_sum += m - permille[k];
     permille[k] = m;
     if (permille_sum / static_cast<std::int64_t>(values.size()) > told) tell();
