@@ -29,10 +29,10 @@
 // more: the member keeps everything Loop::controlled would carry to its next step (state, time,
 // step size, controller, checks and counts, the stepper's first stage), and resumes in the next
 // lane free on any worker as if it had never stopped. A leg that continues (then) is handed over
-// at its end instead. A worker gives the queue a member only while it runs, and leaves only when
-// the queue is empty and its own lanes and queues are, so no member is left behind. (A member of
-// another shape than a worker's free lanes may wait in that worker's block queue meanwhile: only
-// throughput, for ensembles of mixed shapes.) A member's RunStats::seconds counts its waits too.
+// at its end instead. A worker gives the queue a member only while it runs, takes from it only
+// members its free lanes can run, and leaves only when the queue is empty and its own lanes and
+// queues are (a worker without busy lanes can run any member), so no member is left behind. A
+// member's RunStats::seconds counts its waits too.
 #include "integrate/ensemble.hpp"
 
 #include <algorithm>
@@ -83,12 +83,17 @@ class Turns {
     std::lock_guard lock(mutex_);
     return queue_.size();
   }
-  bool take(EnsembleMember& m) {
+  // The first waiting member `fits` accepts, into m.
+  template <class Fits>
+  bool take(EnsembleMember& m, const Fits& fits) {
     std::lock_guard lock(mutex_);
-    if (queue_.empty()) return false;
-    m = std::move(queue_.front());
-    queue_.pop_front();
-    return true;
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      if (!fits(*it)) continue;
+      m = std::move(*it);
+      queue_.erase(it);
+      return true;
+    }
+    return false;
   }
   void give(EnsembleMember&& m) {
     std::lock_guard lock(mutex_);
@@ -250,7 +255,13 @@ class Ensemble {
   enum class Taken { none, queued, ran };
   Taken take(bool turns_first) {
     EnsembleMember m;
-    if (!(turns_first && turns_ && turns_->take(m))) {
+    // A waiting member is taken only into a block with a free lane here (or a new one), so that
+    // it does not wait in this worker's queue while another worker's lane could run it.
+    const auto fits = [&](const EnsembleMember& w) {
+      const Block* b = block_of(w);
+      return !b || b->has_free_lane();
+    };
+    if (!(turns_first && turns_ && turns_->take(m, fits))) {
       if (source_done_ || !next_(m)) {
         source_done_ = true;
         return Taken::none;
@@ -287,6 +298,16 @@ class Ensemble {
       b.queue.push_back(std::move(m));
     }
     return true;
+  }
+
+  // The block a member that runs in lanes would join here, if there is one yet.
+  const Block* block_of(const EnsembleMember& m) const {
+    const Method method = resolve_method(*m.model, spec_.method);
+    const int tangents = lane_tangents(m);
+    const LaneShape shape = LaneShape::of(*m.model);
+    for (const auto& b : blocks_)
+      if (b->shape == shape && b->method == method && b->tangents == tangents) return b.get();
+    return nullptr;
   }
 
   bool queued() const {
