@@ -157,20 +157,13 @@ std::vector<Megno> megno_ensemble(std::size_t N, const std::function<MegnoJob(st
   std::mutex mutex;
   std::size_t next = 0, finished = 0;
   std::atomic<std::size_t> first_failed{N};  // with stop_on_failure: the first job that failed
-  std::vector<std::int64_t> permille(N, 0);   // of each job's periods done, for periods_progress
-  std::int64_t permille_sum = 0, told = 0;
+  SharedProgress periods(N);  // each job's periods done, for periods_progress
   auto advance = [&](std::size_t k, std::int64_t m) {  // with the mutex held
-    if (!options.periods_progress || m == permille[k]) return;
-    permille_sum += m - permille[k];
-    permille[k] = m;
-    const std::int64_t overall = permille_sum / static_cast<std::int64_t>(N);
-    if (overall <= told) return;
-    told = overall;
-    options.periods_progress(static_cast<double>(overall) / 1000.0);
+    if (options.periods_progress && periods.set(k, m)) options.periods_progress(periods.fraction());
   };
   auto periods_done = [&](std::size_t k, std::int64_t done, std::int64_t total) {
     std::lock_guard lock(mutex);
-    advance(k, 1000 * done / total);
+    advance(k, SharedProgress::thousandths(done, total));
   };
   auto ended = [&](std::size_t k, Megno&& result, std::exception_ptr error) {
     std::lock_guard lock(mutex);

@@ -258,7 +258,7 @@ class Ensemble {
     // A waiting member is taken only into a block with a free lane here (or a new one), so that
     // it does not wait in this worker's queue while another worker's lane could run it.
     const auto fits = [&](const EnsembleMember& w) {
-      const Block* b = block_of(w);
+      const Block* b = find_block(kind_of(w));
       return !b || b->has_free_lane();
     };
     if (!(turns_first && turns_ && turns_->take(m, fits))) {
@@ -288,10 +288,9 @@ class Ensemble {
   // Queues m for the block of its shape, method and tangents (at the front: a continuation);
   // false (m untouched) when it cannot run in lanes.
   bool queue(EnsembleMember&& m, bool front = false) {
-    const Method method = resolve_method(*m.model, spec_.method);
-    const int tangents = lane_tangents(m);
-    if (!runs_in_lanes(method) || tangents < 0) return false;
-    Block& b = block_for(LaneShape::of(*m.model), method, tangents, static_cast<int>(state_size_of(m)));
+    const Kind kind = kind_of(m);
+    if (!runs_in_lanes(kind.method) || kind.tangents < 0) return false;
+    Block& b = block_for(kind, static_cast<int>(state_size_of(m)));
     if (front) {
       b.queue.push_front(std::move(m));
     } else {
@@ -300,13 +299,20 @@ class Ensemble {
     return true;
   }
 
-  // The block a member that runs in lanes would join here, if there is one yet.
-  const Block* block_of(const EnsembleMember& m) const {
-    const Method method = resolve_method(*m.model, spec_.method);
-    const int tangents = lane_tangents(m);
-    const LaneShape shape = LaneShape::of(*m.model);
+  // What a member's block is made of: its lane shape, method and tangent vectors.
+  struct Kind {
+    LaneShape shape;
+    Method method;
+    int tangents;
+  };
+  Kind kind_of(const EnsembleMember& m) const {
+    return {LaneShape::of(*m.model), resolve_method(*m.model, spec_.method), lane_tangents(m)};
+  }
+
+  // The block of that kind here, if there is one yet.
+  Block* find_block(const Kind& k) const {
     for (const auto& b : blocks_)
-      if (b->shape == shape && b->method == method && b->tangents == tangents) return b.get();
+      if (b->shape == k.shape && b->method == k.method && b->tangents == k.tangents) return b.get();
     return nullptr;
   }
 
@@ -316,9 +322,9 @@ class Ensemble {
     return false;
   }
 
-  Block& block_for(const LaneShape& shape, Method method, int tangents, int n) {
-    for (auto& b : blocks_)
-      if (b->shape == shape && b->method == method && b->tangents == tangents) return *b;
+  Block& block_for(const Kind& k, int n) {
+    if (Block* b = find_block(k)) return *b;
+    const auto& [shape, method, tangents] = k;
     auto b = std::make_unique<Block>();
     b->shape = shape;
     b->method = method;

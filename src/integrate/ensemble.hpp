@@ -101,6 +101,30 @@ struct EnsemblePlan {
 };
 EnsemblePlan plan_ensemble(int cores, std::size_t jobs, int lanes, int threads = 0);
 
+// The share of `jobs` jobs done, as each job's own share in thousandths: what a progress line shows
+// when the jobs end together (members taking turns). Not synchronised: callers hold their lock.
+class SharedProgress {
+ public:
+  explicit SharedProgress(std::size_t jobs) : part_(jobs, 0) {}
+  static std::int64_t thousandths(std::int64_t done, std::int64_t total) { return 1000 * done / total; }
+  std::int64_t part(std::size_t k) const { return part_[k]; }
+  // Job k is at m thousandths of its own; true when the whole has grown by a thousandth since it
+  // last did.
+  bool set(std::size_t k, std::int64_t m) {
+    sum_ += m - part_[k];
+    part_[k] = m;
+    const std::int64_t whole = sum_ / static_cast<std::int64_t>(part_.size());
+    if (whole <= told_) return false;
+    told_ = whole;
+    return true;
+  }
+  double fraction() const { return static_cast<double>(sum_ / static_cast<std::int64_t>(part_.size())) / 1000.0; }
+
+ private:
+  std::vector<std::int64_t> part_;
+  std::int64_t sum_ = 0, told_ = 0;
+};
+
 // Integrates every member `next` gives on plan.widths.size() threads, worker w with
 // plan.widths[w] lanes (each available). `next` must be safe to call from them at once.
 void integrate_ensembles(const IntegratorSpec& spec, const MemberSource& next, const EnsemblePlan& plan);

@@ -164,30 +164,22 @@ void SceneRuns::run_sweep(const PointNeeds& needs, const RunOptions& options, Re
   // turns in lanes all end near the end), told when it grows by a thousandth.
   std::mutex progress_mutex;
   std::size_t finished = 0;
-  std::vector<std::int64_t> permille(values.size(), 0);  // of each value's stops reached
-  std::int64_t permille_sum = 0, told = -1;
-  auto tell = [&] {
-    const std::int64_t overall = permille_sum / static_cast<std::int64_t>(values.size());
-    told = overall;
-    options.progress(SweepProgress{finished, values.size(), static_cast<double>(overall) / 1000.0});
-  };
+  SharedProgress stops_reached(values.size());
+  auto tell = [&] { options.progress(SweepProgress{finished, values.size(), stops_reached.fraction()}); };
   auto done = [&](std::size_t k) {
     if (!options.progress) return;
     std::lock_guard lock(progress_mutex);
     ++finished;
-    permille_sum += 1000 - permille[k];
-    permille[k] = 1000;
+    stops_reached.set(k, 1000);
     tell();
   };
   auto reached = [&](std::size_t k, std::size_t reached, std::size_t stops) {
     if (!options.progress) return;
-    // permille[k] is written only by the thread that runs value k (or, at its end, finishes it).
-    const auto m = static_cast<std::int64_t>(1000 * reached / stops);
-    if (m == permille[k]) return;
+    // Value k's part is set only by the thread that runs it (or, at its end, finishes it).
+    const std::int64_t m = SharedProgress::thousandths(static_cast<std::int64_t>(reached), static_cast<std::int64_t>(stops));
+    if (m == stops_reached.part(k)) return;
     std::lock_guard lock(progress_mutex);
-    permille_sum += m - permille[k];
-    permille[k] = m;
-    if (permille_sum / static_cast<std::int64_t>(values.size()) > told) tell();
+    if (stops_reached.set(k, m)) tell();
   };
   // Each value's point is planned by the worker that takes it; a value whose model or plan fails
   // records its error and is done at once, one without stops (a section map alone) runs at once.
